@@ -1,0 +1,55 @@
+//! Errors of the solver. They carry the data needed to find the culprit (particle id, field, step, time).
+
+/// Everything that can go wrong while building or running a simulation.
+#[derive(Debug, thiserror::Error)]
+pub enum CoreError {
+    /// Input arrays of a particle set do not have the same length.
+    #[error("particle field `{field}` has {len} entries, expected {expected}")]
+    LengthMismatch {
+        field: &'static str,
+        len: usize,
+        expected: usize,
+    },
+    /// A particle field that must be positive and finite is not.
+    #[error("particle {id}: {field} = {value} (must be positive and finite)")]
+    NonPositive {
+        field: &'static str,
+        id: u64,
+        value: f64,
+    },
+    /// A particle field that must be finite is not.
+    #[error("particle {id}: {field} is not finite")]
+    NonFiniteInput { field: &'static str, id: u64 },
+    /// Two particles sit on top of each other.
+    #[error("particles {a} and {b} are {distance:e} apart, closer than 1e-6 of their spacing (coincident)")]
+    Coincident { a: u64, b: u64, distance: f64 },
+    /// A particle refers to a part that does not exist.
+    #[error("particle {id} refers to part index {part}, but the model has {parts} parts")]
+    UnknownPart { id: u64, part: usize, parts: usize },
+    /// A model parameter is out of range.
+    #[error("{what}: {message}")]
+    InvalidParameter { what: String, message: String },
+    /// Something the model asks for is not implemented.
+    #[error("not supported yet: {0}")]
+    NotSupported(String),
+    /// A field became NaN or infinite during the run.
+    #[error("{field} of particle {id} became non-finite at step {step}, time {time:e}")]
+    NonFinite {
+        field: &'static str,
+        id: u64,
+        step: u64,
+        time: f64,
+    },
+    /// The time step collapsed.
+    #[error("time step {dt:e} fell below the minimum {dt_min:e} at step {step}, time {time:e} (limited by particle {id})")]
+    TimeStepTooSmall {
+        dt: f64,
+        dt_min: f64,
+        step: u64,
+        time: f64,
+        id: u64,
+    },
+}
+
+/// Shorthand for results of this crate.
+pub type Result<T, E = CoreError> = std::result::Result<T, E>;

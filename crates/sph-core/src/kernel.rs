@@ -1,0 +1,186 @@
+//! Smoothing kernels.
+//!
+//! The cubic B-spline of the LS-DYNA SPH talk (Lacombe 2004, "Smoothing function"; Monaghan & Lattanzio 1985):
+//!
+//! ```text
+//! W(r, h) = θ(r/h) / h^D
+//! θ(q) = C (1 − 3/2 q² + 3/4 q³)   for 0 ≤ q ≤ 1
+//!        C/4 (2 − q)³             for 1 ≤ q ≤ 2
+//!        0                        for q > 2
+//! C = 2/3 (D = 1), 10/(7π) (D = 2), 1/π (D = 3)
+//! ```
+//!
+//! so the support radius is 2h. Kernels are a trait of associated functions used as a type parameter, so the
+//! interaction loops are monomorphised (static dispatch) and the quintic or Wendland kernels can follow.
+
+use crate::Vector;
+
+/// A radially symmetric smoothing kernel of compact support `SUPPORT · h`.
+pub trait Kernel: Send + Sync + 'static {
+    /// Support radius in units of h.
+    const SUPPORT: f64;
+    /// Short name, as used in case files and output.
+    const NAME: &'static str;
+
+    /// W(r, h) in `dim` dimensions.
+    fn w(r: f64, h: f64, dim: usize) -> f64;
+
+    /// ∂W/∂r (r, h) in `dim` dimensions (≤ 0 on the support).
+    fn dw_dr(r: f64, h: f64, dim: usize) -> f64;
+
+    /// ∇ᵢ W(xᵢ − xⱼ, h) for `rij = xᵢ − xⱼ` of length `r` (r may be 0: the gradient is then 0).
+    #[inline(always)]
+    fn gradient<const D: usize>(rij: &Vector<D>, r: f64, h: f64) -> Vector<D> {
+        if r <= 0.0 {
+            return Vector::<D>::zeros();
+        }
+        rij * (Self::dw_dr(r, h, D) / r)
+    }
+}
+
+/// The cubic B-spline kernel (LS-DYNA's default, `SPHKERN = 0`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CubicSpline;
+
+impl CubicSpline {
+    /// The normalisation constant C of θ in `dim` dimensions.
+    #[inline(always)]
+    pub fn normalisation(dim: usize) -> f64 {
+        match dim {
+            1 => 2.0 / 3.0,
+            2 => 10.0 / (7.0 * std::f64::consts::PI),
+            _ => 1.0 / std::f64::consts::PI,
+        }
+    }
+}
+
+#[inline(always)]
+fn powi_dim(h: f64, dim: usize) -> f64 {
+    match dim {
+        1 => h,
+        2 => h * h,
+        _ => h * h * h,
+    }
+}
+
+impl Kernel for CubicSpline {
+    const SUPPORT: f64 = 2.0;
+    const NAME: &'static str = "cubic_spline";
+
+    #[inline(always)]
+    fn w(r: f64, h: f64, dim: usize) -> f64 {
+        let q = r / h;
+        let theta = if q < 1.0 {
+            1.0 - 1.5 * q * q + 0.75 * q * q * q
+        } else if q < 2.0 {
+            let t = 2.0 - q;
+            0.25 * t * t * t
+        } else {
+            0.0
+        };
+        Self::normalisation(dim) * theta / powi_dim(h, dim)
+    }
+
+    #[inline(always)]
+    fn dw_dr(r: f64, h: f64, dim: usize) -> f64 {
+        let q = r / h;
+        let dtheta = if q < 1.0 {
+            -3.0 * q + 2.25 * q * q
+        } else if q < 2.0 {
+            let t = 2.0 - q;
+            -0.75 * t * t
+        } else {
+            0.0
+        };
+        Self::normalisation(dim) * dtheta / (powi_dim(h, dim) * h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ∫ W dV by the midpoint rule on a fine grid covering the support.
+    fn integral(dim: usize, h: f64, n: usize) -> f64 {
+        let l = 2.0 * h;
+        let d = 2.0 * l / n as f64;
+        let mut sum = 0.0;
+        let coord = |k: usize| -l + (k as f64 + 0.5) * d;
+        match dim {
+            1 => {
+                for i in 0..n {
+                    sum += CubicSpline::w(coord(i).abs(), h, 1) * d;
+                }
+            }
+            2 => {
+                for i in 0..n {
+                    for j in 0..n {
+                        let r = (coord(i).powi(2) + coord(j).powi(2)).sqrt();
+                        sum += CubicSpline::w(r, h, 2) * d * d;
+                    }
+                }
+            }
+            _ => {
+                for i in 0..n {
+                    for j in 0..n {
+                        for k in 0..n {
+                            let r = (coord(i).powi(2) + coord(j).powi(2) + coord(k).powi(2)).sqrt();
+                            sum += CubicSpline::w(r, h, 3) * d * d * d;
+                        }
+                    }
+                }
+            }
+        }
+        sum
+    }
+
+    #[test]
+    fn kernel_integrates_to_one() {
+        // 1-D and 2-D are cheap at high resolution; the midpoint rule error is O(d²).
+        assert!((integral(1, 0.7, 20_000) - 1.0).abs() < 1e-6);
+        assert!((integral(2, 0.7, 2_000) - 1.0).abs() < 1e-6);
+        // 3-D: integrate radially, ∫ 4π r² W dr, with Simpson's rule on each smooth piece.
+        let h = 0.7;
+        let simpson = |a: f64, b: f64, n: usize| {
+            let f = |r: f64| 4.0 * std::f64::consts::PI * r * r * CubicSpline::w(r, h, 3);
+            let dx = (b - a) / n as f64;
+            let mut s = f(a) + f(b);
+            for k in 1..n {
+                s += if k % 2 == 1 { 4.0 } else { 2.0 } * f(a + k as f64 * dx);
+            }
+            s * dx / 3.0
+        };
+        let total = simpson(0.0, h, 200) + simpson(h, 2.0 * h, 200);
+        assert!((total - 1.0).abs() < 1e-10, "3-D integral {total}");
+        // and the brute-force grid agrees to its own accuracy
+        assert!((integral(3, h, 120) - 1.0).abs() < 2e-3);
+    }
+
+    #[test]
+    fn gradient_integrates_to_zero_and_matches_finite_differences() {
+        let h = 0.5;
+        // ∫ ∇W = 0 in 2-D by symmetric quadrature
+        let n = 800;
+        let l = 2.0 * h;
+        let d = 2.0 * l / n as f64;
+        let mut g = Vector::<2>::zeros();
+        for i in 0..n {
+            for j in 0..n {
+                let x = Vector::<2>::new(-l + (i as f64 + 0.37) * d, -l + (j as f64 + 0.61) * d);
+                g += CubicSpline::gradient(&x, x.norm(), h) * d * d;
+            }
+        }
+        assert!(g.norm() < 1e-6, "∫∇W = {g}");
+        // dW/dr against central differences, both branches, every dimension
+        for dim in 1..=3 {
+            for &r in &[0.05, 0.3, 0.49, 0.51, 0.8, 0.99] {
+                let e = 1e-6;
+                let fd = (CubicSpline::w(r + e, h, dim) - CubicSpline::w(r - e, h, dim)) / (2.0 * e);
+                let an = CubicSpline::dw_dr(r, h, dim);
+                assert!((fd - an).abs() < 1e-6 * (1.0 + an.abs()), "dim {dim} r {r}: {fd} vs {an}");
+            }
+        }
+        assert_eq!(CubicSpline::w(2.0 * h, h, 3), 0.0);
+        assert_eq!(CubicSpline::dw_dr(2.0 * h + 1e-12, h, 3), 0.0);
+    }
+}

@@ -1,0 +1,169 @@
+//! The model a simulation runs: particles, parts (material + section), controls, boundaries, body force.
+//! Plain parameter types without serde; the JSON case schema in `sph-prepost` converts into these.
+
+use std::sync::Arc;
+
+use crate::error::{CoreError, Result};
+use crate::formulation::{DensityUpdate, Iform};
+use crate::material::Material;
+use crate::monaghan_viscosity::MonaghanViscosity;
+use crate::particles::Particles;
+use crate::smoothing_length::{DivergenceLaw, SmoothingLengthLaw};
+use crate::symmetry_plane::SymmetryPlane;
+use crate::Vector;
+
+/// `*SECTION_SPH`: smoothing-length parameters of a part.
+#[derive(Debug, Clone)]
+pub struct Section {
+    /// CSLH: h₀ = CSLH × particle spacing (default 1.2).
+    pub cslh: f64,
+    /// HMIN: lower bound of h as a fraction of h₀ (default 0.2).
+    pub hmin: f64,
+    /// HMAX: upper bound of h as a fraction of h₀ (default 2.0).
+    pub hmax: f64,
+    /// SPHINI: if > 0, the initial smoothing length of every particle of the part (overrides CSLH).
+    pub sphini: f64,
+    /// The law for h (`*SECTION_SPH_USER`): the divergence law by default.
+    pub law: Arc<dyn SmoothingLengthLaw>,
+}
+
+impl Default for Section {
+    fn default() -> Self {
+        Self {
+            cslh: 1.2,
+            hmin: 0.2,
+            hmax: 2.0,
+            sphini: 0.0,
+            law: Arc::new(DivergenceLaw),
+        }
+    }
+}
+
+/// A part: a set of particles with one material and one section.
+#[derive(Debug, Clone)]
+pub struct Part {
+    /// The user's part id (PID).
+    pub id: u32,
+    /// Part name (heading).
+    pub name: String,
+    /// Material (with its EOS).
+    pub material: Material,
+    /// Section.
+    pub section: Section,
+}
+
+/// `*CONTROL_SPH` and friends: global controls of the solver.
+#[derive(Debug, Clone)]
+pub struct Control {
+    /// IFORM: particle approximation.
+    pub iform: Iform,
+    /// NCBS: number of steps between sorts of the particles by cell (memory locality).
+    pub ncbs: u32,
+    /// NNEI: expected neighbours per particle, sizes the first allocation only.
+    pub nnei: usize,
+    /// START: time at which the particle approximation starts (before it particles only move ballistically).
+    pub start: f64,
+    /// DT: SPH death time (after it, particles only move ballistically).
+    pub death: f64,
+    /// MAXVEL: particles faster than this are deactivated.
+    pub maxvel: f64,
+    /// CONT = 0: parts interact with each other; CONT = 1: only particles of the same part interact.
+    pub parts_interact: bool,
+    /// End time (`*CONTROL_TERMINATION` ENDTIM).
+    pub end_time: f64,
+    /// TSSFAC: scale factor on the CFL time step.
+    pub tssfac: f64,
+    /// Smallest time step allowed before the run stops.
+    pub dt_min: f64,
+    /// Continuity or summation density.
+    pub density: DensityUpdate,
+    /// Artificial viscosity.
+    pub viscosity: MonaghanViscosity,
+}
+
+impl Default for Control {
+    fn default() -> Self {
+        Self {
+            iform: Iform::Standard,
+            ncbs: 1,
+            nnei: 150,
+            start: 0.0,
+            death: 1e20,
+            maxvel: 1e20,
+            parts_interact: true,
+            end_time: 0.0,
+            tssfac: DEFAULT_TSSFAC,
+            dt_min: 0.0,
+            density: DensityUpdate::Continuity,
+            viscosity: MonaghanViscosity::lsdyna_default(),
+        }
+    }
+}
+
+/// Default TSSFAC. With the leapfrog of [`crate::Simulation`] and dt = TSSFAC · h/(c + |v| + …), stability
+/// tests of gas and water blocks stay stable up to about 0.6; 0.3 keeps a margin for shocks.
+pub const DEFAULT_TSSFAC: f64 = 0.3;
+
+/// Everything a simulation needs.
+#[derive(Debug, Clone)]
+pub struct Model<const D: usize> {
+    /// Particles (real ones only).
+    pub particles: Particles<D>,
+    /// Parts, indexed by `particles.part`.
+    pub parts: Vec<Part>,
+    /// Controls.
+    pub control: Control,
+    /// Symmetry planes / rigid walls.
+    pub planes: Vec<SymmetryPlane<D>>,
+    /// Body acceleration (gravity).
+    pub gravity: Vector<D>,
+}
+
+impl<const D: usize> Model<D> {
+    /// Checks the whole model: particle fields, parts, controls.
+    pub fn validate(&self) -> Result<()> {
+        if self.parts.is_empty() {
+            return Err(CoreError::InvalidParameter {
+                what: "model".into(),
+                message: "has no parts".into(),
+            });
+        }
+        for p in &self.parts {
+            p.material.validate(&format!("part {}", p.id))?;
+            let s = &p.section;
+            if !(s.hmin > 0.0 && s.hmin <= 1.0 && s.hmax >= 1.0 && s.hmax.is_finite()) {
+                return Err(CoreError::InvalidParameter {
+                    what: format!("part {} section", p.id),
+                    message: format!("need 0 < HMIN <= 1 <= HMAX, got HMIN = {}, HMAX = {}", s.hmin, s.hmax),
+                });
+            }
+        }
+        self.particles.validate(self.parts.len())?;
+        let c = &self.control;
+        let positive = |name: &str, v: f64| -> Result<()> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(CoreError::InvalidParameter {
+                    what: name.into(),
+                    message: format!("{v} must be positive"),
+                })
+            }
+        };
+        positive("end time", c.end_time)?;
+        positive("TSSFAC", c.tssfac)?;
+        if !(c.viscosity.alpha >= 0.0 && c.viscosity.beta >= 0.0) {
+            return Err(CoreError::InvalidParameter {
+                what: "artificial viscosity".into(),
+                message: "alpha and beta must be >= 0".into(),
+            });
+        }
+        if !self.gravity.iter().all(|g| g.is_finite()) {
+            return Err(CoreError::InvalidParameter {
+                what: "gravity".into(),
+                message: "must be finite".into(),
+            });
+        }
+        Ok(())
+    }
+}

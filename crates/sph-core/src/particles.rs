@@ -1,0 +1,189 @@
+//! The particle state: a struct of arrays, one `Vec` per field, indexed by particle.
+//!
+//! Real particles occupy `0..n_real`; symmetry-plane ghosts are appended after them while the solver runs
+//! (see [`crate::symmetry_plane`]) and are never integrated. Every particle keeps a stable `id` for output
+//! while the arrays may be reordered for memory locality.
+
+use crate::error::{CoreError, Result};
+use crate::{Tensor, Vector};
+
+/// Particle fields. All vectors have the same length.
+#[derive(Debug, Clone, Default)]
+pub struct Particles<const D: usize> {
+    /// Stable particle (node) id.
+    pub id: Vec<u64>,
+    /// Index of the particle's part in [`crate::Model::parts`].
+    pub part: Vec<usize>,
+    /// Position.
+    pub x: Vec<Vector<D>>,
+    /// Velocity.
+    pub v: Vec<Vector<D>>,
+    /// Mass.
+    pub mass: Vec<f64>,
+    /// Density.
+    pub rho: Vec<f64>,
+    /// Specific internal energy (per unit mass).
+    pub e: Vec<f64>,
+    /// Smoothing length h (support radius 2h).
+    pub h: Vec<f64>,
+    /// Initial smoothing length h0 (HMIN and HMAX are relative to it).
+    pub h0: Vec<f64>,
+    /// Pressure (compression positive), from the equation of state.
+    pub p: Vec<f64>,
+    /// Sound speed.
+    pub c: Vec<f64>,
+    /// Deviatoric stress S (σ = −p I + S, tension positive). Zero for inviscid fluids.
+    pub s: Vec<Tensor<D>>,
+    /// Whether the particle takes part in the computation (MAXVEL deactivates it).
+    pub active: Vec<bool>,
+    /// Number of neighbours found in the last step.
+    pub neighbours: Vec<u32>,
+}
+
+impl<const D: usize> Particles<D> {
+    /// An empty particle set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Appends one particle at rest with zero energy; `h` is also its initial smoothing length.
+    pub fn push(&mut self, id: u64, part: usize, x: Vector<D>, mass: f64, rho: f64, h: f64) {
+        self.id.push(id);
+        self.part.push(part);
+        self.x.push(x);
+        self.v.push(Vector::<D>::zeros());
+        self.mass.push(mass);
+        self.rho.push(rho);
+        self.e.push(0.0);
+        self.h.push(h);
+        self.h0.push(h);
+        self.p.push(0.0);
+        self.c.push(0.0);
+        self.s.push(Tensor::<D>::zeros());
+        self.active.push(true);
+        self.neighbours.push(0);
+    }
+
+    /// Truncates every field to `n` particles.
+    pub fn truncate(&mut self, n: usize) {
+        self.id.truncate(n);
+        self.part.truncate(n);
+        self.x.truncate(n);
+        self.v.truncate(n);
+        self.mass.truncate(n);
+        self.rho.truncate(n);
+        self.e.truncate(n);
+        self.h.truncate(n);
+        self.h0.truncate(n);
+        self.p.truncate(n);
+        self.c.truncate(n);
+        self.s.truncate(n);
+        self.active.truncate(n);
+        self.neighbours.truncate(n);
+    }
+
+    /// Reorders every field so that new index `k` holds old particle `order[k]`.
+    pub fn permute(&mut self, order: &[usize]) {
+        fn apply<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
+            let new: Vec<T> = order.iter().map(|&k| v[k].clone()).collect();
+            *v = new;
+        }
+        apply(&mut self.id, order);
+        apply(&mut self.part, order);
+        apply(&mut self.x, order);
+        apply(&mut self.v, order);
+        apply(&mut self.mass, order);
+        apply(&mut self.rho, order);
+        apply(&mut self.e, order);
+        apply(&mut self.h, order);
+        apply(&mut self.h0, order);
+        apply(&mut self.p, order);
+        apply(&mut self.c, order);
+        apply(&mut self.s, order);
+        apply(&mut self.active, order);
+        apply(&mut self.neighbours, order);
+    }
+
+    /// Checks that all fields have the same length and that mass, density and h are positive and finite,
+    /// positions, velocities and energies finite, and part indices below `n_parts`.
+    pub fn validate(&self, n_parts: usize) -> Result<()> {
+        let n = self.x.len();
+        let lens: [(&'static str, usize); 13] = [
+            ("id", self.id.len()),
+            ("part", self.part.len()),
+            ("v", self.v.len()),
+            ("mass", self.mass.len()),
+            ("rho", self.rho.len()),
+            ("e", self.e.len()),
+            ("h", self.h.len()),
+            ("h0", self.h0.len()),
+            ("p", self.p.len()),
+            ("c", self.c.len()),
+            ("s", self.s.len()),
+            ("active", self.active.len()),
+            ("neighbours", self.neighbours.len()),
+        ];
+        for (field, len) in lens {
+            if len != n {
+                return Err(CoreError::LengthMismatch {
+                    field,
+                    len,
+                    expected: n,
+                });
+            }
+        }
+        for i in 0..n {
+            let id = self.id[i];
+            for (field, value) in [
+                ("mass", self.mass[i]),
+                ("density", self.rho[i]),
+                ("smoothing length", self.h[i]),
+            ] {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(CoreError::NonPositive { field, id, value });
+                }
+            }
+            if !self.x[i].iter().all(|c| c.is_finite()) {
+                return Err(CoreError::NonFiniteInput {
+                    field: "position",
+                    id,
+                });
+            }
+            if !self.v[i].iter().all(|c| c.is_finite()) {
+                return Err(CoreError::NonFiniteInput {
+                    field: "velocity",
+                    id,
+                });
+            }
+            if !self.e[i].is_finite() {
+                return Err(CoreError::NonFiniteInput {
+                    field: "internal energy",
+                    id,
+                });
+            }
+            if self.part[i] >= n_parts {
+                return Err(CoreError::UnknownPart {
+                    id,
+                    part: self.part[i],
+                    parts: n_parts,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Total mass.
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+}

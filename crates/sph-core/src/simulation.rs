@@ -1,0 +1,625 @@
+//! The simulation driver: one explicit time step in named phases.
+//!
+//! Time integration is the leapfrog of Monaghan (1989) in its kick–drift–kick form, with the rates of the
+//! previous evaluation used to predict the state at which the new rates are evaluated:
+//!
+//! ```text
+//! v½ = vⁿ + dt/2 aⁿ,   ρ½ = ρⁿ + dt/2 ρ̇ⁿ,   e½ = eⁿ + dt/2 ėⁿ
+//! xⁿ⁺¹ = xⁿ + dt v½,   hⁿ⁺¹ = law(hⁿ, ∇·vⁿ, dt) bounded by [HMIN, HMAX]·h₀
+//! predicted vⁿ⁺¹, ρⁿ⁺¹, eⁿ⁺¹ = half-step values + dt/2 × old rates  →  new rates aⁿ⁺¹, ρ̇ⁿ⁺¹, ėⁿ⁺¹
+//! vⁿ⁺¹ = v½ + dt/2 aⁿ⁺¹,  ρⁿ⁺¹ = ρ½ + dt/2 ρ̇ⁿ⁺¹,  eⁿ⁺¹ = e½ + dt/2 ėⁿ⁺¹
+//! ```
+//!
+//! one force evaluation per step, second order, time-reversible for pressure forces. The time step is the
+//! CFL condition of LS-DYNA with Monaghan's viscous correction and a force criterion:
+//! `dt = TSSFAC · minᵢ min( hᵢ / (cᵢ + |vᵢ| + 0.6 (α cᵢ + β max|μᵢⱼ|)), √(hᵢ/|aᵢ|) )`.
+//!
+//! Phases of [`Simulation::evaluate`]: equation of state → ghosts → neighbours → (summation density) →
+//! interactions (one gather pass over the real particles, rayon-parallel, each particle writing only its own
+//! rates) → time step. Nothing in a step depends on the number of threads.
+
+use std::marker::PhantomData;
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+
+use crate::diagnostics::Diagnostics;
+use crate::error::{CoreError, Result};
+use crate::formulation::{DensityUpdate, Iform};
+use crate::kernel::{CubicSpline, Kernel};
+use crate::model::Model;
+use crate::neighbours::CellList;
+use crate::smoothing_length::HState;
+use crate::{Tensor, Vector};
+
+/// Time spent in each phase since the start.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PhaseTimes {
+    /// Equation of state and ghost particles.
+    pub eos_ghosts: Duration,
+    /// Neighbour search.
+    pub neighbours: Duration,
+    /// Pair interactions.
+    pub interactions: Duration,
+    /// Integration and checks.
+    pub update: Duration,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Rate<const D: usize> {
+    a: Vector<D>,
+    drho: f64,
+    de: f64,
+    div_v: f64,
+    mu_max: f64,
+}
+
+impl<const D: usize> Default for Rate<D> {
+    fn default() -> Self {
+        Self {
+            a: Vector::<D>::zeros(),
+            drho: 0.0,
+            de: 0.0,
+            div_v: 0.0,
+            mu_max: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Saved<const D: usize> {
+    x: Vec<Vector<D>>,
+    v: Vec<Vector<D>>,
+    rho: Vec<f64>,
+    e: Vec<f64>,
+    h: Vec<f64>,
+    active: Vec<bool>,
+    p: Vec<f64>,
+    c: Vec<f64>,
+}
+
+/// An explicit SPH simulation of a [`Model`] with kernel `K`.
+#[derive(Debug)]
+pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
+    model: Model<D>,
+    n_real: usize,
+    ghost_of: Vec<usize>,
+    cells: CellList<D>,
+    rates: Vec<Rate<D>>,
+    v_half: Vec<Vector<D>>,
+    rho_half: Vec<f64>,
+    e_half: Vec<f64>,
+    rho0: Vec<f64>,
+    saved: Saved<D>,
+    time: f64,
+    step: u64,
+    dt: f64,
+    dt_particle: u64,
+    pairs: usize,
+    times: PhaseTimes,
+    _kernel: PhantomData<K>,
+}
+
+impl<const D: usize, K: Kernel> Simulation<D, K> {
+    /// Validates the model, evaluates the initial rates and the first time step.
+    pub fn new(model: Model<D>) -> Result<Self> {
+        if !(1..=3).contains(&D) {
+            return Err(CoreError::InvalidParameter {
+                what: "dimension".into(),
+                message: format!("{D} (must be 1, 2 or 3)"),
+            });
+        }
+        model.validate()?;
+        let n = model.particles.len();
+        let rho0 = model.particles.part.iter().map(|&k| model.parts[k].material.rho0()).collect();
+        let mut cells = CellList::new();
+        cells.reserve(n, model.control.nnei);
+        let mut sim = Self {
+            model,
+            n_real: n,
+            ghost_of: Vec::new(),
+            cells,
+            rates: vec![Rate::default(); n],
+            v_half: vec![Vector::<D>::zeros(); n],
+            rho_half: vec![0.0; n],
+            e_half: vec![0.0; n],
+            rho0,
+            saved: Saved {
+                x: Vec::new(),
+                v: Vec::new(),
+                rho: Vec::new(),
+                e: Vec::new(),
+                h: Vec::new(),
+                active: Vec::new(),
+                p: Vec::new(),
+                c: Vec::new(),
+            },
+            time: 0.0,
+            step: 0,
+            dt: 0.0,
+            dt_particle: 0,
+            pairs: 0,
+            times: PhaseTimes::default(),
+            _kernel: PhantomData,
+        };
+        sim.check_coincident()?;
+        sim.evaluate();
+        sim.dt = sim.next_dt()?;
+        sim.check_finite()?;
+        Ok(sim)
+    }
+
+    /// The model, with the current particle state (ghosts removed).
+    pub fn model(&self) -> &Model<D> {
+        &self.model
+    }
+
+    /// Current time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// The time step the next step will take.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Number of real particles.
+    pub fn n_particles(&self) -> usize {
+        self.n_real
+    }
+
+    /// Directed neighbour pairs of the last evaluation.
+    pub fn pairs(&self) -> usize {
+        self.pairs
+    }
+
+    /// Number of ghost particles of the last evaluation.
+    pub fn n_ghosts(&self) -> usize {
+        self.ghost_of.len()
+    }
+
+    /// Time per phase so far.
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.times
+    }
+
+    /// Diagnostics of the current state.
+    pub fn diagnostics(&self) -> Diagnostics {
+        Diagnostics::compute(
+            &self.model.particles,
+            self.n_real,
+            &self.model.gravity,
+            self.time,
+            self.step,
+            self.dt,
+        )
+    }
+
+    /// Particles closer than 1e-6 of their smoothing length are an input error.
+    fn check_coincident(&mut self) -> Result<()> {
+        let p = &self.model.particles;
+        self.cells.build(&p.x, &p.h, K::SUPPORT, self.n_real, |_, _| true);
+        for i in 0..self.n_real {
+            for &j in self.cells.list.of(i) {
+                let j = j as usize;
+                let r = (p.x[i] - p.x[j]).norm();
+                if r < 1e-6 * 0.5 * (p.h[i] + p.h[j]) {
+                    return Err(CoreError::Coincident {
+                        a: p.id[i],
+                        b: p.id[j],
+                        distance: r,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances one time step. On error the state of the last good step is restored.
+    pub fn step(&mut self) -> Result<Diagnostics> {
+        let t0 = Instant::now();
+        self.save();
+        let dt = self.dt;
+        let n = self.n_real;
+        let summation = self.model.control.density == DensityUpdate::Summation;
+        {
+            let p = &mut self.model.particles;
+            for i in 0..n {
+                if !p.active[i] {
+                    continue;
+                }
+                let r = &self.rates[i];
+                self.v_half[i] = p.v[i] + r.a * (0.5 * dt);
+                self.rho_half[i] = p.rho[i] + 0.5 * dt * r.drho;
+                self.e_half[i] = p.e[i] + 0.5 * dt * r.de;
+                p.x[i] += self.v_half[i] * dt;
+                let section = &self.model.parts[p.part[i]].section;
+                let hs = HState {
+                    h: p.h[i],
+                    h0: p.h0[i],
+                    rho: p.rho[i],
+                    rho0: self.rho0[i],
+                    div_v: r.div_v,
+                    dim: D,
+                    time: self.time,
+                };
+                let h = section.law.advance(&hs, dt);
+                p.h[i] = h.clamp(section.hmin * p.h0[i], section.hmax * p.h0[i]);
+                p.v[i] = self.v_half[i] + r.a * (0.5 * dt);
+                if !summation {
+                    p.rho[i] = self.rho_half[i] + 0.5 * dt * r.drho;
+                }
+                p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
+            }
+            // rigid walls: particles that crossed a plane are reflected back
+            for plane in &self.model.planes {
+                for i in 0..n {
+                    if plane.distance(&p.x[i]) < 0.0 {
+                        p.x[i] = plane.reflect_point(&p.x[i]);
+                        p.v[i] = plane.reflect_vector(&p.v[i]);
+                        self.v_half[i] = plane.reflect_vector(&self.v_half[i]);
+                    }
+                }
+            }
+        }
+        self.time += dt;
+        self.times.update += t0.elapsed();
+        self.evaluate();
+        let t1 = Instant::now();
+        {
+            let p = &mut self.model.particles;
+            let maxvel = self.model.control.maxvel;
+            for i in 0..n {
+                if !p.active[i] {
+                    continue;
+                }
+                let r = &self.rates[i];
+                p.v[i] = self.v_half[i] + r.a * (0.5 * dt);
+                if !summation {
+                    p.rho[i] = self.rho_half[i] + 0.5 * dt * r.drho;
+                }
+                p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
+                let (pr, c) = self.model.parts[p.part[i]].material.pressure(p.rho[i], p.e[i]);
+                p.p[i] = pr;
+                p.c[i] = c;
+                if p.v[i].norm() > maxvel {
+                    p.active[i] = false;
+                }
+            }
+        }
+        self.step += 1;
+        let result = self.check_finite().and_then(|_| self.next_dt());
+        self.times.update += t1.elapsed();
+        match result {
+            Ok(dt_next) => {
+                self.dt = dt_next;
+                Ok(self.diagnostics())
+            }
+            Err(e) => {
+                self.restore();
+                Err(e)
+            }
+        }
+    }
+
+    fn save(&mut self) {
+        let p = &self.model.particles;
+        let n = self.n_real;
+        let s = &mut self.saved;
+        s.x.clear();
+        s.x.extend_from_slice(&p.x[..n]);
+        s.v.clear();
+        s.v.extend_from_slice(&p.v[..n]);
+        s.rho.clear();
+        s.rho.extend_from_slice(&p.rho[..n]);
+        s.e.clear();
+        s.e.extend_from_slice(&p.e[..n]);
+        s.h.clear();
+        s.h.extend_from_slice(&p.h[..n]);
+        s.active.clear();
+        s.active.extend_from_slice(&p.active[..n]);
+        s.p.clear();
+        s.p.extend_from_slice(&p.p[..n]);
+        s.c.clear();
+        s.c.extend_from_slice(&p.c[..n]);
+    }
+
+    fn restore(&mut self) {
+        let n = self.n_real;
+        let p = &mut self.model.particles;
+        p.truncate(n);
+        self.ghost_of.clear();
+        let s = &self.saved;
+        p.x.copy_from_slice(&s.x);
+        p.v.copy_from_slice(&s.v);
+        p.rho.copy_from_slice(&s.rho);
+        p.e.copy_from_slice(&s.e);
+        p.h.copy_from_slice(&s.h);
+        p.active.copy_from_slice(&s.active);
+        p.p.copy_from_slice(&s.p);
+        p.c.copy_from_slice(&s.c);
+        self.time -= self.dt;
+        self.step -= 1;
+    }
+
+    fn check_finite(&self) -> Result<()> {
+        let p = &self.model.particles;
+        for i in 0..self.n_real {
+            let bad = if !p.x[i].iter().all(|c| c.is_finite()) {
+                Some("position")
+            } else if !p.v[i].iter().all(|c| c.is_finite()) {
+                Some("velocity")
+            } else if !p.rho[i].is_finite() {
+                Some("density")
+            } else if !p.e[i].is_finite() {
+                Some("internal energy")
+            } else if !p.h[i].is_finite() {
+                Some("smoothing length")
+            } else if !p.p[i].is_finite() {
+                Some("pressure")
+            } else {
+                None
+            };
+            if let Some(field) = bad {
+                return Err(CoreError::NonFinite {
+                    field,
+                    id: p.id[i],
+                    step: self.step,
+                    time: self.time,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The CFL time step of the current state.
+    fn next_dt(&mut self) -> Result<f64> {
+        let p = &self.model.particles;
+        let visc = self.model.control.viscosity;
+        let mut best = f64::INFINITY;
+        let mut who = 0;
+        for i in 0..self.n_real {
+            if !p.active[i] {
+                continue;
+            }
+            let r = &self.rates[i];
+            let signal = p.c[i] + p.v[i].norm() + 0.6 * (visc.alpha * p.c[i] + visc.beta * r.mu_max);
+            let mut dt = p.h[i] / signal;
+            let a = r.a.norm();
+            if a > 0.0 {
+                dt = dt.min((p.h[i] / a).sqrt());
+            }
+            if dt < best {
+                best = dt;
+                who = i;
+            }
+        }
+        let dt = self.model.control.tssfac * best;
+        self.dt_particle = p.id.get(who).copied().unwrap_or(0);
+        let c = &self.model.control;
+        if !dt.is_finite() {
+            // nothing limits the step (no active particle, no signal): cover the remaining time at once
+            return Ok((c.end_time - self.time).max(f64::MIN_POSITIVE));
+        }
+        if dt < c.dt_min {
+            return Err(CoreError::TimeStepTooSmall {
+                dt,
+                dt_min: c.dt_min,
+                step: self.step,
+                time: self.time,
+                id: self.dt_particle,
+            });
+        }
+        Ok(dt)
+    }
+
+    /// Rates at the current (predicted) state: EOS → ghosts → neighbours → interactions.
+    fn evaluate(&mut self) {
+        let t0 = Instant::now();
+        let n = self.n_real;
+        {
+            let parts = &self.model.parts;
+            let p = &mut self.model.particles;
+            p.truncate(n);
+            for i in 0..n {
+                let (pr, c) = parts[p.part[i]].material.pressure(p.rho[i], p.e[i]);
+                p.p[i] = pr;
+                p.c[i] = c;
+            }
+        }
+        self.make_ghosts();
+        let t1 = Instant::now();
+        self.times.eos_ghosts += t1 - t0;
+        let control = &self.model.control;
+        let interacting = self.time >= control.start && self.time <= control.death;
+        {
+            let p = &self.model.particles;
+            let parts_interact = control.parts_interact;
+            let active = &p.active;
+            let part = &p.part;
+            self.cells.build(&p.x, &p.h, K::SUPPORT, n, |i, j| {
+                active[i] && active[j] && (parts_interact || part[i] == part[j])
+            });
+            self.pairs = self.cells.list.pairs();
+        }
+        let t2 = Instant::now();
+        self.times.neighbours += t2 - t1;
+        if interacting && control.density == DensityUpdate::Summation {
+            self.summation_density();
+        }
+        let gravity = self.model.gravity;
+        if interacting {
+            self.interactions();
+        } else {
+            for r in self.rates.iter_mut() {
+                *r = Rate {
+                    a: gravity,
+                    ..Rate::default()
+                };
+            }
+        }
+        let p = &mut self.model.particles;
+        for i in 0..n {
+            p.neighbours[i] = (self.cells.list.offsets[i + 1] - self.cells.list.offsets[i]) as u32;
+            if !p.active[i] {
+                self.rates[i] = Rate::default();
+            }
+        }
+        self.times.interactions += t2.elapsed();
+    }
+
+    /// Mirrors every particle within the support of each plane (ghosts of ghosts at corners).
+    fn make_ghosts(&mut self) {
+        self.ghost_of.clear();
+        let n = self.n_real;
+        let p = &mut self.model.particles;
+        for plane in &self.model.planes {
+            let m = p.len();
+            for k in 0..m {
+                if !p.active[k] {
+                    continue;
+                }
+                let d = plane.distance(&p.x[k]);
+                if d >= 0.0 && d < K::SUPPORT * p.h[k] {
+                    let src = if k < n { k } else { self.ghost_of[k - n] };
+                    let x = plane.reflect_point(&p.x[k]);
+                    let v = plane.reflect_vector(&p.v[k]);
+                    let s = plane.reflect_tensor(&p.s[k]);
+                    p.id.push(p.id[k]);
+                    p.part.push(p.part[k]);
+                    p.x.push(x);
+                    p.v.push(v);
+                    p.mass.push(p.mass[k]);
+                    p.rho.push(p.rho[k]);
+                    p.e.push(p.e[k]);
+                    p.h.push(p.h[k]);
+                    p.h0.push(p.h0[k]);
+                    p.p.push(p.p[k]);
+                    p.c.push(p.c[k]);
+                    p.s.push(s);
+                    p.active.push(true);
+                    p.neighbours.push(0);
+                    self.ghost_of.push(src);
+                }
+            }
+        }
+    }
+
+    /// ρᵢ = Σⱼ mⱼ W(|xᵢ − xⱼ|, hᵢ) including i itself; then the EOS again, and the ghosts copy their sources.
+    fn summation_density(&mut self) {
+        let n = self.n_real;
+        let list = &self.cells.list;
+        let p = &self.model.particles;
+        let rho: Vec<f64> = (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|i| {
+                let mut s = p.mass[i] * K::w(0.0, p.h[i], D);
+                for &j in list.of(i) {
+                    let j = j as usize;
+                    s += p.mass[j] * K::w((p.x[i] - p.x[j]).norm(), p.h[i], D);
+                }
+                s
+            })
+            .collect();
+        let parts = &self.model.parts;
+        let p = &mut self.model.particles;
+        for i in 0..n {
+            p.rho[i] = rho[i];
+            let (pr, c) = parts[p.part[i]].material.pressure(p.rho[i], p.e[i]);
+            p.p[i] = pr;
+            p.c[i] = c;
+        }
+        for (g, &src) in self.ghost_of.iter().enumerate() {
+            p.rho[n + g] = p.rho[src];
+            p.p[n + g] = p.p[src];
+            p.c[n + g] = p.c[src];
+        }
+    }
+
+    /// The gather pass: each real particle sums the pair terms of its neighbours.
+    fn interactions(&mut self) {
+        let p = &self.model.particles;
+        let list = &self.cells.list;
+        let form = self.model.control.iform;
+        let visc = self.model.control.viscosity;
+        let gravity = self.model.gravity;
+        let n = self.n_real;
+        self.rates[..n]
+            .par_iter_mut()
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(i, out)| {
+                let xi = p.x[i];
+                let vi = p.v[i];
+                let hi = p.h[i];
+                let rhoi = p.rho[i];
+                let sigma_i = p.s[i] - Tensor::<D>::identity() * p.p[i];
+                let mut a = Vector::<D>::zeros();
+                let mut drho = 0.0;
+                let mut de = 0.0;
+                let mut div_v = 0.0;
+                let mut mu_max: f64 = 0.0;
+                for &j in list.of(i) {
+                    let j = j as usize;
+                    let xij = xi - p.x[j];
+                    let r2 = xij.norm_squared();
+                    let r = r2.sqrt();
+                    let vij = vi - p.v[j];
+                    let hj = p.h[j];
+                    let h_bar = 0.5 * (hi + hj);
+                    let mj = p.mass[j];
+                    let rhoj = p.rho[j];
+                    let sigma_j = p.s[j] - Tensor::<D>::identity() * p.p[j];
+                    let (gi, gj) = match form {
+                        Iform::Symmetric => {
+                            let g = K::gradient(&xij, r, h_bar);
+                            (g, g)
+                        }
+                        Iform::Standard | Iform::Fluid => {
+                            (K::gradient(&xij, r, hi), K::gradient(&xij, r, hj))
+                        }
+                    };
+                    let (phi_i, phi_j) = match form {
+                        Iform::Standard | Iform::Symmetric => {
+                            (sigma_i * gi / (rhoi * rhoi), sigma_j * gj / (rhoj * rhoj))
+                        }
+                        Iform::Fluid => {
+                            let f = 1.0 / (rhoi * rhoj);
+                            (sigma_i * gi * f, sigma_j * gj * f)
+                        }
+                    };
+                    a += (phi_i + phi_j) * mj;
+                    de -= mj * vij.dot(&phi_i);
+                    let vg = vij.dot(&gi);
+                    drho += match form {
+                        Iform::Fluid => rhoi * mj / rhoj * vg,
+                        _ => mj * vg,
+                    };
+                    div_v -= mj / rhoj * vg;
+                    let vr = vij.dot(&xij);
+                    if vr < 0.0 {
+                        let (pi, mu) =
+                            visc.pi(vr, r2, h_bar, 0.5 * (p.c[i] + p.c[j]), 0.5 * (rhoi + rhoj));
+                        let g_bar = (gi + gj) * 0.5;
+                        a -= g_bar * (mj * pi);
+                        de += 0.5 * mj * pi * vij.dot(&g_bar);
+                        mu_max = mu_max.max(mu.abs());
+                    }
+                }
+                *out = Rate {
+                    a: a + gravity,
+                    drho,
+                    de,
+                    div_v,
+                    mu_max,
+                };
+            });
+    }
+}

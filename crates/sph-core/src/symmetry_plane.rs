@@ -1,0 +1,82 @@
+//! Symmetry planes (`*BOUNDARY_SPH_SYMMETRY_PLANE`) with ghost particles.
+//!
+//! A plane is given by LS-DYNA's tail and head vectors: the tail lies on the plane and the normal points from
+//! the tail to the head, into the body. Every particle within the kernel support (2h) of the plane gets a
+//! mirror ghost: position reflected, normal velocity reversed, scalars copied, the stress reflected as
+//! R σ R with R = I − 2 n nᵀ. Planes are applied in order to the real particles *and* to the ghosts already
+//! made, so corners get ghosts of ghosts (a tank corner, a quarter model). Ghosts are rebuilt every step.
+//! A real particle that crosses a plane is reflected back (specular), which makes the plane a rigid,
+//! frictionless wall.
+
+use crate::error::{CoreError, Result};
+use crate::{Tensor, Vector};
+
+/// A symmetry plane: a point on it and the unit normal into the body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SymmetryPlane<const D: usize> {
+    /// A point on the plane (LS-DYNA's tail VTX, VTY, VTZ).
+    pub point: Vector<D>,
+    /// Unit normal pointing into the body.
+    pub normal: Vector<D>,
+}
+
+impl<const D: usize> SymmetryPlane<D> {
+    /// From LS-DYNA's tail and head vectors.
+    pub fn from_tail_head(tail: Vector<D>, head: Vector<D>) -> Result<Self> {
+        let n = head - tail;
+        let len = n.norm();
+        if !(len.is_finite() && len > 0.0) {
+            return Err(CoreError::InvalidParameter {
+                what: "symmetry plane".into(),
+                message: "tail and head must be distinct finite points".into(),
+            });
+        }
+        Ok(Self {
+            point: tail,
+            normal: n / len,
+        })
+    }
+
+    /// Signed distance of `x` from the plane, positive inside the body.
+    #[inline(always)]
+    pub fn distance(&self, x: &Vector<D>) -> f64 {
+        (x - self.point).dot(&self.normal)
+    }
+
+    /// Mirror image of a point.
+    #[inline(always)]
+    pub fn reflect_point(&self, x: &Vector<D>) -> Vector<D> {
+        x - self.normal * (2.0 * self.distance(x))
+    }
+
+    /// Mirror image of a vector (velocity).
+    #[inline(always)]
+    pub fn reflect_vector(&self, v: &Vector<D>) -> Vector<D> {
+        v - self.normal * (2.0 * v.dot(&self.normal))
+    }
+
+    /// Mirror image of a tensor, R σ R.
+    #[inline(always)]
+    pub fn reflect_tensor(&self, s: &Tensor<D>) -> Tensor<D> {
+        let r = Tensor::<D>::identity() - self.normal * self.normal.transpose() * 2.0;
+        r * s * r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reflection_of_tensor_keeps_invariants_and_flips_shear() {
+        let p = SymmetryPlane::<2>::from_tail_head(Vector::<2>::new(0.0, 0.0), Vector::<2>::new(1.0, 0.0))
+            .unwrap();
+        let s = Tensor::<2>::new(1.0, 0.5, 0.5, -2.0);
+        let r = p.reflect_tensor(&s);
+        assert_eq!(r[(0, 0)], 1.0);
+        assert_eq!(r[(1, 1)], -2.0);
+        assert_eq!(r[(0, 1)], -0.5);
+        assert_eq!(p.reflect_point(&Vector::<2>::new(0.25, 3.0)), Vector::<2>::new(-0.25, 3.0));
+        assert_eq!(p.reflect_vector(&Vector::<2>::new(2.0, 1.0)), Vector::<2>::new(-2.0, 1.0));
+    }
+}

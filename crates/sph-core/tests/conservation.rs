@@ -1,0 +1,86 @@
+//! Two ideal-gas blocks colliding in free space: linear momentum is conserved to round-off by every
+//! formulation (all pair terms are antisymmetric) and total energy up to the time-integration error.
+
+use sph_core::eos::{Eos, IdealGas};
+use sph_core::{Control, Iform, Material, Model, NullMaterial, Part, Particles, Section, Simulation, Vector};
+
+fn blocks(iform: Iform) -> Model<2> {
+    let d = 0.05;
+    let mut p = Particles::<2>::new();
+    let mut id = 1;
+    // block A: 10×10 at rest density 1, moving right; block B: 8×12, denser, moving left
+    for (part, x0, nx, ny, rho, vx) in [(0usize, 0.0, 10, 10, 1.0, 1.0), (1, 0.6, 8, 12, 2.0, -0.4)] {
+        for i in 0..nx {
+            for j in 0..ny {
+                let x = Vector::<2>::new(x0 + (i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
+                p.push(id, part, x, rho * d * d, rho, 1.2 * d);
+                let k = p.len() - 1;
+                p.v[k] = Vector::<2>::new(vx, 0.1 * vx);
+                p.e[k] = 1.0 / (0.4 * rho); // p = 1 in both
+                id += 1;
+            }
+        }
+    }
+    let gas = |rho0: f64| Material::Null(NullMaterial {
+        rho0,
+        pc: f64::NEG_INFINITY,
+        mu: 0.0,
+        eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
+    });
+    let part = |id: u32, rho0: f64| Part {
+        id,
+        name: format!("block {id}"),
+        material: gas(rho0),
+        section: Section::default(),
+    };
+    Model {
+        particles: p,
+        parts: vec![part(1, 1.0), part(2, 2.0)],
+        control: Control {
+            iform,
+            end_time: 1.0,
+            viscosity: sph_core::monaghan_viscosity::MonaghanViscosity { alpha: 1.0, beta: 2.0 },
+            ..Control::default()
+        },
+        planes: vec![],
+        gravity: Vector::<2>::zeros(),
+    }
+}
+
+fn run(iform: Iform, steps: usize) -> (f64, f64) {
+    let mut sim = Simulation::<2>::new(blocks(iform)).expect("valid model");
+    let d0 = sim.diagnostics();
+    let scale: f64 = {
+        let p = &sim.model().particles;
+        (0..p.len()).map(|i| p.mass[i] * p.v[i].norm()).sum()
+    };
+    let mut worst_p: f64 = 0.0;
+    let mut d = d0;
+    for _ in 0..steps {
+        d = sim.step().expect("step");
+        for a in 0..2 {
+            worst_p = worst_p.max((d.momentum[a] - d0.momentum[a]).abs() / scale);
+        }
+    }
+    let drift = (d.total - d0.total).abs() / d0.total.abs();
+    (worst_p, drift)
+}
+
+#[test]
+fn symmetric_form_conserves_momentum_and_energy() {
+    let (p, e) = run(Iform::Symmetric, 1000);
+    println!("IFORM 2: momentum error {p:e}, energy drift {e:e}");
+    assert!(p < 1e-12, "momentum error {p:e}");
+    assert!(e < 1e-3, "energy drift {e:e}");
+}
+
+#[test]
+fn standard_and_fluid_forms_conserve_momentum_and_report_energy_drift() {
+    for form in [Iform::Standard, Iform::Fluid] {
+        let (p, e) = run(form, 1000);
+        println!("IFORM {}: momentum error {p:e}, energy drift {e:e}", form.number());
+        assert!(p < 1e-12, "IFORM {}: momentum error {p:e}", form.number());
+        // variable h breaks exact energy conservation a little; the drift these forms really have:
+        assert!(e < 1e-3, "IFORM {}: energy drift {e:e}", form.number());
+    }
+}

@@ -1,0 +1,164 @@
+//! A particle frame: the dimension-free view of one output time that every writer and reader shares.
+//!
+//! Point data names are the contract of the project's DESIGN: `id`, `part`, `mass`, `density`, `pressure`,
+//! `velocity` (3 components, zero-padded in 1-D/2-D), `smoothing_length`, `internal_energy`, `stress`
+//! (symmetric, 6 components in VTK's order XX, YY, ZZ, XY, YZ, XZ), `neighbours`, `active`, and `ghost`
+//! when ghosts are written. Fields a model does not have are left out, not written as zeros.
+
+use sph_core::{Model, Particles, Tensor};
+
+/// The values of one point-data array.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FieldValues {
+    /// 64-bit integers (ids).
+    I64(Vec<i64>),
+    /// 32-bit integers (part ids, neighbour counts).
+    I32(Vec<i32>),
+    /// Bytes (flags).
+    U8(Vec<u8>),
+    /// f64 with `components` values per point.
+    F64 {
+        /// Components per point.
+        components: usize,
+        /// `components × points` values, point-major.
+        data: Vec<f64>,
+    },
+}
+
+impl FieldValues {
+    /// Values per point.
+    pub fn components(&self) -> usize {
+        match self {
+            FieldValues::F64 { components, .. } => *components,
+            _ => 1,
+        }
+    }
+
+    /// Number of points.
+    pub fn points(&self) -> usize {
+        match self {
+            FieldValues::I64(v) => v.len(),
+            FieldValues::I32(v) => v.len(),
+            FieldValues::U8(v) => v.len(),
+            FieldValues::F64 { components, data } => data.len() / (*components).max(1),
+        }
+    }
+}
+
+/// A named point-data array.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Field {
+    /// Array name.
+    pub name: String,
+    /// Values.
+    pub values: FieldValues,
+}
+
+/// Every field name the solver can write, in output order.
+pub const ALL_FIELDS: &[&str] = &[
+    "id",
+    "part",
+    "mass",
+    "density",
+    "pressure",
+    "velocity",
+    "smoothing_length",
+    "internal_energy",
+    "stress",
+    "neighbours",
+    "active",
+];
+
+/// One output time: positions (always 3-D) and point data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Simulated time.
+    pub time: f64,
+    /// Step number.
+    pub step: u64,
+    /// Positions, zero-padded to 3 components.
+    pub points: Vec<[f64; 3]>,
+    /// Point data, in output order.
+    pub fields: Vec<Field>,
+}
+
+fn pad<const D: usize>(v: &sph_core::Vector<D>) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for a in 0..D {
+        out[a] = v[a];
+    }
+    out
+}
+
+/// The 6 components XX, YY, ZZ, XY, YZ, XZ of a symmetric D×D tensor (zero-padded).
+pub fn voigt6<const D: usize>(t: &Tensor<D>) -> [f64; 6] {
+    let g = |i: usize, j: usize| if i < D && j < D { t[(i, j)] } else { 0.0 };
+    [g(0, 0), g(1, 1), g(2, 2), g(0, 1), g(1, 2), g(0, 2)]
+}
+
+impl Frame {
+    /// A frame of the first `n` particles of a model (the real ones, or with ghosts if `n` covers them),
+    /// with the fields named in `fields` (unknown names are ignored; the caller validates them).
+    pub fn from_particles<const D: usize>(
+        model: &Model<D>,
+        particles: &Particles<D>,
+        n: usize,
+        n_real: usize,
+        time: f64,
+        step: u64,
+        fields: &[&str],
+    ) -> Self {
+        let p = particles;
+        let points = (0..n).map(|i| pad(&p.x[i])).collect();
+        let mut out = Vec::new();
+        let f64s = |f: &dyn Fn(usize) -> f64| FieldValues::F64 {
+            components: 1,
+            data: (0..n).map(f).collect(),
+        };
+        for &name in fields {
+            let values = match name {
+                "id" => FieldValues::I64((0..n).map(|i| p.id[i] as i64).collect()),
+                "part" => FieldValues::I32((0..n).map(|i| model.parts[p.part[i]].id as i32).collect()),
+                "mass" => f64s(&|i| p.mass[i]),
+                "density" => f64s(&|i| p.rho[i]),
+                "pressure" => f64s(&|i| p.p[i]),
+                "velocity" => FieldValues::F64 {
+                    components: 3,
+                    data: (0..n).flat_map(|i| pad(&p.v[i])).collect(),
+                },
+                "smoothing_length" => f64s(&|i| p.h[i]),
+                "internal_energy" => f64s(&|i| p.e[i]),
+                "stress" => FieldValues::F64 {
+                    components: 6,
+                    data: (0..n)
+                        .flat_map(|i| voigt6(&(p.s[i] - Tensor::<D>::identity() * p.p[i])))
+                        .collect(),
+                },
+                "neighbours" => FieldValues::I32((0..n).map(|i| p.neighbours[i] as i32).collect()),
+                "active" => FieldValues::U8((0..n).map(|i| p.active[i] as u8).collect()),
+                _ => continue,
+            };
+            out.push(Field {
+                name: name.to_string(),
+                values,
+            });
+        }
+        if n > n_real {
+            out.push(Field {
+                name: "ghost".into(),
+                values: FieldValues::U8((0..n).map(|i| (i >= n_real) as u8).collect()),
+            });
+        }
+        Frame {
+            time,
+            step,
+            points,
+            fields: out,
+        }
+    }
+
+    /// The field called `name`.
+    pub fn field(&self, name: &str) -> Option<&FieldValues> {
+        self.fields.iter().find(|f| f.name == name).map(|f| &f.values)
+    }
+}

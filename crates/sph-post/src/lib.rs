@@ -1,0 +1,18 @@
+//! `sph-post`: everything `sph` writes. A [`Frame`] is the dimension-free view of one output time built from
+//! `sph-core`'s particle state; the writers turn frames into VTK `.vtu` files with a `.pvd` time series for
+//! ParaView and pyvista, and the run's `history.csv` and `summary.json`. Every file is written to a temporary
+//! name and renamed when complete ([`atomic`]), so no reader ever sees a truncated file.
+
+pub mod atomic;
+pub mod error;
+pub mod frame;
+pub mod history;
+pub mod pvd;
+pub mod summary;
+pub mod vtu;
+
+pub use error::PostError;
+pub use frame::{Field, FieldValues, Frame, ALL_FIELDS};
+pub use history::History;
+pub use summary::Summary;
+pub use vtu::{read_vtu, write_vtu, Encoding};
