@@ -175,9 +175,13 @@ mod tests {
         for dim in 1..=3 {
             for &r in &[0.05, 0.3, 0.49, 0.51, 0.8, 0.99] {
                 let e = 1e-6;
-                let fd = (CubicSpline::w(r + e, h, dim) - CubicSpline::w(r - e, h, dim)) / (2.0 * e);
+                let fd =
+                    (CubicSpline::w(r + e, h, dim) - CubicSpline::w(r - e, h, dim)) / (2.0 * e);
                 let an = CubicSpline::dw_dr(r, h, dim);
-                assert!((fd - an).abs() < 1e-6 * (1.0 + an.abs()), "dim {dim} r {r}: {fd} vs {an}");
+                assert!(
+                    (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                    "dim {dim} r {r}: {fd} vs {an}"
+                );
             }
         }
         assert_eq!(CubicSpline::w(2.0 * h, h, 3), 0.0);

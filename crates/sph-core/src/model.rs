@@ -115,11 +115,43 @@ pub struct Model<const D: usize> {
     pub control: Control,
     /// Symmetry planes / rigid walls.
     pub planes: Vec<SymmetryPlane<D>>,
-    /// Body acceleration (gravity).
+    /// Body acceleration (gravity), scaled in time by `gravity_curve`.
     pub gravity: Vector<D>,
+    /// Load curve of the body force (LS-DYNA `*LOAD_BODY` with `*DEFINE_CURVE`): (time, scale) points,
+    /// linear in between, constant beyond the ends. Empty: scale 1 at all times.
+    pub gravity_curve: Vec<(f64, f64)>,
+}
+
+/// Value of a piecewise-linear curve at `t` (constant beyond the ends; 1 if empty).
+pub fn curve_value(curve: &[(f64, f64)], t: f64) -> f64 {
+    match curve {
+        [] => 1.0,
+        [only] => only.1,
+        _ => {
+            if t <= curve[0].0 {
+                return curve[0].1;
+            }
+            for w in curve.windows(2) {
+                let ((t0, v0), (t1, v1)) = (w[0], w[1]);
+                if t <= t1 {
+                    return if t1 > t0 {
+                        v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+                    } else {
+                        v1
+                    };
+                }
+            }
+            curve[curve.len() - 1].1
+        }
+    }
 }
 
 impl<const D: usize> Model<D> {
+    /// The body acceleration at time `t`.
+    pub fn gravity_at(&self, t: f64) -> Vector<D> {
+        self.gravity * curve_value(&self.gravity_curve, t)
+    }
+
     /// Checks the whole model: particle fields, parts, controls.
     pub fn validate(&self) -> Result<()> {
         if self.parts.is_empty() {
@@ -134,7 +166,10 @@ impl<const D: usize> Model<D> {
             if !(s.hmin > 0.0 && s.hmin <= 1.0 && s.hmax >= 1.0 && s.hmax.is_finite()) {
                 return Err(CoreError::InvalidParameter {
                     what: format!("part {} section", p.id),
-                    message: format!("need 0 < HMIN <= 1 <= HMAX, got HMIN = {}, HMAX = {}", s.hmin, s.hmax),
+                    message: format!(
+                        "need 0 < HMIN <= 1 <= HMAX, got HMIN = {}, HMAX = {}",
+                        s.hmin, s.hmax
+                    ),
                 });
             }
         }
@@ -156,6 +191,17 @@ impl<const D: usize> Model<D> {
             return Err(CoreError::InvalidParameter {
                 what: "artificial viscosity".into(),
                 message: "alpha and beta must be >= 0".into(),
+            });
+        }
+        if self.gravity_curve.windows(2).any(|w| w[1].0 < w[0].0)
+            || self
+                .gravity_curve
+                .iter()
+                .any(|(t, v)| !t.is_finite() || !v.is_finite())
+        {
+            return Err(CoreError::InvalidParameter {
+                what: "gravity curve".into(),
+                message: "times must be finite and non-decreasing, values finite".into(),
             });
         }
         if !self.gravity.iter().all(|g| g.is_finite()) {

@@ -43,6 +43,9 @@ impl MonaghanViscosity {
             return (0.0, 0.0);
         }
         let mu = h_bar * vr / (r2 + 0.01 * h_bar * h_bar);
-        ((-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar, mu)
+        (
+            (-self.alpha * c_bar * mu + self.beta * mu * mu) / rho_bar,
+            mu,
+        )
     }
 }

@@ -111,7 +111,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         }
         model.validate()?;
         let n = model.particles.len();
-        let rho0 = model.particles.part.iter().map(|&k| model.parts[k].material.rho0()).collect();
+        let rho0 = model
+            .particles
+            .part
+            .iter()
+            .map(|&k| model.parts[k].material.rho0())
+            .collect();
         let mut cells = CellList::new();
         cells.reserve(n, model.control.nnei);
         let mut sim = Self {
@@ -149,9 +154,22 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         Ok(sim)
     }
 
-    /// The model, with the current particle state (ghosts removed).
+    /// The model with the current particle state. Its particle arrays hold the real particles first
+    /// (`0..n_particles()`) and then the ghosts of the last evaluation.
     pub fn model(&self) -> &Model<D> {
         &self.model
+    }
+
+    /// The particle arrays: real particles, then ghosts.
+    pub fn particles(&self) -> &crate::Particles<D> {
+        &self.model.particles
+    }
+
+    /// Limits the next time step to at most `max_dt` (to land exactly on an end time).
+    pub fn limit_dt(&mut self, max_dt: f64) {
+        if max_dt > 0.0 && max_dt < self.dt {
+            self.dt = max_dt;
+        }
     }
 
     /// Current time.
@@ -194,7 +212,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         Diagnostics::compute(
             &self.model.particles,
             self.n_real,
-            &self.model.gravity,
+            &self.model.gravity_at(self.time),
             self.time,
             self.step,
             self.dt,
@@ -204,7 +222,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Particles closer than 1e-6 of their smoothing length are an input error.
     fn check_coincident(&mut self) -> Result<()> {
         let p = &self.model.particles;
-        self.cells.build(&p.x, &p.h, K::SUPPORT, self.n_real, |_, _| true);
+        self.cells
+            .build(&p.x, &p.h, K::SUPPORT, self.n_real, |_, _| true);
         for i in 0..self.n_real {
             for &j in self.cells.list.of(i) {
                 let j = j as usize;
@@ -285,7 +304,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     p.rho[i] = self.rho_half[i] + 0.5 * dt * r.drho;
                 }
                 p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
-                let (pr, c) = self.model.parts[p.part[i]].material.pressure(p.rho[i], p.e[i]);
+                let (pr, c) = self.model.parts[p.part[i]]
+                    .material
+                    .pressure(p.rho[i], p.e[i]);
                 p.p[i] = pr;
                 p.c[i] = c;
                 if p.v[i].norm() > maxvel {
@@ -389,7 +410,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 continue;
             }
             let r = &self.rates[i];
-            let signal = p.c[i] + p.v[i].norm() + 0.6 * (visc.alpha * p.c[i] + visc.beta * r.mu_max);
+            let signal =
+                p.c[i] + p.v[i].norm() + 0.6 * (visc.alpha * p.c[i] + visc.beta * r.mu_max);
             let mut dt = p.h[i] / signal;
             let a = r.a.norm();
             if a > 0.0 {
@@ -453,7 +475,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if interacting && control.density == DensityUpdate::Summation {
             self.summation_density();
         }
-        let gravity = self.model.gravity;
+        let gravity = self.model.gravity_at(self.time);
         if interacting {
             self.interactions();
         } else {
@@ -549,7 +571,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let list = &self.cells.list;
         let form = self.model.control.iform;
         let visc = self.model.control.viscosity;
-        let gravity = self.model.gravity;
+        let gravity = self.model.gravity_at(self.time);
         let n = self.n_real;
         self.rates[..n]
             .par_iter_mut()

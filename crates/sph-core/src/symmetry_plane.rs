@@ -69,14 +69,23 @@ mod tests {
 
     #[test]
     fn reflection_of_tensor_keeps_invariants_and_flips_shear() {
-        let p = SymmetryPlane::<2>::from_tail_head(Vector::<2>::new(0.0, 0.0), Vector::<2>::new(1.0, 0.0))
-            .unwrap();
+        let p = SymmetryPlane::<2>::from_tail_head(
+            Vector::<2>::new(0.0, 0.0),
+            Vector::<2>::new(1.0, 0.0),
+        )
+        .unwrap();
         let s = Tensor::<2>::new(1.0, 0.5, 0.5, -2.0);
         let r = p.reflect_tensor(&s);
         assert_eq!(r[(0, 0)], 1.0);
         assert_eq!(r[(1, 1)], -2.0);
         assert_eq!(r[(0, 1)], -0.5);
-        assert_eq!(p.reflect_point(&Vector::<2>::new(0.25, 3.0)), Vector::<2>::new(-0.25, 3.0));
-        assert_eq!(p.reflect_vector(&Vector::<2>::new(2.0, 1.0)), Vector::<2>::new(-2.0, 1.0));
+        assert_eq!(
+            p.reflect_point(&Vector::<2>::new(0.25, 3.0)),
+            Vector::<2>::new(-0.25, 3.0)
+        );
+        assert_eq!(
+            p.reflect_vector(&Vector::<2>::new(2.0, 1.0)),
+            Vector::<2>::new(-2.0, 1.0)
+        );
     }
 }

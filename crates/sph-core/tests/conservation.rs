@@ -2,14 +2,17 @@
 //! formulation (all pair terms are antisymmetric) and total energy up to the time-integration error.
 
 use sph_core::eos::{Eos, IdealGas};
-use sph_core::{Control, Iform, Material, Model, NullMaterial, Part, Particles, Section, Simulation, Vector};
+use sph_core::{
+    Control, Iform, Material, Model, NullMaterial, Part, Particles, Section, Simulation, Vector,
+};
 
 fn blocks(iform: Iform) -> Model<2> {
     let d = 0.05;
     let mut p = Particles::<2>::new();
     let mut id = 1;
     // block A: 10×10 at rest density 1, moving right; block B: 8×12, denser, moving left
-    for (part, x0, nx, ny, rho, vx) in [(0usize, 0.0, 10, 10, 1.0, 1.0), (1, 0.6, 8, 12, 2.0, -0.4)] {
+    for (part, x0, nx, ny, rho, vx) in [(0usize, 0.0, 10, 10, 1.0, 1.0), (1, 0.6, 8, 12, 2.0, -0.4)]
+    {
         for i in 0..nx {
             for j in 0..ny {
                 let x = Vector::<2>::new(x0 + (i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
@@ -21,12 +24,14 @@ fn blocks(iform: Iform) -> Model<2> {
             }
         }
     }
-    let gas = |rho0: f64| Material::Null(NullMaterial {
-        rho0,
-        pc: f64::NEG_INFINITY,
-        mu: 0.0,
-        eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
-    });
+    let gas = |rho0: f64| {
+        Material::Null(NullMaterial {
+            rho0,
+            pc: f64::NEG_INFINITY,
+            mu: 0.0,
+            eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
+        })
+    };
     let part = |id: u32, rho0: f64| Part {
         id,
         name: format!("block {id}"),
@@ -39,11 +44,15 @@ fn blocks(iform: Iform) -> Model<2> {
         control: Control {
             iform,
             end_time: 1.0,
-            viscosity: sph_core::monaghan_viscosity::MonaghanViscosity { alpha: 1.0, beta: 2.0 },
+            viscosity: sph_core::monaghan_viscosity::MonaghanViscosity {
+                alpha: 1.0,
+                beta: 2.0,
+            },
             ..Control::default()
         },
         planes: vec![],
         gravity: Vector::<2>::zeros(),
+        gravity_curve: vec![],
     }
 }
 
@@ -78,7 +87,10 @@ fn symmetric_form_conserves_momentum_and_energy() {
 fn standard_and_fluid_forms_conserve_momentum_and_report_energy_drift() {
     for form in [Iform::Standard, Iform::Fluid] {
         let (p, e) = run(form, 1000);
-        println!("IFORM {}: momentum error {p:e}, energy drift {e:e}", form.number());
+        println!(
+            "IFORM {}: momentum error {p:e}, energy drift {e:e}",
+            form.number()
+        );
         assert!(p < 1e-12, "IFORM {}: momentum error {p:e}", form.number());
         // variable h breaks exact energy conservation a little; the drift these forms really have:
         assert!(e < 1e-3, "IFORM {}: energy drift {e:e}", form.number());

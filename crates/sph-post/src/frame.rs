@@ -118,7 +118,9 @@ impl Frame {
         for &name in fields {
             let values = match name {
                 "id" => FieldValues::I64((0..n).map(|i| p.id[i] as i64).collect()),
-                "part" => FieldValues::I32((0..n).map(|i| model.parts[p.part[i]].id as i32).collect()),
+                "part" => {
+                    FieldValues::I32((0..n).map(|i| model.parts[p.part[i]].id as i32).collect())
+                }
                 "mass" => f64s(&|i| p.mass[i]),
                 "density" => f64s(&|i| p.rho[i]),
                 "pressure" => f64s(&|i| p.p[i]),
@@ -159,6 +161,9 @@ impl Frame {
 
     /// The field called `name`.
     pub fn field(&self, name: &str) -> Option<&FieldValues> {
-        self.fields.iter().find(|f| f.name == name).map(|f| &f.values)
+        self.fields
+            .iter()
+            .find(|f| f.name == name)
+            .map(|f| &f.values)
     }
 }

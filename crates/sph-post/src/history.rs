@@ -10,7 +10,8 @@ use crate::atomic::write_atomic;
 use crate::error::Result;
 
 /// Column names of `history.csv`.
-pub const COLUMNS: &str = "time,step,dt,kinetic,internal,potential,total,momentum_x,momentum_y,momentum_z,\
+pub const COLUMNS: &str =
+    "time,step,dt,kinetic,internal,potential,total,momentum_x,momentum_y,momentum_z,\
 active,rho_min,rho_max,p_min,p_max,v_max";
 
 /// The time history of a run.

@@ -12,11 +12,17 @@ use crate::error::Result;
 pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<()> {
     write_atomic(path, |w| {
         writeln!(w, "<?xml version=\"1.0\"?>")?;
-        writeln!(w, "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">")?;
+        writeln!(
+            w,
+            "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">"
+        )?;
         writeln!(w, "<Collection>")?;
         for (t, file) in entries {
             // {:e} with full precision keeps every time distinct and exact
-            writeln!(w, "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{file}\"/>")?;
+            writeln!(
+                w,
+                "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{file}\"/>"
+            )?;
         }
         writeln!(w, "</Collection>")?;
         writeln!(w, "</VTKFile>")

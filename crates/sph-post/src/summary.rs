@@ -14,7 +14,8 @@ pub struct EnergySummary {
     pub initial: f64,
     /// Total energy at the end.
     pub r#final: f64,
-    /// (final − initial) / max(|initial|, tiny).
+    /// (final − initial) / E_scale, E_scale the largest |kinetic| + |internal| + |potential| of the run
+    /// (= |initial| when all energies are positive and start largest).
     pub relative_drift: f64,
 }
 

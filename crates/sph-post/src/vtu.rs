@@ -96,7 +96,10 @@ fn encode(raw: &[u8], enc: Encoding) -> std::io::Result<Vec<u8>> {
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// Writes `frame` to `path` (atomically).
@@ -111,9 +114,18 @@ pub fn write_vtu(path: &Path, frame: &Frame, enc: Encoding) -> Result<()> {
         frame.time.to_le_bytes().to_vec(),
     ));
     for f in &frame.fields {
-        arrays.push((f.name.clone(), vtk_type(&f.values), f.values.components(), bytes_of(&f.values)));
+        arrays.push((
+            f.name.clone(),
+            vtk_type(&f.values),
+            f.values.components(),
+            bytes_of(&f.values),
+        ));
     }
-    let pts: Vec<u8> = frame.points.iter().flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes())).collect();
+    let pts: Vec<u8> = frame
+        .points
+        .iter()
+        .flat_map(|p| p.iter().flat_map(|x| x.to_le_bytes()))
+        .collect();
     arrays.push(("Points".into(), "Float64", 3, pts));
     let conn: Vec<u8> = (0..n as i64).flat_map(|i| i.to_le_bytes()).collect();
     let offs: Vec<u8> = (1..=n as i64).flat_map(|i| i.to_le_bytes()).collect();
@@ -156,7 +168,9 @@ pub fn write_vtu(path: &Path, frame: &Frame, enc: Encoding) -> Result<()> {
     head.push_str("<UnstructuredGrid>\n<FieldData>\n");
     head.push_str(&tag(0, " NumberOfTuples=\"1\""));
     head.push_str("</FieldData>\n");
-    head.push_str(&format!("<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData>\n"));
+    head.push_str(&format!(
+        "<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData>\n"
+    ));
     let nf = frame.fields.len();
     for k in 1..=nf {
         head.push_str(&tag(k, ""));
@@ -198,7 +212,9 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
     let pos = bytes
         .windows(marker.len())
         .position(|w| w == marker)
-        .ok_or_else(|| bad("no raw <AppendedData> section (only sph's own .vtu layout is read)".into()))?;
+        .ok_or_else(|| {
+            bad("no raw <AppendedData> section (only sph's own .vtu layout is read)".into())
+        })?;
     let head = std::str::from_utf8(&bytes[..pos]).map_err(|_| bad("header is not UTF-8".into()))?;
     let underscore = bytes[pos..]
         .iter()
@@ -210,7 +226,9 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
         return Err(bad("file is truncated: no closing </VTKFile>".into()));
     }
     if !head.contains("header_type=\"UInt64\"") || !head.contains("byte_order=\"LittleEndian\"") {
-        return Err(bad("expected header_type=\"UInt64\" and byte_order=\"LittleEndian\"".into()));
+        return Err(bad(
+            "expected header_type=\"UInt64\" and byte_order=\"LittleEndian\"".into(),
+        ));
     }
     let compressed = head.contains("vtkZLibDataCompressor");
     let n_points: usize = head
@@ -239,9 +257,11 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
         let mut cur = off + 24 + 8 * nb;
         for b in 0..nb {
             let c = u64_at(off + 24 + 8 * b)? as usize;
-            let block = data
-                .get(cur..cur + c)
-                .ok_or_else(|| bad(format!("block {b} of array at offset {off} runs past the end")))?;
+            let block = data.get(cur..cur + c).ok_or_else(|| {
+                bad(format!(
+                    "block {b} of array at offset {off} runs past the end"
+                ))
+            })?;
             ZlibDecoder::new(block)
                 .read_to_end(&mut out)
                 .map_err(|e| bad(format!("array at offset {off}: {e}")))?;
@@ -259,7 +279,9 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
     let mut rest = head;
     while let Some(k) = rest.find('<') {
         rest = &rest[k..];
-        let end = rest.find('>').ok_or_else(|| bad("unterminated tag".into()))?;
+        let end = rest
+            .find('>')
+            .ok_or_else(|| bad("unterminated tag".into()))?;
         let tag = &rest[..=end];
         rest = &rest[end + 1..];
         for s in ["<FieldData", "<PointData", "<Points", "<Cells"] {
@@ -272,7 +294,9 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
         }
         let name = attr(tag, "Name").unwrap_or("");
         let ty = attr(tag, "type").ok_or_else(|| bad(format!("DataArray {name} has no type")))?;
-        let comps: usize = attr(tag, "NumberOfComponents").and_then(|s| s.parse().ok()).unwrap_or(1);
+        let comps: usize = attr(tag, "NumberOfComponents")
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1);
         let off: usize = attr(tag, "offset")
             .and_then(|s| s.parse().ok())
             .ok_or_else(|| bad(format!("DataArray {name} has no offset")))?;
@@ -292,7 +316,11 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
             "<Points" => {
                 let v = f64s();
                 if v.len() != 3 * n_points {
-                    return Err(bad(format!("Points has {} values, expected {}", v.len(), 3 * n_points)));
+                    return Err(bad(format!(
+                        "Points has {} values, expected {}",
+                        v.len(),
+                        3 * n_points
+                    )));
                 }
                 frame.points = v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
             }
@@ -316,7 +344,10 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
                     other => return Err(bad(format!("DataArray {name}: type {other} not read"))),
                 };
                 if values.points() != n_points {
-                    return Err(bad(format!("array {name} has {} tuples, expected {n_points}", values.points())));
+                    return Err(bad(format!(
+                        "array {name} has {} tuples, expected {n_points}",
+                        values.points()
+                    )));
                 }
                 frame.fields.push(Field {
                     name: name.to_string(),
@@ -340,7 +371,9 @@ mod tests {
         Frame {
             time: 0.125,
             step: 3,
-            points: (0..n).map(|i| [i as f64, 0.5 * i as f64, -1.0 / (i as f64 + 1.0)]).collect(),
+            points: (0..n)
+                .map(|i| [i as f64, 0.5 * i as f64, -1.0 / (i as f64 + 1.0)])
+                .collect(),
             fields: vec![
                 Field {
                     name: "id".into(),
@@ -376,7 +409,10 @@ mod tests {
     fn round_trip_is_bit_exact_raw_and_compressed() {
         let dir = std::env::temp_dir().join(format!("sph-vtu-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        for (k, enc) in [Encoding::Raw, Encoding::Zlib(1), Encoding::Zlib(6)].into_iter().enumerate() {
+        for (k, enc) in [Encoding::Raw, Encoding::Zlib(1), Encoding::Zlib(6)]
+            .into_iter()
+            .enumerate()
+        {
             // more than one compression block
             let f = sample(40_000);
             let path = dir.join(format!("f{k}.vtu"));

@@ -1,1 +1,15 @@
-//! placeholder
+//! `sph-prepost`: everything that turns geometry and input files into an `sph-core` model. Box lattices
+//! with exact masses ([`lattice`]), LS-DYNA keyword decks ([`keyword`]: reader with includes and the
+//! fixed/free/long formats, `*NODE` + `*ELEMENT_SPH` particles, deck writer), the JSON case file
+//! ([`case`]: schema, checks with JSON paths, conversion into a [`sph_core::Model`]) and a report on how
+//! regular a particle set is ([`regularity`]), since SPH is only accurate on regular lattices.
+
+pub mod case;
+pub mod error;
+pub mod keyword;
+pub mod lattice;
+pub mod particle_set;
+pub mod regularity;
+
+pub use error::PrepostError;
+pub use particle_set::ParticleSet;

@@ -39,7 +39,10 @@ impl Gruneisen {
             let num = rc2 * mu * (1.0 + (1.0 - 0.5 * self.gamma0) * mu - 0.5 * self.a * mu * mu);
             let dnum = rc2 * (1.0 + 2.0 * (1.0 - 0.5 * self.gamma0) * mu - 1.5 * self.a * mu * mu);
             let m1 = mu + 1.0;
-            let den = 1.0 - (self.s1 - 1.0) * mu - self.s2 * mu * mu / m1 - self.s3 * mu * mu * mu / (m1 * m1);
+            let den = 1.0
+                - (self.s1 - 1.0) * mu
+                - self.s2 * mu * mu / m1
+                - self.s3 * mu * mu * mu / (m1 * m1);
             let dden = -(self.s1 - 1.0)
                 - self.s2 * (2.0 * mu * m1 - mu * mu) / (m1 * m1)
                 - self.s3 * (3.0 * mu * mu * m1 - 2.0 * mu * mu * mu) / (m1 * m1 * m1);

@@ -101,7 +101,10 @@ impl Eos {
                 if !(g.c.is_finite() && g.c > 0.0) {
                     return bad("Gruneisen C (bulk sound speed) must be positive");
                 }
-                if ![g.s1, g.s2, g.s3, g.gamma0, g.a, g.e0].iter().all(|v| v.is_finite()) {
+                if ![g.s1, g.s2, g.s3, g.gamma0, g.a, g.e0]
+                    .iter()
+                    .all(|v| v.is_finite())
+                {
                     return bad("Gruneisen parameters must be finite");
                 }
             }
@@ -144,11 +147,21 @@ mod tests {
                 let s = eos.evaluate(rho, e, rho0);
                 let dr = 1e-4;
                 let de = 1e-3;
-                let fr = (eos.evaluate(rho + dr, e, rho0).p - eos.evaluate(rho - dr, e, rho0).p) / (2.0 * dr);
-                let fe = (eos.evaluate(rho, e + de, rho0).p - eos.evaluate(rho, e - de, rho0).p) / (2.0 * de);
+                let fr = (eos.evaluate(rho + dr, e, rho0).p - eos.evaluate(rho - dr, e, rho0).p)
+                    / (2.0 * dr);
+                let fe = (eos.evaluate(rho, e + de, rho0).p - eos.evaluate(rho, e - de, rho0).p)
+                    / (2.0 * de);
                 let tol = |x: f64| 1e-5 * (1.0 + x.abs());
-                assert!((fr - s.dp_drho).abs() < tol(fr), "{eos:?} at {rho}: dp/drho {} vs {fr}", s.dp_drho);
-                assert!((fe - s.dp_de).abs() < tol(fe), "{eos:?} at {rho}: dp/de {} vs {fe}", s.dp_de);
+                assert!(
+                    (fr - s.dp_drho).abs() < tol(fr),
+                    "{eos:?} at {rho}: dp/drho {} vs {fr}",
+                    s.dp_drho
+                );
+                assert!(
+                    (fe - s.dp_de).abs() < tol(fe),
+                    "{eos:?} at {rho}: dp/de {} vs {fe}",
+                    s.dp_de
+                );
             }
         }
     }

@@ -1,0 +1,379 @@
+//! From a loaded case to an `sph-core` [`Model`]: geometry → particles (exact masses), material + EOS,
+//! section (h₀ = CSLH × local spacing unless SPHINI), initial state, symmetry planes, controls.
+
+use std::sync::Arc;
+
+use sph_core::eos::{Eos, Gruneisen, IdealGas, LinearPolynomial, Murnaghan};
+use sph_core::monaghan_viscosity::MonaghanViscosity;
+use sph_core::smoothing_length::{ConstantLaw, DensityLaw, DivergenceLaw, SmoothingLengthLaw};
+use sph_core::{
+    Control, DensityUpdate, Iform, Material, Model, NullMaterial, Part, Particles, Section,
+    SymmetryPlane, Vector,
+};
+
+use super::load::LoadedCase;
+use super::schema::*;
+use crate::error::{PrepostError, Result};
+use crate::keyword::{read_deck, read_sph_particles};
+use crate::lattice::BoxLattice;
+use crate::particle_set::ParticleSet;
+
+/// A model built from a case, with the warnings raised on the way.
+#[derive(Debug, Clone)]
+pub struct BuiltModel<const D: usize> {
+    /// The model.
+    pub model: Model<D>,
+    /// Warnings (lattice adjustments, implied densities, …).
+    pub warnings: Vec<String>,
+}
+
+fn vec_d<const D: usize>(v: &[f64]) -> Vector<D> {
+    let mut out = Vector::<D>::zeros();
+    for a in 0..D.min(v.len()) {
+        out[a] = v[a];
+    }
+    out
+}
+
+fn pad3(v: &[f64]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (a, x) in v.iter().take(3).enumerate() {
+        out[a] = *x;
+    }
+    out
+}
+
+/// The particles a part's geometry makes (dimension `dim`), for the case builder and for `sph generate`.
+pub fn part_particles(
+    loaded: &LoadedCase,
+    k: usize,
+    first_id: u64,
+    warnings: &mut Vec<String>,
+) -> Result<ParticleSet> {
+    let case = &loaded.case;
+    let part = &case.parts[k];
+    let dim = case.control.idim as usize;
+    let rho = material_density(&part.material);
+    let at = format!("parts[{k}].geometry");
+    let not_yet = |what: &str| PrepostError::NotSupported {
+        path: loaded.path.clone(),
+        json_path: at.clone(),
+        what: what.to_string(),
+    };
+    match &part.geometry {
+        GeometrySpec::Box(b) => {
+            let min = pad3(&b.min);
+            let max = pad3(&b.max);
+            let lattice = match (&b.spacing, &b.counts) {
+                (Some(d), _) => {
+                    let l = BoxLattice::with_spacing(dim, min, max, *d);
+                    if let Ok(l) = &l {
+                        let s = l.spacing();
+                        for a in 0..dim {
+                            if ((s[a] - d) / d).abs() > 1e-9 {
+                                warnings.push(format!(
+                                    "part {}: spacing along axis {a} adjusted from {d} to {} so that {} cells fill the box",
+                                    part.id, s[a], l.counts[a]
+                                ));
+                            }
+                        }
+                    }
+                    l
+                }
+                (None, Some(n)) => {
+                    let mut c = [1usize; 3];
+                    for (a, v) in n.iter().take(3).enumerate() {
+                        c[a] = *v;
+                    }
+                    BoxLattice::with_counts(dim, min, max, c)
+                }
+                (None, None) => return unreachable_geometry(loaded, &at),
+            }
+            .map_err(|e| PrepostError::Invalid {
+                path: loaded.path.clone(),
+                json_path: format!("{at}.box"),
+                message: e.to_string(),
+            })?;
+            Ok(lattice.generate(rho, part.id, first_id))
+        }
+        GeometrySpec::Particles(p) => {
+            let file = loaded.resolve_path(&p.file);
+            let ext = file
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("")
+                .to_ascii_lowercase();
+            if ext != "k" && ext != "key" && ext != "dyn" {
+                return Err(not_yet(&format!(
+                    "particle files of type `.{ext}` (only LS-DYNA .k so far)"
+                )));
+            }
+            let deck = read_deck(&file)?;
+            let raw = read_sph_particles(&deck)?;
+            let mut set = raw.into_set(|_| Some(rho))?;
+            if let Some(fp) = p.file_part {
+                let keep: Vec<usize> = (0..set.len()).filter(|&i| set.parts[i] == fp).collect();
+                set = subset(&set, &keep);
+            }
+            if set.is_empty() {
+                return Err(PrepostError::Invalid {
+                    path: loaded.path.clone(),
+                    json_path: format!("{at}.particles.file"),
+                    message: format!(
+                        "`{}` holds no *ELEMENT_SPH particles for this part",
+                        file.display()
+                    ),
+                });
+            }
+            set.dim = dim;
+            for i in 0..set.len() {
+                set.parts[i] = part.id;
+                set.volume[i] = set.mass[i] / rho;
+                set.spacing[i] = set.volume[i].powf(1.0 / dim as f64);
+            }
+            Ok(set)
+        }
+        GeometrySpec::Mesh(_) => Err(not_yet("hexahedral mesh conversion (mesh geometry)")),
+        GeometrySpec::Revolve(_) => Err(not_yet("revolved profiles (revolve geometry)")),
+    }
+}
+
+fn unreachable_geometry(loaded: &LoadedCase, at: &str) -> Result<ParticleSet> {
+    Err(PrepostError::Invalid {
+        path: loaded.path.clone(),
+        json_path: at.to_string(),
+        message: "give exactly one of `spacing` and `counts`".into(),
+    })
+}
+
+fn subset(set: &ParticleSet, keep: &[usize]) -> ParticleSet {
+    let mut out = ParticleSet::new(set.dim);
+    for &i in keep {
+        out.push(
+            set.ids[i],
+            set.parts[i],
+            set.x[i],
+            set.mass[i],
+            set.volume[i],
+            set.spacing[i],
+        );
+    }
+    out
+}
+
+/// The reference density of a material spec.
+pub fn material_density(m: &MaterialSpec) -> f64 {
+    match m {
+        MaterialSpec::Null(n) => n.ro,
+        MaterialSpec::Elastic(e) => e.ro,
+        MaterialSpec::PlasticKinematic(p) => p.ro,
+        MaterialSpec::JohnsonCook(j) => j.ro,
+    }
+}
+
+fn eos_of(e: &EosSpec, rho0: f64) -> Eos {
+    match e {
+        EosSpec::IdealGas(g) => Eos::IdealGas(IdealGas { gamma: g.gamma }),
+        EosSpec::Murnaghan(m) => Eos::Murnaghan(match (m.k0, m.c0) {
+            (Some(k0), _) => Murnaghan { gamma: m.gamma, k0 },
+            (None, c0) => Murnaghan::from_sound_speed(m.gamma, c0.unwrap_or(0.0), rho0),
+        }),
+        EosSpec::LinearPolynomial(l) => Eos::LinearPolynomial(LinearPolynomial {
+            c: [l.c0, l.c1, l.c2, l.c3, l.c4, l.c5, l.c6],
+            e0: l.e0,
+            v0: l.v0,
+        }),
+        EosSpec::Gruneisen(g) => Eos::Gruneisen(Gruneisen {
+            c: g.c,
+            s1: g.s1,
+            s2: g.s2,
+            s3: g.s3,
+            gamma0: g.gamma0,
+            a: g.a,
+            e0: g.e0,
+        }),
+    }
+}
+
+/// Builds the `D`-dimensional model of a loaded case. `D` must equal `control.idim`.
+pub fn build_model<const D: usize>(loaded: &LoadedCase) -> Result<BuiltModel<D>> {
+    let case = &loaded.case;
+    let path = &loaded.path;
+    let mut warnings = Vec::new();
+    let c = &case.control;
+    let iform = Iform::try_from(c.iform).map_err(|e| PrepostError::Model {
+        path: path.clone(),
+        source: e,
+    })?;
+    let visc = &c.viscosity;
+    let control = Control {
+        iform,
+        ncbs: c.ncbs,
+        nnei: c.nnei,
+        start: c.start,
+        death: c.death_time,
+        maxvel: c.maxvel,
+        parts_interact: c.cont == 0,
+        end_time: c.end_time,
+        tssfac: c.tssfac,
+        dt_min: c.dt_min,
+        density: match c.density_update {
+            DensityUpdateSpec::Continuity => DensityUpdate::Continuity,
+            DensityUpdateSpec::Summation => DensityUpdate::Summation,
+        },
+        viscosity: MonaghanViscosity {
+            alpha: visc.alpha.unwrap_or(visc.q2),
+            beta: visc.beta.unwrap_or(visc.q1),
+        },
+    };
+    let mut parts = Vec::new();
+    let mut particles = Particles::<D>::new();
+    let mut next_id = 1u64;
+    for (k, spec) in case.parts.iter().enumerate() {
+        let at = format!("parts[{k}]");
+        let rho0 = material_density(&spec.material);
+        let material = match &spec.material {
+            MaterialSpec::Null(n) => Material::Null(NullMaterial {
+                rho0,
+                pc: n.pc,
+                mu: n.mu,
+                eos: eos_of(spec.eos.as_ref().ok_or_else(|| PrepostError::Invalid {
+                    path: path.clone(),
+                    json_path: format!("{at}.eos"),
+                    message: "a null material needs an equation of state".into(),
+                })?, rho0),
+            }),
+            MaterialSpec::Elastic(_) => return Err(not_supported(path, &at, "material model elastic (*MAT_ELASTIC): solids come with the solid-mechanics work")),
+            MaterialSpec::PlasticKinematic(_) => return Err(not_supported(path, &at, "material model plastic_kinematic (*MAT_PLASTIC_KINEMATIC): solids come with the solid-mechanics work")),
+            MaterialSpec::JohnsonCook(_) => return Err(not_supported(path, &at, "material model johnson_cook (*MAT_JOHNSON_COOK): solids come with the solid-mechanics work")),
+        };
+        material
+            .validate(&format!("part {}", spec.id))
+            .map_err(|e| match e {
+                sph_core::CoreError::NotSupported(what) => {
+                    not_supported(path, &format!("{at}.material"), &what)
+                }
+                other => PrepostError::Invalid {
+                    path: path.clone(),
+                    json_path: format!("{at}.material"),
+                    message: other.to_string(),
+                },
+            })?;
+        let s = &spec.section;
+        let law: Arc<dyn SmoothingLengthLaw> = match s.h_law.as_str() {
+            "constant" => Arc::new(ConstantLaw),
+            "density" => Arc::new(DensityLaw),
+            _ => Arc::new(DivergenceLaw),
+        };
+        let section = Section {
+            cslh: s.cslh,
+            hmin: s.hmin,
+            hmax: s.hmax,
+            sphini: s.sphini,
+            law,
+        };
+        let first = spec.first_id.unwrap_or(next_id);
+        let set = part_particles(loaded, k, first, &mut warnings)?;
+        // initial energy
+        let eos = material.eos().clone();
+        let e0 = match (spec.initial_internal_energy, spec.initial_pressure) {
+            (Some(e), _) => e,
+            (None, Some(p)) => {
+                let s0 = eos.evaluate(rho0, 0.0, rho0);
+                if s0.dp_de.abs() < 1e-300 {
+                    return Err(PrepostError::Invalid {
+                        path: path.clone(),
+                        json_path: format!("{at}.initial_pressure"),
+                        message: "this equation of state does not depend on internal energy; its pressure is set by the density".into(),
+                    });
+                }
+                (p - s0.p) / s0.dp_de
+            }
+            (None, None) => eos.initial_energy(rho0),
+        };
+        let v0: Vector<D> = vec_d(&spec.initial_velocity);
+        let part_index = parts.len();
+        for i in 0..set.len() {
+            let h = if s.sphini > 0.0 {
+                s.sphini
+            } else {
+                s.cslh * set.spacing[i]
+            };
+            particles.push(
+                set.ids[i],
+                part_index,
+                vec_d(&set.x[i]),
+                set.mass[i],
+                rho0,
+                h,
+            );
+            let n = particles.len() - 1;
+            particles.v[n] = v0;
+            particles.e[n] = e0;
+            next_id = next_id.max(set.ids[i] + 1);
+        }
+        parts.push(Part {
+            id: spec.id,
+            name: if spec.name.is_empty() {
+                format!("part {}", spec.id)
+            } else {
+                spec.name.clone()
+            },
+            material,
+            section,
+        });
+    }
+    // duplicate particle ids across parts would make output ambiguous
+    {
+        let mut ids: Vec<u64> = particles.id.clone();
+        ids.sort_unstable();
+        if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
+            return Err(PrepostError::Invalid {
+                path: path.clone(),
+                json_path: "parts".into(),
+                message: format!(
+                    "particle id {} is used twice (set first_id of the parts apart)",
+                    w[0]
+                ),
+            });
+        }
+    }
+    let mut planes = Vec::new();
+    for (k, b) in case.boundaries.iter().enumerate() {
+        match b {
+            BoundarySpec::SymmetryPlane(s) => {
+                let plane = SymmetryPlane::<D>::from_tail_head(vec_d(&s.tail), vec_d(&s.head))
+                    .map_err(|e| PrepostError::Invalid {
+                        path: path.clone(),
+                        json_path: format!("boundaries[{k}].symmetry_plane"),
+                        message: e.to_string(),
+                    })?;
+                planes.push(plane);
+            }
+        }
+    }
+    let model = Model {
+        particles,
+        parts,
+        control,
+        planes,
+        gravity: vec_d(&c.gravity),
+        gravity_curve: c.gravity_curve.iter().map(|p| (p[0], p[1])).collect(),
+    };
+    model.validate().map_err(|e| match e {
+        sph_core::CoreError::NotSupported(what) => not_supported(path, "parts", &what),
+        source => PrepostError::Model {
+            path: path.clone(),
+            source,
+        },
+    })?;
+    Ok(BuiltModel { model, warnings })
+}
+
+fn not_supported(path: &std::path::Path, at: &str, what: &str) -> PrepostError {
+    PrepostError::NotSupported {
+        path: path.to_path_buf(),
+        json_path: at.to_string(),
+        what: what.to_string(),
+    }
+}

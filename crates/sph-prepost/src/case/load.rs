@@ -1,0 +1,512 @@
+//! Reading a case file: syntax and schema errors with JSON path, line and column; then semantic checks that
+//! name the path of the offending value; then the defaults that depend on other values are resolved.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use super::schema::*;
+use crate::error::{PrepostError, Result};
+
+/// A case read from disk, with the folder its relative paths start from.
+#[derive(Debug, Clone)]
+pub struct LoadedCase {
+    /// The resolved case (every default filled in).
+    pub case: Case,
+    /// The case file.
+    pub path: PathBuf,
+    /// Its folder.
+    pub dir: PathBuf,
+}
+
+impl LoadedCase {
+    /// A path in the case, relative to the case file's folder.
+    pub fn resolve_path(&self, p: &str) -> PathBuf {
+        self.dir.join(p)
+    }
+}
+
+/// Reads, checks and resolves a case file.
+pub fn load_case(path: &Path) -> Result<LoadedCase> {
+    let text = std::fs::read_to_string(path).map_err(|e| PrepostError::io(path, e))?;
+    let mut case = parse_case(&text, path)?;
+    let dir = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
+    validate(&case, path, &dir)?;
+    resolve(&mut case);
+    Ok(LoadedCase {
+        case,
+        path: path.to_path_buf(),
+        dir,
+    })
+}
+
+/// Parses case JSON; errors name `path`, the JSON path, line and column.
+pub fn parse_case(text: &str, path: &Path) -> Result<Case> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let json_path = e.path().to_string();
+        let inner = e.into_inner();
+        PrepostError::Json {
+            path: path.to_path_buf(),
+            json_path: if json_path.is_empty() {
+                ".".into()
+            } else {
+                json_path
+            },
+            line: inner.line(),
+            column: inner.column(),
+            message: inner
+                .to_string()
+                .split(" at line ")
+                .next()
+                .unwrap_or("")
+                .to_string(),
+        }
+    })
+}
+
+struct Checker<'a> {
+    path: &'a Path,
+}
+
+impl Checker<'_> {
+    fn invalid(&self, json_path: impl Into<String>, message: impl Into<String>) -> PrepostError {
+        PrepostError::Invalid {
+            path: self.path.to_path_buf(),
+            json_path: json_path.into(),
+            message: message.into(),
+        }
+    }
+
+    fn positive(&self, json_path: &str, v: f64) -> Result<()> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.invalid(
+                json_path,
+                format!("expected a positive finite number, got {v}"),
+            ))
+        }
+    }
+
+    fn non_negative(&self, json_path: &str, v: f64) -> Result<()> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.invalid(json_path, format!("expected a finite number >= 0, got {v}")))
+        }
+    }
+
+    fn finite(&self, json_path: &str, v: &[f64]) -> Result<()> {
+        match v.iter().position(|x| !x.is_finite()) {
+            None => Ok(()),
+            Some(k) => Err(self.invalid(format!("{json_path}[{k}]"), "expected a finite number")),
+        }
+    }
+
+    fn vector(&self, json_path: &str, v: &[f64], idim: usize, allow_empty: bool) -> Result<()> {
+        if v.is_empty() && allow_empty {
+            return Ok(());
+        }
+        if v.len() != idim && v.len() != 3 {
+            return Err(self.invalid(
+                json_path,
+                format!("expected {idim} components (or 3), got {}", v.len()),
+            ));
+        }
+        self.finite(json_path, v)?;
+        if v.len() == 3 && idim < 3 {
+            if let Some(k) = (idim..3).find(|&k| v[k] != 0.0) {
+                return Err(self.invalid(
+                    format!("{json_path}[{k}]"),
+                    format!("must be 0 in a {idim}-D case"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn file(&self, dir: &Path, json_path: &str, file: &str) -> Result<()> {
+        let p = dir.join(file);
+        if p.is_file() {
+            Ok(())
+        } else {
+            Err(self.invalid(json_path, format!("file `{}` does not exist", p.display())))
+        }
+    }
+}
+
+fn validate(case: &Case, path: &Path, dir: &Path) -> Result<()> {
+    let ck = Checker { path };
+    if case.schema_version != SCHEMA_VERSION {
+        return Err(ck.invalid(
+            "schema_version",
+            format!(
+                "this sph reads schema version {SCHEMA_VERSION}, the file has {}",
+                case.schema_version
+            ),
+        ));
+    }
+    let c = &case.control;
+    let idim = match c.idim {
+        1..=3 => c.idim as usize,
+        -2 => {
+            return Err(PrepostError::NotSupported {
+                path: path.to_path_buf(),
+                json_path: "control.idim".into(),
+                what: "axisymmetric models (IDIM = -2)".into(),
+            })
+        }
+        v => return Err(ck.invalid("control.idim", format!("expected 1, 2 or 3, got {v}"))),
+    };
+    if let Err(e) = sph_core::Iform::try_from(c.iform) {
+        return Err(match e {
+            sph_core::CoreError::NotSupported(what) => PrepostError::NotSupported {
+                path: path.to_path_buf(),
+                json_path: "control.iform".into(),
+                what,
+            },
+            other => ck.invalid("control.iform", other.to_string()),
+        });
+    }
+    ck.positive("control.end_time", c.end_time)?;
+    ck.positive("control.tssfac", c.tssfac)?;
+    ck.non_negative("control.dt_min", c.dt_min)?;
+    ck.non_negative("control.start", c.start)?;
+    ck.positive("control.death_time", c.death_time)?;
+    ck.positive("control.maxvel", c.maxvel)?;
+    if c.ncbs == 0 {
+        return Err(ck.invalid("control.ncbs", "expected at least 1"));
+    }
+    if c.nnei == 0 {
+        return Err(ck.invalid("control.nnei", "expected at least 1"));
+    }
+    if c.cont != 0 && c.cont != 1 {
+        return Err(ck.invalid("control.cont", format!("expected 0 or 1, got {}", c.cont)));
+    }
+    ck.vector("control.gravity", &c.gravity, idim, true)?;
+    for (k, pt) in c.gravity_curve.iter().enumerate() {
+        ck.finite(&format!("control.gravity_curve[{k}]"), pt)?;
+        if k > 0 && pt[0] < c.gravity_curve[k - 1][0] {
+            return Err(ck.invalid(
+                format!("control.gravity_curve[{k}][0]"),
+                "times must not decrease",
+            ));
+        }
+    }
+    if let Some(v) = c.output_interval {
+        ck.positive("control.output_interval", v)?;
+        if let Some(w) = case.output.interval {
+            if v != w {
+                return Err(ck.invalid(
+                    "control.output_interval",
+                    format!("{v} disagrees with output.interval = {w}; give one of them"),
+                ));
+            }
+        }
+    }
+    let v = &c.viscosity;
+    ck.non_negative("control.viscosity.q1", v.q1)?;
+    ck.non_negative("control.viscosity.q2", v.q2)?;
+    if let Some(a) = v.alpha {
+        ck.non_negative("control.viscosity.alpha", a)?;
+    }
+    if let Some(b) = v.beta {
+        ck.non_negative("control.viscosity.beta", b)?;
+    }
+    if case.parts.is_empty() {
+        return Err(ck.invalid("parts", "expected at least one part"));
+    }
+    let mut seen: HashMap<u32, usize> = HashMap::new();
+    for (k, p) in case.parts.iter().enumerate() {
+        let at = |s: &str| format!("parts[{k}].{s}");
+        if p.id == 0 {
+            return Err(ck.invalid(at("id"), "part ids must be positive"));
+        }
+        if let Some(first) = seen.insert(p.id, k) {
+            return Err(ck.invalid(
+                at("id"),
+                format!("duplicate part id {} (also at parts[{first}].id)", p.id),
+            ));
+        }
+        validate_geometry(&ck, dir, &p.geometry, idim, &at("geometry"))?;
+        let s = &p.section;
+        ck.positive(&at("section.cslh"), s.cslh)?;
+        if !(s.hmin > 0.0 && s.hmin <= 1.0) {
+            return Err(ck.invalid(
+                at("section.hmin"),
+                format!("expected 0 < HMIN <= 1, got {}", s.hmin),
+            ));
+        }
+        if !(s.hmax >= 1.0 && s.hmax.is_finite()) {
+            return Err(ck.invalid(
+                at("section.hmax"),
+                format!("expected HMAX >= 1, got {}", s.hmax),
+            ));
+        }
+        ck.non_negative(&at("section.sphini"), s.sphini)?;
+        if !["divergence", "constant", "density"].contains(&s.h_law.as_str()) {
+            return Err(ck.invalid(
+                at("section.h_law"),
+                format!(
+                    "unknown law `{}`; expected divergence, constant or density",
+                    s.h_law
+                ),
+            ));
+        }
+        validate_material(&ck, &p.material, &at("material"))?;
+        match (&p.material, &p.eos) {
+            (MaterialSpec::Null(_), None) => {
+                return Err(ck.invalid(at("eos"), "a null material needs an equation of state"))
+            }
+            (_, Some(e)) => validate_eos(&ck, e, &at("eos"))?,
+            _ => {}
+        }
+        ck.vector(&at("initial_velocity"), &p.initial_velocity, idim, true)?;
+        if p.initial_pressure.is_some() && p.initial_internal_energy.is_some() {
+            return Err(ck.invalid(
+                at("initial_pressure"),
+                "give initial_pressure or initial_internal_energy, not both",
+            ));
+        }
+        if let Some(e) = p.initial_internal_energy {
+            ck.finite(&at("initial_internal_energy"), &[e])?;
+        }
+        if let Some(pr) = p.initial_pressure {
+            ck.finite(&at("initial_pressure"), &[pr])?;
+        }
+    }
+    for (k, b) in case.boundaries.iter().enumerate() {
+        match b {
+            BoundarySpec::SymmetryPlane(s) => {
+                let at = format!("boundaries[{k}].symmetry_plane");
+                ck.vector(&format!("{at}.tail"), &s.tail, idim, false)?;
+                ck.vector(&format!("{at}.head"), &s.head, idim, false)?;
+                if s.tail == s.head {
+                    return Err(ck.invalid(format!("{at}.head"), "head must differ from tail"));
+                }
+            }
+        }
+    }
+    let o = &case.output;
+    if let Some(i) = o.interval {
+        ck.positive("output.interval", i)?;
+    }
+    ck.non_negative("output.history_interval", o.history_interval)?;
+    for (k, f) in o.formats.iter().enumerate() {
+        if f != "vtu" && f != "h5" {
+            return Err(ck.invalid(
+                format!("output.formats[{k}]"),
+                format!("unknown format `{f}`; expected vtu or h5"),
+            ));
+        }
+    }
+    if let Some(fields) = &o.fields {
+        for (k, f) in fields.iter().enumerate() {
+            if !sph_fields().contains(&f.as_str()) {
+                return Err(ck.invalid(
+                    format!("output.fields[{k}]"),
+                    format!(
+                        "unknown field `{f}`; expected one of {}",
+                        sph_fields().join(", ")
+                    ),
+                ));
+            }
+        }
+    }
+    if o.compression != "zlib" && o.compression != "none" {
+        return Err(ck.invalid(
+            "output.compression",
+            format!("expected zlib or none, got `{}`", o.compression),
+        ));
+    }
+    Ok(())
+}
+
+/// Field names a case may ask for.
+pub fn sph_fields() -> &'static [&'static str] {
+    &[
+        "id",
+        "part",
+        "mass",
+        "density",
+        "pressure",
+        "velocity",
+        "smoothing_length",
+        "internal_energy",
+        "stress",
+        "neighbours",
+        "active",
+    ]
+}
+
+fn validate_geometry(
+    ck: &Checker,
+    dir: &Path,
+    g: &GeometrySpec,
+    idim: usize,
+    at: &str,
+) -> Result<()> {
+    match g {
+        GeometrySpec::Box(b) => {
+            let at = format!("{at}.box");
+            for (name, v) in [("min", &b.min), ("max", &b.max)] {
+                if v.len() != idim {
+                    return Err(ck.invalid(
+                        format!("{at}.{name}"),
+                        format!("expected {idim} components, got {}", v.len()),
+                    ));
+                }
+                ck.finite(&format!("{at}.{name}"), v)?;
+            }
+            for a in 0..idim {
+                if b.max[a] <= b.min[a] {
+                    return Err(ck.invalid(
+                        format!("{at}.max[{a}]"),
+                        format!("must be greater than min[{a}] = {}", b.min[a]),
+                    ));
+                }
+            }
+            match (&b.spacing, &b.counts) {
+                (Some(d), None) => ck.positive(&format!("{at}.spacing"), *d)?,
+                (None, Some(n)) => {
+                    if n.len() != idim || n.contains(&0) {
+                        return Err(ck.invalid(
+                            format!("{at}.counts"),
+                            format!("expected {idim} counts, each at least 1"),
+                        ));
+                    }
+                }
+                _ => return Err(ck.invalid(at, "give exactly one of `spacing` and `counts`")),
+            }
+        }
+        GeometrySpec::Mesh(m) => {
+            ck.file(dir, &format!("{at}.mesh.file"), &m.file)?;
+            if !(1..=10).contains(&m.per_element) {
+                return Err(ck.invalid(format!("{at}.mesh.per_element"), "expected 1 to 10"));
+            }
+        }
+        GeometrySpec::Revolve(r) => {
+            let at = format!("{at}.revolve");
+            match (&r.profile_file, &r.profile) {
+                (Some(f), None) => ck.file(dir, &format!("{at}.profile_file"), f)?,
+                (None, Some(p)) => {
+                    if p.len() < 3 {
+                        return Err(ck.invalid(
+                            format!("{at}.profile"),
+                            "a closed profile needs at least 3 points",
+                        ));
+                    }
+                }
+                _ => return Err(ck.invalid(at, "give exactly one of `profile_file` and `profile`")),
+            }
+            if !["x", "y", "z"].contains(&r.axis.as_str()) {
+                return Err(ck.invalid(format!("{at}.axis"), "expected x, y or z"));
+            }
+            ck.positive(&format!("{at}.spacing"), r.spacing)?;
+            if !(r.angle > 0.0 && r.angle <= 360.0) {
+                return Err(ck.invalid(format!("{at}.angle"), "expected 0 < angle <= 360 degrees"));
+            }
+        }
+        GeometrySpec::Particles(p) => ck.file(dir, &format!("{at}.particles.file"), &p.file)?,
+    }
+    Ok(())
+}
+
+fn validate_material(ck: &Checker, m: &MaterialSpec, at: &str) -> Result<()> {
+    let ro = match m {
+        MaterialSpec::Null(n) => {
+            if !(n.pc <= 0.0) {
+                return Err(ck.invalid(
+                    format!("{at}.pc"),
+                    format!("expected PC <= 0, got {}", n.pc),
+                ));
+            }
+            ck.non_negative(&format!("{at}.mu"), n.mu)?;
+            n.ro
+        }
+        MaterialSpec::Elastic(e) => {
+            ck.positive(&format!("{at}.e"), e.e)?;
+            poisson(ck, at, e.pr)?;
+            e.ro
+        }
+        MaterialSpec::PlasticKinematic(p) => {
+            ck.positive(&format!("{at}.e"), p.e)?;
+            poisson(ck, at, p.pr)?;
+            ck.positive(&format!("{at}.sigy"), p.sigy)?;
+            ck.non_negative(&format!("{at}.etan"), p.etan)?;
+            if !(0.0..=1.0).contains(&p.beta) {
+                return Err(ck.invalid(format!("{at}.beta"), "expected 0 <= BETA <= 1"));
+            }
+            p.ro
+        }
+        MaterialSpec::JohnsonCook(j) => {
+            ck.positive(&format!("{at}.g"), j.g)?;
+            ck.positive(&format!("{at}.tm"), j.tm)?;
+            ck.positive(&format!("{at}.cp"), j.cp)?;
+            j.ro
+        }
+    };
+    ck.positive(&format!("{at}.ro"), ro)
+}
+
+fn poisson(ck: &Checker, at: &str, pr: f64) -> Result<()> {
+    if pr > -1.0 && pr < 0.5 {
+        Ok(())
+    } else {
+        Err(ck.invalid(
+            format!("{at}.pr"),
+            format!("expected -1 < PR < 0.5, got {pr}"),
+        ))
+    }
+}
+
+fn validate_eos(ck: &Checker, e: &EosSpec, at: &str) -> Result<()> {
+    match e {
+        EosSpec::IdealGas(g) => {
+            if !(g.gamma > 1.0 && g.gamma.is_finite()) {
+                return Err(ck.invalid(
+                    format!("{at}.gamma"),
+                    format!("expected gamma > 1, got {}", g.gamma),
+                ));
+            }
+        }
+        EosSpec::Murnaghan(m) => {
+            if !(m.gamma >= 1.0 && m.gamma.is_finite()) {
+                return Err(ck.invalid(
+                    format!("{at}.gamma"),
+                    format!("expected gamma >= 1, got {}", m.gamma),
+                ));
+            }
+            match (m.k0, m.c0) {
+                (Some(k), None) => ck.positive(&format!("{at}.k0"), k)?,
+                (None, Some(c)) => ck.positive(&format!("{at}.c0"), c)?,
+                _ => return Err(ck.invalid(at, "give exactly one of `k0` and `c0`")),
+            }
+        }
+        EosSpec::LinearPolynomial(l) => {
+            ck.finite(at, &[l.c0, l.c1, l.c2, l.c3, l.c4, l.c5, l.c6, l.e0, l.v0])?
+        }
+        EosSpec::Gruneisen(g) => {
+            ck.positive(&format!("{at}.c"), g.c)?;
+            ck.finite(at, &[g.s1, g.s2, g.s3, g.gamma0, g.a, g.e0, g.v0])?;
+        }
+    }
+    Ok(())
+}
+
+/// Fills in the defaults that depend on other values.
+fn resolve(case: &mut Case) {
+    let interval = case
+        .output
+        .interval
+        .or(case.control.output_interval)
+        .unwrap_or(case.control.end_time / 20.0);
+    case.output.interval = Some(interval);
+    case.control.output_interval = None;
+    let v = &mut case.control.viscosity;
+    v.alpha.get_or_insert(v.q2);
+    v.beta.get_or_insert(v.q1);
+    if case.output.fields.is_none() {
+        case.output.fields = Some(sph_fields().iter().map(|s| s.to_string()).collect());
+    }
+}

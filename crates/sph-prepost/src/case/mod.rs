@@ -1,0 +1,10 @@
+//! The JSON case file: its schema ([`schema`]), reading with errors that name the JSON path, line and column
+//! and semantic checks ([`load`]), and the conversion into an `sph-core` [`sph_core::Model`] ([`build`]).
+
+pub mod build;
+pub mod load;
+pub mod schema;
+
+pub use build::{build_model, BuiltModel};
+pub use load::{load_case, parse_case, LoadedCase};
+pub use schema::{Case, SCHEMA_VERSION};

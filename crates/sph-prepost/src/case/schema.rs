@@ -1,0 +1,582 @@
+//! The JSON case file, schema version 1. Documented field by field in `docs/case-file.md`.
+//!
+//! Defaults are filled in while reading, so serialising a parsed case gives the fully resolved case that a
+//! run writes as `resolved_case.json`. Unknown fields are rejected everywhere.
+
+use serde::{Deserialize, Serialize};
+
+/// The current schema version.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A whole case.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Must be 1.
+    pub schema_version: u32,
+    /// A title for output headers.
+    #[serde(default)]
+    pub title: String,
+    /// Global controls (`*CONTROL_SPH`, `*CONTROL_TERMINATION`, `*CONTROL_TIMESTEP`).
+    pub control: ControlSpec,
+    /// The SPH parts.
+    pub parts: Vec<PartSpec>,
+    /// Boundary conditions.
+    #[serde(default)]
+    pub boundaries: Vec<BoundarySpec>,
+    /// What to write.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+fn d_iform() -> i32 {
+    0
+}
+fn d_ncbs() -> u32 {
+    1
+}
+fn d_nnei() -> usize {
+    150
+}
+fn d_big() -> f64 {
+    1e20
+}
+fn d_tssfac() -> f64 {
+    sph_core::model::DEFAULT_TSSFAC
+}
+fn d_one() -> f64 {
+    1.0
+}
+fn d_cslh() -> f64 {
+    1.2
+}
+fn d_hmin() -> f64 {
+    0.2
+}
+fn d_hmax() -> f64 {
+    2.0
+}
+fn d_q1() -> f64 {
+    1.5
+}
+fn d_q2() -> f64 {
+    0.06
+}
+fn d_neg_inf_pc() -> f64 {
+    -1e20
+}
+
+/// Global controls.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSpec {
+    /// Space dimension: 1, 2 or 3 (LS-DYNA IDIM; −2, axisymmetric, is not supported yet).
+    pub idim: i32,
+    /// Particle approximation (IFORM): 0 standard, 2 symmetric, 5 fluid.
+    #[serde(default = "d_iform")]
+    pub iform: i32,
+    /// Steps between re-sorting particles by cell (NCBS).
+    #[serde(default = "d_ncbs")]
+    pub ncbs: u32,
+    /// Expected neighbours per particle, sizes the first allocation (NNEI).
+    #[serde(default = "d_nnei")]
+    pub nnei: usize,
+    /// Time at which particle interactions start (START).
+    #[serde(default)]
+    pub start: f64,
+    /// SPH death time (DT of `*CONTROL_SPH`).
+    #[serde(default = "d_big")]
+    pub death_time: f64,
+    /// Particles faster than this are deactivated (MAXVEL).
+    #[serde(default = "d_big")]
+    pub maxvel: f64,
+    /// CONT: 0 parts interact, 1 they don't.
+    #[serde(default)]
+    pub cont: i32,
+    /// Simulated end time (ENDTIM), required.
+    pub end_time: f64,
+    /// Time-step scale factor (TSSFAC).
+    #[serde(default = "d_tssfac")]
+    pub tssfac: f64,
+    /// The run stops if the time step falls below this.
+    #[serde(default)]
+    pub dt_min: f64,
+    /// Interval between particle outputs; same as `output.interval` (LS-DYNA's d3plot DT).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output_interval: Option<f64>,
+    /// Body acceleration, `idim` or 3 components.
+    #[serde(default)]
+    pub gravity: Vec<f64>,
+    /// Time scaling of the body force: `[[t, scale], …]`, linear in between, constant beyond the ends
+    /// (LS-DYNA `*LOAD_BODY` with a `*DEFINE_CURVE`). Empty: full gravity from the start.
+    #[serde(default)]
+    pub gravity_curve: Vec<[f64; 2]>,
+    /// `continuity` (default) or `summation`.
+    #[serde(default)]
+    pub density_update: DensityUpdateSpec,
+    /// Artificial viscosity.
+    #[serde(default)]
+    pub viscosity: ViscositySpec,
+}
+
+/// Density update.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DensityUpdateSpec {
+    /// Integrate the continuity equation.
+    #[default]
+    Continuity,
+    /// Kernel summation.
+    Summation,
+}
+
+/// Monaghan viscosity: LS-DYNA's Q1/Q2 (β = Q1, α = Q2), or α/β directly (which win).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ViscositySpec {
+    /// Quadratic coefficient Q1 (default 1.5).
+    #[serde(default = "d_q1")]
+    pub q1: f64,
+    /// Linear coefficient Q2 (default 0.06).
+    #[serde(default = "d_q2")]
+    pub q2: f64,
+    /// Linear coefficient α (default Q2).
+    #[serde(default)]
+    pub alpha: Option<f64>,
+    /// Quadratic coefficient β (default Q1).
+    #[serde(default)]
+    pub beta: Option<f64>,
+}
+
+impl Default for ViscositySpec {
+    fn default() -> Self {
+        Self {
+            q1: d_q1(),
+            q2: d_q2(),
+            alpha: None,
+            beta: None,
+        }
+    }
+}
+
+/// One SPH part.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PartSpec {
+    /// Part id (PID), unique, positive.
+    pub id: u32,
+    /// Part name.
+    #[serde(default)]
+    pub name: String,
+    /// Where the particles come from.
+    pub geometry: GeometrySpec,
+    /// Smoothing-length parameters (`*SECTION_SPH`).
+    #[serde(default)]
+    pub section: SectionSpec,
+    /// Material.
+    pub material: MaterialSpec,
+    /// Equation of state (for materials that need one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eos: Option<EosSpec>,
+    /// Initial velocity, `idim` or 3 components.
+    #[serde(default)]
+    pub initial_velocity: Vec<f64>,
+    /// Initial specific internal energy (default: the EOS's E0/ρ₀).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_internal_energy: Option<f64>,
+    /// Initial pressure: sets the internal energy that gives it (EOS linear in energy only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_pressure: Option<f64>,
+    /// First node id of generated particles (default: after the previous part's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_id: Option<u64>,
+}
+
+/// The geometry source of a part.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum GeometrySpec {
+    /// A box lattice.
+    #[serde(alias = "cube")]
+    Box(BoxSpec),
+    /// A hexahedral mesh converted to particles.
+    Mesh(MeshSpec),
+    /// A 2-D profile revolved about an axis.
+    Revolve(RevolveSpec),
+    /// Particles read from a file (.k with `*NODE` + `*ELEMENT_SPH`, or an sph `.vtu`).
+    Particles(ParticleFileSpec),
+}
+
+/// A box lattice: corners and a spacing or cell counts.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Lower corner (`idim` components).
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
+    /// Particle spacing d.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
+    /// Cells along each axis (instead of `spacing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub counts: Option<Vec<usize>>,
+}
+
+/// A hexahedral mesh file.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// Path, relative to the case file (.vtk, .vtu, .k).
+    pub file: String,
+    /// n: n³ particles per hexahedron (1 = element centre).
+    #[serde(default = "d_per_element")]
+    pub per_element: u32,
+    /// Only the elements of this mesh part (default: all).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh_part: Option<u32>,
+}
+
+fn d_per_element() -> u32 {
+    1
+}
+
+/// A profile revolved about an axis.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RevolveSpec {
+    /// CSV file of `r,z` points, relative to the case file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile_file: Option<String>,
+    /// Inline profile points `[[r, z], …]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<Vec<[f64; 2]>>,
+    /// `x`, `y` or `z`.
+    pub axis: String,
+    /// Lattice spacing.
+    pub spacing: f64,
+    /// Sector angle in degrees.
+    #[serde(default = "d_angle")]
+    pub angle: f64,
+}
+
+fn d_angle() -> f64 {
+    360.0
+}
+
+/// A particle file.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleFileSpec {
+    /// Path, relative to the case file.
+    pub file: String,
+    /// Only particles of this part id in the file (default: all).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file_part: Option<u32>,
+}
+
+/// `*SECTION_SPH`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SectionSpec {
+    /// h₀ = CSLH × spacing.
+    #[serde(default = "d_cslh")]
+    pub cslh: f64,
+    /// Minimum h / h₀.
+    #[serde(default = "d_hmin")]
+    pub hmin: f64,
+    /// Maximum h / h₀.
+    #[serde(default = "d_hmax")]
+    pub hmax: f64,
+    /// If > 0, the initial h of every particle.
+    #[serde(default)]
+    pub sphini: f64,
+    /// Built-in smoothing-length law: `divergence` (default), `constant` or `density`.
+    #[serde(default = "d_law")]
+    pub h_law: String,
+}
+
+fn d_law() -> String {
+    "divergence".into()
+}
+
+impl Default for SectionSpec {
+    fn default() -> Self {
+        Self {
+            cslh: d_cslh(),
+            hmin: d_hmin(),
+            hmax: d_hmax(),
+            sphini: 0.0,
+            h_law: d_law(),
+        }
+    }
+}
+
+/// A material with LS-DYNA's parameter names (lower case).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "model", rename_all = "snake_case")]
+pub enum MaterialSpec {
+    /// `*MAT_NULL` (009).
+    Null(NullSpec),
+    /// `*MAT_ELASTIC` (001).
+    Elastic(ElasticSpec),
+    /// `*MAT_PLASTIC_KINEMATIC` (003).
+    PlasticKinematic(PlasticKinematicSpec),
+    /// `*MAT_JOHNSON_COOK` (015).
+    JohnsonCook(JohnsonCookSpec),
+}
+
+/// `*MAT_NULL`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct NullSpec {
+    /// Density RO.
+    pub ro: f64,
+    /// Pressure cut-off PC (≤ 0).
+    #[serde(default = "d_neg_inf_pc")]
+    pub pc: f64,
+    /// Dynamic viscosity MU.
+    #[serde(default)]
+    pub mu: f64,
+}
+
+/// `*MAT_ELASTIC`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ElasticSpec {
+    /// Density.
+    pub ro: f64,
+    /// Young's modulus.
+    pub e: f64,
+    /// Poisson's ratio.
+    pub pr: f64,
+}
+
+/// `*MAT_PLASTIC_KINEMATIC`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlasticKinematicSpec {
+    /// Density.
+    pub ro: f64,
+    /// Young's modulus.
+    pub e: f64,
+    /// Poisson's ratio.
+    pub pr: f64,
+    /// Yield stress.
+    pub sigy: f64,
+    /// Tangent modulus.
+    #[serde(default)]
+    pub etan: f64,
+    /// Hardening parameter (0 kinematic, 1 isotropic).
+    #[serde(default)]
+    pub beta: f64,
+    /// Cowper–Symonds C.
+    #[serde(default)]
+    pub src: f64,
+    /// Cowper–Symonds P.
+    #[serde(default)]
+    pub srp: f64,
+    /// Failure strain.
+    #[serde(default = "d_big")]
+    pub fs: f64,
+}
+
+/// `*MAT_JOHNSON_COOK`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct JohnsonCookSpec {
+    /// Density.
+    pub ro: f64,
+    /// Shear modulus.
+    pub g: f64,
+    /// Young's modulus.
+    #[serde(default)]
+    pub e: f64,
+    /// Poisson's ratio.
+    #[serde(default)]
+    pub pr: f64,
+    /// A, B, N, C, M of the flow stress.
+    pub a: f64,
+    /// See `a`.
+    pub b: f64,
+    /// See `a`.
+    pub n: f64,
+    /// See `a`.
+    pub c: f64,
+    /// See `a`.
+    pub m: f64,
+    /// Melt temperature.
+    pub tm: f64,
+    /// Room temperature.
+    pub tr: f64,
+    /// Reference strain rate.
+    #[serde(default = "d_one")]
+    pub epso: f64,
+    /// Specific heat.
+    pub cp: f64,
+    /// Pressure cut-off.
+    #[serde(default = "d_neg_inf_pc")]
+    pub pc: f64,
+    /// Spall type.
+    #[serde(default)]
+    pub spall: f64,
+}
+
+/// Equations of state.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "model", rename_all = "snake_case")]
+pub enum EosSpec {
+    /// Ideal gas.
+    IdealGas(IdealGasSpec),
+    /// Murnaghan / Tait.
+    Murnaghan(MurnaghanSpec),
+    /// `*EOS_LINEAR_POLYNOMIAL`.
+    LinearPolynomial(LinearPolynomialSpec),
+    /// `*EOS_GRUNEISEN`.
+    Gruneisen(GruneisenSpec),
+}
+
+/// Ideal gas.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct IdealGasSpec {
+    /// Ratio of specific heats.
+    pub gamma: f64,
+}
+
+/// Murnaghan: give `k0`, or `c0` (reference sound speed, K₀ = ρ₀c₀²/γ).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MurnaghanSpec {
+    /// Exponent γ.
+    pub gamma: f64,
+    /// Bulk modulus K₀.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k0: Option<f64>,
+    /// Reference sound speed c₀.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c0: Option<f64>,
+}
+
+/// `*EOS_LINEAR_POLYNOMIAL`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LinearPolynomialSpec {
+    /// C0 … C6.
+    #[serde(default)]
+    pub c0: f64,
+    /// See `c0`.
+    #[serde(default)]
+    pub c1: f64,
+    /// See `c0`.
+    #[serde(default)]
+    pub c2: f64,
+    /// See `c0`.
+    #[serde(default)]
+    pub c3: f64,
+    /// See `c0`.
+    #[serde(default)]
+    pub c4: f64,
+    /// See `c0`.
+    #[serde(default)]
+    pub c5: f64,
+    /// See `c0`.
+    #[serde(default)]
+    pub c6: f64,
+    /// Initial internal energy per reference volume.
+    #[serde(default)]
+    pub e0: f64,
+    /// Initial relative volume.
+    #[serde(default = "d_one")]
+    pub v0: f64,
+}
+
+/// `*EOS_GRUNEISEN`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GruneisenSpec {
+    /// Bulk sound speed C.
+    pub c: f64,
+    /// S1.
+    pub s1: f64,
+    /// S2.
+    #[serde(default)]
+    pub s2: f64,
+    /// S3.
+    #[serde(default)]
+    pub s3: f64,
+    /// γ₀.
+    pub gamma0: f64,
+    /// a.
+    #[serde(default)]
+    pub a: f64,
+    /// Initial internal energy per reference volume.
+    #[serde(default)]
+    pub e0: f64,
+    /// Initial relative volume.
+    #[serde(default = "d_one")]
+    pub v0: f64,
+}
+
+/// A boundary condition.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundarySpec {
+    /// `*BOUNDARY_SPH_SYMMETRY_PLANE`.
+    SymmetryPlane(SymmetryPlaneSpec),
+}
+
+/// A symmetry plane by LS-DYNA's tail and head vectors (normal from tail to head, into the body).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SymmetryPlaneSpec {
+    /// VTX, VTY, VTZ: a point on the plane.
+    pub tail: Vec<f64>,
+    /// VHX, VHY, VHZ.
+    pub head: Vec<f64>,
+}
+
+fn d_formats() -> Vec<String> {
+    vec!["vtu".into()]
+}
+
+fn d_compression() -> String {
+    "zlib".into()
+}
+
+/// Output settings.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Time between particle outputs (default: end_time / 20).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interval: Option<f64>,
+    /// Time between `history.csv` lines (0: every step).
+    #[serde(default)]
+    pub history_interval: f64,
+    /// Particle formats: `vtu` (and `h5` with the hdf5 feature).
+    #[serde(default = "d_formats")]
+    pub formats: Vec<String>,
+    /// Point-data fields (default: all the model has).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fields: Option<Vec<String>>,
+    /// Whether ghost particles are written (flagged by a `ghost` field).
+    #[serde(default)]
+    pub ghosts: bool,
+    /// `zlib` (default) or `none`.
+    #[serde(default = "d_compression")]
+    pub compression: String,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            interval: None,
+            history_interval: 0.0,
+            formats: d_formats(),
+            fields: None,
+            ghosts: false,
+            compression: d_compression(),
+        }
+    }
+}

@@ -1,0 +1,90 @@
+//! A dimension-free set of generated or read particles: what the generators produce and the writers take,
+//! before a part's material and section turn it into `sph-core` particles.
+
+/// Particles with their ids, parts, positions (zero-padded to 3-D), masses and local spacing.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ParticleSet {
+    /// Space dimension of the positions (1, 2 or 3).
+    pub dim: usize,
+    /// Node (particle) ids.
+    pub ids: Vec<u64>,
+    /// Part id of each particle.
+    pub parts: Vec<u32>,
+    /// Positions; components beyond `dim` are 0.
+    pub x: Vec<[f64; 3]>,
+    /// Masses.
+    pub mass: Vec<f64>,
+    /// Volume each particle represents.
+    pub volume: Vec<f64>,
+    /// Local particle spacing (d for lattices, volume^(1/D) for converted elements); 0 if unknown.
+    pub spacing: Vec<f64>,
+    /// Initial smoothing length if already fixed (0: CSLH × spacing decides).
+    pub h: Vec<f64>,
+}
+
+impl ParticleSet {
+    /// An empty set in `dim` dimensions.
+    pub fn new(dim: usize) -> Self {
+        Self {
+            dim,
+            ..Self::default()
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Appends one particle.
+    pub fn push(&mut self, id: u64, part: u32, x: [f64; 3], mass: f64, volume: f64, spacing: f64) {
+        self.ids.push(id);
+        self.parts.push(part);
+        self.x.push(x);
+        self.mass.push(mass);
+        self.volume.push(volume);
+        self.spacing.push(spacing);
+        self.h.push(0.0);
+    }
+
+    /// Appends all particles of another set.
+    pub fn extend(&mut self, other: &ParticleSet) {
+        self.dim = self.dim.max(other.dim);
+        self.ids.extend_from_slice(&other.ids);
+        self.parts.extend_from_slice(&other.parts);
+        self.x.extend_from_slice(&other.x);
+        self.mass.extend_from_slice(&other.mass);
+        self.volume.extend_from_slice(&other.volume);
+        self.spacing.extend_from_slice(&other.spacing);
+        self.h.extend_from_slice(&other.h);
+    }
+
+    /// Σ mass.
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+
+    /// Σ volume.
+    pub fn total_volume(&self) -> f64 {
+        self.volume.iter().sum()
+    }
+
+    /// Axis-aligned bounding box (min, max) of the positions, or `None` if empty.
+    pub fn bounding_box(&self) -> Option<([f64; 3], [f64; 3])> {
+        let first = *self.x.first()?;
+        let mut lo = first;
+        let mut hi = first;
+        for p in &self.x {
+            for a in 0..3 {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        Some((lo, hi))
+    }
+}

@@ -1,0 +1,167 @@
+//! The command line (clap derive). Every option says its unit and default.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Explicit SPH in the way LS-DYNA does it: generate particles, run cases, write ParaView output.
+#[derive(Debug, Parser)]
+#[command(name = "sph", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// More log output (-v: info, -vv: debug).
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
+    /// No progress bar and no summary line; only errors and warnings.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a case file (.json). Writes particles.pvd + particles_NNNNN.vtu, history.csv, resolved_case.json
+    /// and summary.json into the output folder.
+    Run(RunArgs),
+    /// Generate a particle lattice and write it to a file.
+    #[command(subcommand)]
+    Generate(GenerateCommand),
+    /// Convert a mesh or particle file into particles (.k or .vtu by the output's extension).
+    Convert(ConvertArgs),
+    /// Describe a file: particle count, mass, bounding box and regularity; or a run folder's summary.
+    Info(InfoArgs),
+}
+
+/// `sph run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The case file (JSON, schema version 1; see docs/case-file.md).
+    pub case: PathBuf,
+    /// Output folder [default: a folder named after the case, next to it].
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Write into an output folder even if it holds files that are not an earlier run's output.
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Simulated end time, in the case's time unit [default: control.end_time of the case].
+    #[arg(long, value_name = "T")]
+    pub end_time: Option<f64>,
+}
+
+/// `sph generate`.
+#[derive(Debug, Subcommand)]
+pub enum GenerateCommand {
+    /// A box (cube) lattice with particles at cell centres; mass = density × spacing^D each.
+    Cube(CubeArgs),
+    /// A 2-D r,z profile revolved about an axis (not supported yet).
+    Revolve(RevolveArgs),
+}
+
+/// `sph generate cube`.
+#[derive(Debug, Args)]
+pub struct CubeArgs {
+    /// Lower corner, 1 to 3 comma-separated coordinates (length unit); their number sets the dimension.
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
+    pub min: Vec<f64>,
+    /// Upper corner, as many coordinates as --min (length unit).
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true
+    )]
+    pub max: Vec<f64>,
+    /// Particle spacing (length unit); rounded to a whole number of cells per axis.
+    #[arg(long, value_name = "D")]
+    pub spacing: f64,
+    /// Density (mass / length^D).
+    #[arg(long, value_name = "RHO")]
+    pub density: f64,
+    /// Part id of the particles [default: 1].
+    #[arg(long, value_name = "ID", default_value_t = 1)]
+    pub part: u32,
+    /// Id of the first particle [default: 1].
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub first_id: u64,
+    /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing [default: 1.2].
+    #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
+    pub cslh: f64,
+    /// Output file: .k (LS-DYNA *NODE + *ELEMENT_SPH) or .vtu.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+}
+
+/// `sph generate revolve`.
+#[derive(Debug, Args)]
+pub struct RevolveArgs {
+    /// CSV of r,z points (an optional header line): a closed polygon in r >= 0.
+    #[arg(long, value_name = "FILE.csv")]
+    pub profile: PathBuf,
+    /// Axis of revolution.
+    #[arg(long, value_enum)]
+    pub axis: Axis,
+    /// Particle spacing (length unit).
+    #[arg(long, value_name = "D")]
+    pub spacing: f64,
+    /// Density (mass / length³).
+    #[arg(long, value_name = "RHO")]
+    pub density: f64,
+    /// Sector angle in degrees [default: 360].
+    #[arg(long, value_name = "DEG", default_value_t = 360.0)]
+    pub angle: f64,
+    /// Output file: .k or .vtu.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+}
+
+/// A coordinate axis.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Axis {
+    /// The x axis.
+    X,
+    /// The y axis.
+    Y,
+    /// The z axis.
+    Z,
+}
+
+/// `sph convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// Input: a hexahedral mesh (.vtk, .vtu, .k with *ELEMENT_SOLID) or particles (.k with *ELEMENT_SPH, sph .vtu).
+    pub input: PathBuf,
+    /// Density (mass / length^3), for meshes and for particles given by volume.
+    #[arg(long, value_name = "RHO")]
+    pub density: Option<f64>,
+    /// n: n³ particles per hexahedron [default: 1, the element centre].
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub per_element: u32,
+    /// Output file: .k or .vtu.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+}
+
+/// `sph info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// A particle file (.k, .vtu), a case (.json) or a run folder.
+    pub file: PathBuf,
+    /// CSLH used for the neighbour and Shepard measures [default: 1.2].
+    #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
+    pub cslh: f64,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,42 @@
+//! How a command fails: bad input (exit 2) or a failed run (exit 1).
+
+use std::fmt;
+
+/// Exit code for a run that failed after it started.
+pub const RUN_FAILED: u8 = 1;
+/// Exit code for input that cannot be run.
+pub const BAD_INPUT: u8 = 2;
+
+/// An error with the exit code it maps to.
+#[derive(Debug)]
+pub struct Failure {
+    /// Process exit code.
+    pub code: u8,
+    /// What went wrong, with context.
+    pub error: anyhow::Error,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{:#}", self.error)
+    }
+}
+
+/// Bad input: exit 2.
+pub fn bad_input(error: impl Into<anyhow::Error>) -> Failure {
+    Failure {
+        code: BAD_INPUT,
+        error: error.into(),
+    }
+}
+
+/// A run that failed: exit 1.
+pub fn run_failed(error: impl Into<anyhow::Error>) -> Failure {
+    Failure {
+        code: RUN_FAILED,
+        error: error.into(),
+    }
+}
+
+/// Result of a command.
+pub type CmdResult<T = ()> = Result<T, Failure>;

@@ -1,0 +1,81 @@
+//! `sph generate cube | revolve`.
+
+use anyhow::anyhow;
+use sph_prepost::lattice::BoxLattice;
+
+use crate::cli::{CubeArgs, GenerateCommand};
+use crate::failure::{bad_input, CmdResult};
+use crate::particle_io::write_particles;
+
+/// Entry point of `sph generate`.
+pub fn generate(cmd: &GenerateCommand, quiet: bool) -> CmdResult {
+    match cmd {
+        GenerateCommand::Cube(a) => cube(a, quiet),
+        GenerateCommand::Revolve(_) => Err(bad_input(anyhow!(
+            "not supported yet: revolved profiles (sph generate revolve)"
+        ))),
+    }
+}
+
+fn cube(a: &CubeArgs, quiet: bool) -> CmdResult {
+    if a.min.len() != a.max.len() {
+        return Err(bad_input(anyhow!(
+            "--min has {} coordinates but --max has {}",
+            a.min.len(),
+            a.max.len()
+        )));
+    }
+    if !(a.density.is_finite() && a.density > 0.0) {
+        return Err(bad_input(anyhow!(
+            "--density {}: expected a positive density",
+            a.density
+        )));
+    }
+    if !(a.cslh.is_finite() && a.cslh > 0.0) {
+        return Err(bad_input(anyhow!(
+            "--cslh {}: expected a positive factor",
+            a.cslh
+        )));
+    }
+    if a.part == 0 {
+        return Err(bad_input(anyhow!("--part must be a positive part id")));
+    }
+    let dim = a.min.len();
+    if !(1..=3).contains(&dim) {
+        return Err(bad_input(anyhow!(
+            "--min and --max need 1, 2 or 3 coordinates, got {dim}"
+        )));
+    }
+    let mut min = [0.0; 3];
+    let mut max = [0.0; 3];
+    min[..dim].copy_from_slice(&a.min);
+    max[..dim].copy_from_slice(&a.max);
+    let lattice =
+        BoxLattice::with_spacing(dim, min, max, a.spacing).map_err(|e| bad_input(anyhow!(e)))?;
+    let d = lattice.spacing();
+    for (axis, da) in d.iter().take(dim).enumerate() {
+        if ((da - a.spacing) / a.spacing).abs() > 1e-9 {
+            log::warn!(
+                "spacing along axis {axis} adjusted from {} to {da} so that {} cells fill the box",
+                a.spacing,
+                lattice.counts[axis]
+            );
+        }
+    }
+    let set = lattice.generate(a.density, a.part, a.first_id);
+    write_particles(&a.output, &set, a.cslh, "sph generate cube")?;
+    if !quiet {
+        println!(
+            "{} particles ({}), total mass {:e}, written to {}",
+            set.len(),
+            lattice.counts[..dim]
+                .iter()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(" x "),
+            set.total_mass(),
+            a.output.display()
+        );
+    }
+    Ok(())
+}

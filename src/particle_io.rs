@@ -1,0 +1,182 @@
+//! Particle files by extension: `.k` (LS-DYNA `*NODE` + `*ELEMENT_SPH`) and `.vtu` (sph's VTK layout).
+//! `.h5` answers "not supported yet".
+
+use std::path::Path;
+
+use anyhow::anyhow;
+use sph_post::{Field, FieldValues, Frame};
+use sph_prepost::keyword::{read_deck, read_sph_particles, write_particle_deck, DeckSection};
+use sph_prepost::ParticleSet;
+
+use crate::failure::{bad_input, run_failed, CmdResult};
+
+fn ext(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
+/// Writes a particle set; h = `cslh` × spacing goes into `.vtu` files and the `*SECTION_SPH` of decks.
+pub fn write_particles(path: &Path, set: &ParticleSet, cslh: f64, title: &str) -> CmdResult {
+    match ext(path).as_str() {
+        "k" | "key" | "dyn" => write_particle_deck(
+            path,
+            set,
+            title,
+            DeckSection {
+                cslh,
+                ..DeckSection::default()
+            },
+        )
+        .map_err(|e| run_failed(anyhow!(e))),
+        "vtu" => {
+            let n = set.len();
+            let f = |name: &str, data: Vec<f64>| Field {
+                name: name.into(),
+                values: FieldValues::F64 {
+                    components: 1,
+                    data,
+                },
+            };
+            let frame = Frame {
+                time: 0.0,
+                step: 0,
+                points: set.x.clone(),
+                fields: vec![
+                    Field {
+                        name: "id".into(),
+                        values: FieldValues::I64(set.ids.iter().map(|&i| i as i64).collect()),
+                    },
+                    Field {
+                        name: "part".into(),
+                        values: FieldValues::I32(set.parts.iter().map(|&p| p as i32).collect()),
+                    },
+                    f("mass", set.mass.clone()),
+                    f("volume", set.volume.clone()),
+                    f(
+                        "density",
+                        (0..n)
+                            .map(|i| {
+                                if set.volume[i] > 0.0 {
+                                    set.mass[i] / set.volume[i]
+                                } else {
+                                    0.0
+                                }
+                            })
+                            .collect(),
+                    ),
+                    f(
+                        "smoothing_length",
+                        set.spacing.iter().map(|s| cslh * s).collect(),
+                    ),
+                ],
+            };
+            sph_post::write_vtu(path, &frame, sph_post::Encoding::default())
+                .map_err(|e| run_failed(anyhow!(e)))
+        }
+        "h5" => Err(bad_input(anyhow!(
+            "{}: not supported yet: HDF5 particle files",
+            path.display()
+        ))),
+        other => Err(bad_input(anyhow!(
+            "{}: unknown output type `.{other}`; expected .k or .vtu",
+            path.display()
+        ))),
+    }
+}
+
+/// Whether a deck holds solid elements (a mesh to convert) rather than SPH particles.
+pub fn deck_has_solids(deck: &sph_prepost::keyword::Deck) -> bool {
+    deck.find("ELEMENT_SOLID").next().is_some()
+}
+
+/// Reads a particle file. `density` resolves particles given by volume and sets volumes from masses.
+pub fn read_particles(path: &Path, density: Option<f64>) -> CmdResult<ParticleSet> {
+    match ext(path).as_str() {
+        "k" | "key" | "dyn" => {
+            let deck = read_deck(path).map_err(|e| bad_input(anyhow!(e)))?;
+            if deck.find("ELEMENT_SPH").next().is_none() {
+                if deck_has_solids(&deck) {
+                    return Err(bad_input(anyhow!(
+                        "{}: not supported yet: hexahedral meshes (*ELEMENT_SOLID) — conversion to particles comes with the pre-processor work",
+                        path.display()
+                    )));
+                }
+                return Err(bad_input(anyhow!(
+                    "{}: no *ELEMENT_SPH particles in this deck",
+                    path.display()
+                )));
+            }
+            let raw = read_sph_particles(&deck).map_err(|e| bad_input(anyhow!(e)))?;
+            let mut set = raw
+                .into_set(|_| density)
+                .map_err(|e| bad_input(anyhow!(e)))?;
+            set.dim = infer_dim(&set);
+            fix_spacing(&mut set);
+            Ok(set)
+        }
+        "vtu" => {
+            let frame = sph_post::read_vtu(path).map_err(|e| bad_input(anyhow!(e)))?;
+            let n = frame.points.len();
+            let f64s = |name: &str| match frame.field(name) {
+                Some(FieldValues::F64 {
+                    components: 1,
+                    data,
+                }) => Some(data.clone()),
+                _ => None,
+            };
+            let mass = f64s("mass")
+                .ok_or_else(|| bad_input(anyhow!("{}: no `mass` point data", path.display())))?;
+            let ids: Vec<u64> = match frame.field("id") {
+                Some(FieldValues::I64(v)) => v.iter().map(|&i| i as u64).collect(),
+                _ => (1..=n as u64).collect(),
+            };
+            let parts: Vec<u32> = match frame.field("part") {
+                Some(FieldValues::I32(v)) => v.iter().map(|&p| p as u32).collect(),
+                _ => vec![1; n],
+            };
+            let volume = f64s("volume")
+                .or_else(|| f64s("density").map(|rho| (0..n).map(|i| mass[i] / rho[i]).collect()))
+                .unwrap_or_else(|| vec![0.0; n]);
+            let mut set = ParticleSet::new(3);
+            for i in 0..n {
+                set.push(ids[i], parts[i], frame.points[i], mass[i], volume[i], 0.0);
+            }
+            set.dim = infer_dim(&set);
+            fix_spacing(&mut set);
+            Ok(set)
+        }
+        "h5" => Err(bad_input(anyhow!(
+            "{}: not supported yet: HDF5 particle files",
+            path.display()
+        ))),
+        other => Err(bad_input(anyhow!(
+            "{}: unknown particle file type `.{other}`; expected .k or .vtu",
+            path.display()
+        ))),
+    }
+}
+
+/// 3-D unless every z (and y) is zero.
+fn infer_dim(set: &ParticleSet) -> usize {
+    let zero = |a: usize| set.x.iter().all(|p| p[a] == 0.0);
+    if !zero(2) {
+        3
+    } else if !zero(1) {
+        2
+    } else if set.len() > 1 {
+        1
+    } else {
+        3
+    }
+}
+
+fn fix_spacing(set: &mut ParticleSet) {
+    let d = set.dim as f64;
+    for i in 0..set.len() {
+        if set.volume[i] > 0.0 {
+            set.spacing[i] = set.volume[i].powf(1.0 / d);
+        }
+    }
+}

@@ -1,0 +1,348 @@
+//! `sph run CASE`: load and check the case, build the model, then step it, writing frames at the output
+//! interval, the history, the resolved case and the summary. Nothing is written before the case has passed
+//! every check, so bad input never touches an earlier run's output.
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use anyhow::anyhow;
+use indicatif::{ProgressBar, ProgressStyle};
+use sph_core::{Diagnostics, Simulation};
+use sph_post::summary::{fnv1a_hex, EnergySummary, MomentumSummary};
+use sph_post::{Encoding, Frame, History, Summary};
+use sph_prepost::case::{build_model, load_case, LoadedCase};
+use sph_prepost::PrepostError;
+
+use crate::cli::RunArgs;
+use crate::failure::{bad_input, run_failed, CmdResult};
+use crate::output_dir;
+
+/// Maps a pre-processor error to exit code 2 (bad input, including "not supported yet").
+pub fn input_error(e: PrepostError) -> crate::failure::Failure {
+    bad_input(anyhow!(e))
+}
+
+/// Entry point of `sph run`.
+pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
+    let ext = args
+        .case
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if ext == "k" || ext == "key" || ext == "dyn" {
+        return Err(bad_input(anyhow!(
+            "{}: not supported yet: running LS-DYNA keyword decks directly; write a JSON case (docs/case-file.md) \
+             that reads the particles with a `particles` geometry",
+            args.case.display()
+        )));
+    }
+    let mut loaded = load_case(&args.case).map_err(input_error)?;
+    if let Some(t) = args.end_time {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(bad_input(anyhow!(
+                "--end-time {t}: expected a positive time"
+            )));
+        }
+        loaded.case.control.end_time = t;
+    }
+    for (k, f) in loaded.case.output.formats.iter().enumerate() {
+        if f == "h5" {
+            let what = if cfg!(feature = "hdf5") {
+                "not supported yet: HDF5 particle output".to_string()
+            } else {
+                "HDF5 output needs sph built with `--features hdf5`".to_string()
+            };
+            return Err(bad_input(anyhow!(
+                "{}: at `output.formats[{k}]`: {what}",
+                args.case.display()
+            )));
+        }
+    }
+    if let Some(n) = args.threads {
+        if n == 0 {
+            return Err(bad_input(anyhow!("--threads must be at least 1")));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| run_failed(anyhow!("cannot start {n} threads: {e}")))?;
+    }
+    match loaded.case.control.idim {
+        1 => run_dim::<1>(&loaded, args, quiet),
+        2 => run_dim::<2>(&loaded, args, quiet),
+        _ => run_dim::<3>(&loaded, args, quiet),
+    }
+}
+
+fn write_json(path: &Path, value: &impl serde::Serialize) -> CmdResult {
+    let text = serde_json::to_string_pretty(value)
+        .map_err(|e| run_failed(anyhow!("{}: {e}", path.display())))?;
+    sph_post::atomic::write_bytes(path, format!("{text}\n").as_bytes())
+        .map_err(|e| run_failed(anyhow!(e)))
+}
+
+struct Writer<'a> {
+    dir: &'a Path,
+    fields: Vec<&'a str>,
+    ghosts: bool,
+    encoding: Encoding,
+    pvd: Vec<(f64, String)>,
+    history: History,
+}
+
+impl Writer<'_> {
+    fn frame<const D: usize>(&mut self, sim: &Simulation<D>) -> CmdResult {
+        let n_real = sim.n_particles();
+        let n = if self.ghosts {
+            n_real + sim.n_ghosts()
+        } else {
+            n_real
+        };
+        let frame = Frame::from_particles(
+            sim.model(),
+            sim.particles(),
+            n,
+            n_real,
+            sim.time(),
+            sim.step_count(),
+            &self.fields,
+        );
+        let name = format!("particles_{:05}.vtu", self.pvd.len());
+        sph_post::write_vtu(&self.dir.join(&name), &frame, self.encoding)
+            .map_err(|e| run_failed(anyhow!(e)))?;
+        self.pvd.push((sim.time(), name));
+        sph_post::pvd::write_pvd(&self.dir.join("particles.pvd"), &self.pvd)
+            .map_err(|e| run_failed(anyhow!(e)))?;
+        self.history
+            .write(&self.dir.join("history.csv"))
+            .map_err(|e| run_failed(anyhow!(e)))
+    }
+}
+
+fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> CmdResult {
+    let built = build_model::<D>(loaded).map_err(input_error)?;
+    for w in &built.warnings {
+        log::warn!("{w}");
+    }
+    let mut sim = Simulation::<D>::new(built.model)
+        .map_err(|e| bad_input(anyhow!("{}: {e}", loaded.path.display())))?;
+    let dir = args
+        .output
+        .clone()
+        .unwrap_or_else(|| output_dir::default_for(&loaded.path));
+    output_dir::prepare(&dir, args.overwrite)?;
+    let case = &loaded.case;
+    write_json(&dir.join("resolved_case.json"), case)?;
+    let case_hash = fnv1a_hex(serde_json::to_string(case).unwrap_or_default().as_bytes());
+    let end_time = case.control.end_time;
+    let interval = case.output.interval.unwrap_or(end_time / 20.0);
+    let history_interval = case.output.history_interval;
+    let fields: Vec<&str> = case
+        .output
+        .fields
+        .as_ref()
+        .map(|f| f.iter().map(|s| s.as_str()).collect())
+        .unwrap_or_else(|| sph_post::ALL_FIELDS.to_vec());
+    let mut writer = Writer {
+        dir: &dir,
+        fields,
+        ghosts: case.output.ghosts,
+        encoding: if case.output.compression == "none" {
+            Encoding::Raw
+        } else {
+            Encoding::default()
+        },
+        pvd: Vec::new(),
+        history: History::default(),
+    };
+    let d0 = sim.diagnostics();
+    let scale: f64 = {
+        let p = sim.particles();
+        (0..sim.n_particles())
+            .map(|i| p.mass[i] * p.v[i].norm())
+            .sum()
+    };
+    writer.history.record(d0);
+    writer.frame(&sim)?;
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(1000);
+        b.set_style(
+            ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} ETA {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    };
+    let n = sim.n_particles();
+    let started = Instant::now();
+    let mut next_output = interval;
+    let mut next_history = history_interval;
+    let mut last = d0;
+    let mut failure: Option<String> = None;
+    let mut last_draw = Instant::now();
+    // the energy scale for the relative drift: the largest |kinetic| + |internal| + |potential| seen
+    let magnitude = |d: &Diagnostics| d.kinetic.abs() + d.internal.abs() + d.potential.abs();
+    let mut energy_scale = magnitude(&d0);
+    while sim.time() < end_time * (1.0 - 1e-12) {
+        sim.limit_dt(end_time - sim.time());
+        match sim.step() {
+            Ok(d) => {
+                energy_scale = energy_scale.max(magnitude(&d));
+                last = d;
+            }
+            Err(e) => {
+                failure = Some(e.to_string());
+                break;
+            }
+        }
+        let t = sim.time();
+        if history_interval == 0.0 || t >= next_history {
+            writer.history.record(last);
+            while next_history <= t {
+                next_history += history_interval.max(f64::MIN_POSITIVE);
+                if history_interval == 0.0 {
+                    break;
+                }
+            }
+        }
+        if t >= next_output * (1.0 - 1e-12) && t < end_time * (1.0 - 1e-12) {
+            writer.frame(&sim)?;
+            while next_output <= t * (1.0 + 1e-12) {
+                next_output += interval;
+            }
+        }
+        if last_draw.elapsed() > Duration::from_millis(100) {
+            last_draw = Instant::now();
+            bar.set_position((1000.0 * t / end_time) as u64);
+            bar.set_message(format!(
+                "t={t:.3e}/{end_time:.3e} step {} dt={:.2e} N={n}",
+                sim.step_count(),
+                sim.dt()
+            ));
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let scale = {
+        let p = sim.particles();
+        let end: f64 = (0..n).map(|i| p.mass[i] * p.v[i].norm()).sum();
+        scale.max(end)
+    };
+    if writer.history.rows.last().map(|r| r.step) != Some(last.step) {
+        writer.history.record(last);
+    }
+    // the final (or last good) state
+    writer.frame(&sim)?;
+    let times = sim.phase_times();
+    let mut phases = BTreeMap::new();
+    phases.insert("eos_ghosts".to_string(), times.eos_ghosts.as_secs_f64());
+    phases.insert("neighbours".to_string(), times.neighbours.as_secs_f64());
+    phases.insert("interactions".to_string(), times.interactions.as_secs_f64());
+    phases.insert("update".to_string(), times.update.as_secs_f64());
+    let steps = sim.step_count();
+    let summary = make_summary(SummaryInput {
+        title: &case.title,
+        d0: &d0,
+        last: &last,
+        scale,
+        energy_scale,
+        steps,
+        wall,
+        particles: n,
+        warnings: built.warnings.clone(),
+        outputs: writer.pvd.iter().map(|(_, f)| f.clone()).collect(),
+        phases,
+        case_hash,
+        error: failure.clone(),
+    });
+    summary
+        .write(&dir.join("summary.json"))
+        .map_err(|e| run_failed(anyhow!(e)))?;
+    if log::log_enabled!(log::Level::Info) {
+        for (k, v) in &summary.phase_seconds {
+            log::info!("phase {k}: {v:.3} s");
+        }
+    }
+    if let Some(e) = failure {
+        return Err(run_failed(anyhow!(
+            "{}: the run stopped: {e}; the last good state is in {}",
+            loaded.path.display(),
+            dir.display()
+        )));
+    }
+    if !quiet {
+        println!(
+            "{} steps to t = {:.4e} in {:.2} s ({:.3e} particle-steps/s, {} particles); energy drift {:.2e}; output in {}",
+            steps,
+            sim.time(),
+            wall,
+            summary.particle_steps_per_second,
+            n,
+            summary.energy.relative_drift,
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+struct SummaryInput<'a> {
+    title: &'a str,
+    d0: &'a Diagnostics,
+    last: &'a Diagnostics,
+    scale: f64,
+    energy_scale: f64,
+    steps: u64,
+    wall: f64,
+    particles: usize,
+    warnings: Vec<String>,
+    outputs: Vec<String>,
+    phases: BTreeMap<String, f64>,
+    case_hash: String,
+    error: Option<String>,
+}
+
+fn make_summary(s: SummaryInput) -> Summary {
+    let dp: f64 = (0..3)
+        .map(|a| (s.last.momentum[a] - s.d0.momentum[a]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    Summary {
+        status: if s.error.is_some() {
+            "failed"
+        } else {
+            "completed"
+        }
+        .into(),
+        error: s.error,
+        title: s.title.to_string(),
+        steps: s.steps,
+        end_time: s.last.time,
+        wall_seconds: s.wall,
+        particle_steps_per_second: if s.wall > 0.0 {
+            s.particles as f64 * s.steps as f64 / s.wall
+        } else {
+            0.0
+        },
+        particles: s.particles,
+        threads: rayon::current_num_threads(),
+        energy: EnergySummary {
+            initial: s.d0.total,
+            r#final: s.last.total,
+            relative_drift: (s.last.total - s.d0.total) / s.energy_scale.max(1e-300),
+        },
+        momentum: MomentumSummary {
+            initial: s.d0.momentum,
+            r#final: s.last.momentum,
+            relative_change: dp / s.scale.max(1e-300),
+        },
+        warnings: s.warnings,
+        outputs: s.outputs,
+        phase_seconds: s.phases,
+        case_hash: s.case_hash,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+    }
+}

@@ -1,0 +1,420 @@
+//! The `sph` binary driven as a user would: help texts, exit codes, error messages, output folders,
+//! generate → info.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sph(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(args)
+        .output()
+        .expect("sph runs")
+}
+
+fn text(o: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+#[test]
+fn help_lists_every_command_and_option() {
+    let o = sph(&["--help"]);
+    assert!(o.status.success());
+    let (out, _) = text(&o);
+    for c in ["run", "generate", "convert", "info", "--verbose", "--quiet"] {
+        assert!(out.contains(c), "sph --help lacks {c}:\n{out}");
+    }
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["run", "--help"],
+            &[
+                "--output",
+                "--threads",
+                "--end-time",
+                "--overwrite",
+                "default",
+            ],
+        ),
+        (&["generate", "--help"], &["cube", "revolve"]),
+        (
+            &["generate", "cube", "--help"],
+            &[
+                "--min",
+                "--max",
+                "--spacing",
+                "--density",
+                "--part",
+                "--output",
+                "default",
+            ],
+        ),
+        (
+            &["generate", "revolve", "--help"],
+            &["--profile", "--axis", "--spacing", "--density", "--angle"],
+        ),
+        (
+            &["convert", "--help"],
+            &["--density", "--per-element", "--output"],
+        ),
+        (&["info", "--help"], &["--cslh", "--json"]),
+    ];
+    for (args, words) in cases {
+        let o = sph(args);
+        assert!(o.status.success(), "{args:?}");
+        let (out, _) = text(&o);
+        for w in *words {
+            assert!(
+                out.contains(w),
+                "`sph {}` lacks {w}:\n{out}",
+                args.join(" ")
+            );
+        }
+    }
+}
+
+const GOOD: &str = r#"{
+  "schema_version": 1,
+  "title": "water block",
+  "control": { "idim": 2, "end_time": 0.001 },
+  "parts": [
+    {
+      "id": 1,
+      "geometry": { "box": { "min": [0, 0], "max": [0.1, 0.1], "spacing": 0.01 } },
+      "material": { "model": "null", "ro": 1000.0 },
+      "eos": { "model": "murnaghan", "gamma": 7, "c0": 20 }
+    }
+  ]
+}"#;
+
+fn bad_case(dir: &Path, name: &str, json: &str) -> (i32, String) {
+    let p = dir.join(format!("{name}.json"));
+    std::fs::write(&p, json).expect("write case");
+    let o = sph(&["run", p.to_str().expect("utf-8"), "-q"]);
+    let (_, err) = text(&o);
+    assert!(!err.contains("panicked"), "{name}: panic\n{err}");
+    assert!(
+        err.contains(&format!("{name}.json")),
+        "{name}: the message does not name the file:\n{err}"
+    );
+    (o.status.code().unwrap_or(-1), err)
+}
+
+#[test]
+fn bad_case_files_exit_2_with_file_and_json_path() {
+    let dir = temp_dir("bad");
+    let cases = [
+        (
+            "unknown_field",
+            GOOD.replace("\"title\"", "\"titel\""),
+            "titel",
+        ),
+        (
+            "wrong_type",
+            GOOD.replace("\"end_time\": 0.001", "\"end_time\": \"soon\""),
+            "control.end_time",
+        ),
+        (
+            "missing_field",
+            GOOD.replace("\"end_time\": 0.001", "\"iform\": 0"),
+            "end_time",
+        ),
+        (
+            "negative_density",
+            GOOD.replace("1000.0", "-1000.0"),
+            "parts[0].material.ro",
+        ),
+        (
+            "missing_mesh",
+            GOOD.replace(
+                r#""box": { "min": [0, 0], "max": [0.1, 0.1], "spacing": 0.01 }"#,
+                r#""mesh": { "file": "no_such_mesh.k" }"#,
+            ),
+            "parts[0].geometry.mesh.file",
+        ),
+        (
+            "duplicate_part",
+            GOOD.replace(
+                "  ]\n}",
+                &format!(
+                    ",{}\n  ]\n}}",
+                    &GOOD[GOOD.find("    {").unwrap()..GOOD.rfind("    }").unwrap() + 5]
+                ),
+            ),
+            "parts[1].id",
+        ),
+        ("truncated", GOOD[..GOOD.len() / 2].to_string(), "line"),
+        (
+            "bad_iform",
+            GOOD.replace("\"idim\": 2,", "\"idim\": 2, \"iform\": 11,"),
+            "control.iform",
+        ),
+        (
+            "bad_gravity",
+            GOOD.replace("\"idim\": 2,", "\"idim\": 2, \"gravity\": [0, -9.81, 1],"),
+            "control.gravity[2]",
+        ),
+    ];
+    for (name, json, needle) in cases {
+        let (code, err) = bad_case(&dir, name, &json);
+        assert_eq!(code, 2, "{name}: exit code\n{err}");
+        assert!(
+            err.contains(needle),
+            "{name}: the message lacks `{needle}`:\n{err}"
+        );
+    }
+    // truncated JSON names line and column
+    let (_, err) = bad_case(&dir, "truncated", &GOOD[..GOOD.len() / 2]);
+    assert!(err.contains("column"), "{err}");
+    // unsupported physics says so, and never runs something else
+    let (code, err) = bad_case(
+        &dir,
+        "elastic",
+        &GOOD.replace(
+            r#""model": "null", "ro": 1000.0"#,
+            r#""model": "elastic", "ro": 1000.0, "e": 1e6, "pr": 0.3"#,
+        ),
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("not supported yet") && err.contains("elastic"),
+        "{err}"
+    );
+    let (code, err) = bad_case(
+        &dir,
+        "renormalised",
+        &GOOD.replace("\"idim\": 2,", "\"idim\": 2, \"iform\": 1,"),
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("not supported yet") && err.contains("IFORM 1"),
+        "{err}"
+    );
+    // no output folder was made for any of them
+    assert!(!dir.join("negative_density").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn run_writes_its_outputs_and_refuses_foreign_folders() {
+    let dir = temp_dir("run");
+    let case = dir.join("block.json");
+    std::fs::write(&case, GOOD).expect("write");
+    let o = sph(&["run", case.to_str().expect("utf-8"), "-q"]);
+    let (_, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    let out = dir.join("block");
+    for f in [
+        "particles.pvd",
+        "particles_00000.vtu",
+        "history.csv",
+        "resolved_case.json",
+        "summary.json",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    for k in [
+        "steps",
+        "end_time",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "particles",
+        "energy",
+        "momentum",
+        "warnings",
+        "version",
+    ] {
+        assert!(summary.get(k).is_some(), "summary lacks {k}");
+    }
+    assert_eq!(summary["particles"], 100);
+    assert!((summary["end_time"].as_f64().unwrap_or(0.0) - 0.001).abs() < 1e-15);
+    let resolved: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("resolved_case.json")).expect("resolved"),
+    )
+    .expect("json");
+    // every default filled in
+    assert_eq!(resolved["control"]["tssfac"].as_f64(), Some(0.3));
+    assert_eq!(resolved["parts"][0]["section"]["cslh"].as_f64(), Some(1.2));
+    assert_eq!(
+        resolved["control"]["viscosity"]["alpha"].as_f64(),
+        Some(0.06)
+    );
+    // a second run into the same folder is fine: it only holds run output
+    assert!(sph(&["run", case.to_str().expect("utf-8"), "-q"])
+        .status
+        .success());
+    // a folder with someone else's file is refused and left alone
+    std::fs::write(out.join("notes.txt"), "mine").expect("write");
+    let o = sph(&["run", case.to_str().expect("utf-8"), "-q"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("notes.txt"));
+    assert!(
+        out.join("summary.json").is_file(),
+        "earlier output was destroyed"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).expect("kept"),
+        "mine"
+    );
+    // unless asked
+    assert!(
+        sph(&["run", case.to_str().expect("utf-8"), "-q", "--overwrite"])
+            .status
+            .success()
+    );
+    assert!(out.join("notes.txt").is_file());
+    // bad input never touches earlier output
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, GOOD.replace("1000.0", "0.0")).expect("write");
+    let before = std::fs::read(out.join("summary.json")).expect("read");
+    let o = sph(&[
+        "run",
+        bad.to_str().expect("utf-8"),
+        "-o",
+        out.to_str().expect("utf-8"),
+        "--overwrite",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read(out.join("summary.json")).expect("read"),
+        before
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn number_after(out: &str, key: &str) -> f64 {
+    let line = out
+        .lines()
+        .find(|l| l.starts_with(key))
+        .unwrap_or_else(|| panic!("no `{key}` in\n{out}"));
+    line[key.len()..]
+        .split_whitespace()
+        .next()
+        .unwrap_or("")
+        .parse()
+        .unwrap_or(f64::NAN)
+}
+
+#[test]
+fn generate_cube_then_info_reports_what_was_asked() {
+    let dir = temp_dir("gen");
+    for (ext, dims) in [("k", "3"), ("vtu", "3"), ("k", "2")] {
+        let out = dir.join(format!("cube{dims}.{ext}"));
+        let out_s = out.to_str().expect("utf-8");
+        let (min, max) = if dims == "3" {
+            ("-1,0,0", "1,0.5,0.25")
+        } else {
+            ("-1,0", "1,0.5")
+        };
+        let o = sph(&[
+            "generate",
+            "cube",
+            "--min",
+            min,
+            "--max",
+            max,
+            "--spacing",
+            "0.05",
+            "--density",
+            "7850",
+            "-o",
+            out_s,
+        ]);
+        assert!(o.status.success(), "{}", text(&o).1);
+        let o = sph(&["info", out_s]);
+        let (info, err) = text(&o);
+        assert!(o.status.success(), "{err}");
+        let (n, volume) = if dims == "3" {
+            (40 * 10 * 5, 2.0 * 0.5 * 0.25)
+        } else {
+            (40 * 10, 2.0 * 0.5)
+        };
+        assert_eq!(number_after(&info, "particles:") as usize, n, "{info}");
+        let mass = number_after(&info, "total mass:");
+        assert!((mass - 7850.0 * volume).abs() < 1e-9 * mass, "{info}");
+        let bb = info
+            .lines()
+            .find(|l| l.starts_with("bounding box:"))
+            .expect("bbox");
+        assert!(bb.contains("[-9.75e-1, 2.5e-2"), "{bb}");
+        assert!(info.contains("lattice: regular"), "{info}");
+        // JSON form agrees
+        let o = sph(&["info", out_s, "--json"]);
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        assert_eq!(v["particles"], n);
+        assert_eq!(v["regular"], true);
+    }
+    // bad numbers are errors, not panics
+    let o = sph(&[
+        "generate",
+        "cube",
+        "--min",
+        "0,0",
+        "--max",
+        "1",
+        "--spacing",
+        "0.1",
+        "--density",
+        "1",
+        "-o",
+        "x.k",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = sph(&[
+        "generate",
+        "cube",
+        "--min",
+        "0",
+        "--max",
+        "1",
+        "--spacing",
+        "-0.1",
+        "--density",
+        "1",
+        "-o",
+        "x.k",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!text(&o).1.contains("panicked"));
+    let o = sph(&["info", dir.join("nothing.k").to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn decks_and_missing_features_say_not_supported_yet() {
+    let dir = temp_dir("unsupported");
+    let deck = dir.join("deck.k");
+    std::fs::write(&deck, "*KEYWORD\n*END\n").expect("write");
+    let o = sph(&["run", deck.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("not supported yet"));
+    let o = sph(&[
+        "generate",
+        "revolve",
+        "--profile",
+        "p.csv",
+        "--axis",
+        "z",
+        "--spacing",
+        "0.1",
+        "--density",
+        "1",
+        "-o",
+        "x.k",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("not supported yet"));
+    std::fs::remove_dir_all(&dir).ok();
+}
