@@ -145,9 +145,15 @@ pub struct ConvertArgs {
     /// Density (mass / length^3), for meshes and for particles given by volume.
     #[arg(long, value_name = "RHO")]
     pub density: Option<f64>,
-    /// n: n³ particles per hexahedron [default: 1, the element centre].
+    /// n: n³ particles per hexahedron, each with the exact volume of its sub-cell [default: 1, the element centre].
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub per_element: u32,
+    /// Extra folder to look for *INCLUDE files of a .k mesh in (repeatable).
+    #[arg(long, value_name = "DIR")]
+    pub include_path: Vec<PathBuf>,
+    /// CSLH for h = CSLH × particle spacing in the output [default: 1.2].
+    #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
+    pub cslh: f64,
     /// Output file: .k or .vtu.
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,

@@ -1,10 +1,11 @@
-//! `sph convert`: particles between formats; hexahedral meshes to particles (not supported yet).
+//! `sph convert`: hexahedral meshes to particles (n³ per element, exact volumes), and particles between
+//! formats.
 
 use anyhow::anyhow;
 
 use crate::cli::ConvertArgs;
 use crate::failure::{bad_input, CmdResult};
-use crate::particle_io::{read_particles, write_particles};
+use crate::particle_io::{is_mesh, read_particles, write_particles};
 
 /// Entry point of `sph convert`.
 pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
@@ -15,16 +16,10 @@ pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
             )));
         }
     }
-    let ext = a
-        .input
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if ext == "vtk" {
+    if !(a.cslh.is_finite() && a.cslh > 0.0) {
         return Err(bad_input(anyhow!(
-            "{}: not supported yet: hexahedral meshes from legacy VTK files",
-            a.input.display()
+            "--cslh {}: expected a positive factor",
+            a.cslh
         )));
     }
     if !a.input.is_file() {
@@ -33,16 +28,51 @@ pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
             a.input.display()
         )));
     }
-    let set = read_particles(&a.input, a.density)?;
-    if a.per_element != 1 {
-        log::warn!(
-            "--per-element applies to meshes only; {} holds particles",
-            a.input.display()
-        );
-    }
-    write_particles(&a.output, &set, 1.2, "sph convert")?;
+    let set = if is_mesh(&a.input)? {
+        if !(1..=10).contains(&a.per_element) {
+            return Err(bad_input(anyhow!(
+                "--per-element {}: expected 1 to 10",
+                a.per_element
+            )));
+        }
+        let rho = a.density.ok_or_else(|| {
+            bad_input(anyhow!(
+                "{}: converting a mesh needs --density",
+                a.input.display()
+            ))
+        })?;
+        let mesh = sph_prepost::mesh::read_mesh_with(&a.input, &a.include_path)
+            .map_err(|e| bad_input(anyhow!(e)))?;
+        for s in &mesh.skipped {
+            log::warn!("{}: {s} ignored", a.input.display());
+        }
+        let set = sph_prepost::mesh::hex_to_particles(&mesh, a.per_element, |_| rho, 1, |_| true)
+            .map_err(|e| bad_input(anyhow!(e)))?;
+        if set.is_empty() {
+            return Err(bad_input(anyhow!(
+                "{}: no hexahedra to convert",
+                a.input.display()
+            )));
+        }
+        set
+    } else {
+        if a.per_element != 1 {
+            log::warn!(
+                "--per-element applies to meshes only; {} holds particles",
+                a.input.display()
+            );
+        }
+        read_particles(&a.input, a.density)?
+    };
+    write_particles(&a.output, &set, a.cslh, "sph convert")?;
     if !quiet {
-        println!("{} particles written to {}", set.len(), a.output.display());
+        println!(
+            "{} particles, total mass {:e}, total volume {:e}, written to {}",
+            set.len(),
+            set.total_mass(),
+            set.total_volume(),
+            a.output.display()
+        );
     }
     Ok(())
 }

@@ -6,40 +6,67 @@ use sph_prepost::regularity::regularity;
 
 use crate::cli::InfoArgs;
 use crate::failure::{bad_input, CmdResult};
-use crate::particle_io::read_particles;
+use crate::particle_io::{is_mesh, read_particles};
 
-/// Entry point of `sph info`.
+/// Entry point of `sph info`: the report goes to stdout in one write (a closed pipe is not an error).
 pub fn info(a: &InfoArgs) -> CmdResult {
+    let text = report(a)?;
+    let mut out = std::io::stdout().lock();
+    let _ = std::io::Write::write_all(&mut out, text.as_bytes());
+    Ok(())
+}
+
+macro_rules! say {
+    ($o:ident, $($t:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($o, $($t)*);
+    }};
+}
+
+fn report(a: &InfoArgs) -> CmdResult<String> {
+    let mut o = String::new();
     let path = &a.file;
     if path.is_dir() {
         let summary = path.join("summary.json");
         let s = sph_post::Summary::read(&summary).map_err(|e| bad_input(anyhow!(e)))?;
         if a.json {
-            println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
+            say!(
+                o,
+                "{}",
+                serde_json::to_string_pretty(&s).unwrap_or_default()
+            );
         } else {
-            println!("run: {} ({})", s.title, s.status);
+            say!(o, "run: {} ({})", s.title, s.status);
             if let Some(e) = &s.error {
-                println!("error: {e}");
+                say!(o, "error: {e}");
             }
-            println!("particles: {}", s.particles);
-            println!("steps: {} to t = {:e}", s.steps, s.end_time);
-            println!(
+            say!(o, "particles: {}", s.particles);
+            say!(o, "steps: {} to t = {:e}", s.steps, s.end_time);
+            say!(
+                o,
                 "wall time: {:.3} s, {:.3e} particle-steps/s on {} thread(s)",
-                s.wall_seconds, s.particle_steps_per_second, s.threads
+                s.wall_seconds,
+                s.particle_steps_per_second,
+                s.threads
             );
-            println!(
+            say!(
+                o,
                 "energy: initial {:e}, final {:e}, relative drift {:.3e}",
-                s.energy.initial, s.energy.r#final, s.energy.relative_drift
+                s.energy.initial,
+                s.energy.r#final,
+                s.energy.relative_drift
             );
-            println!(
+            say!(
+                o,
                 "momentum: initial {:?}, final {:?}",
-                s.momentum.initial, s.momentum.r#final
+                s.momentum.initial,
+                s.momentum.r#final
             );
             for w in &s.warnings {
-                println!("warning: {w}");
+                say!(o, "warning: {w}");
             }
         }
-        return Ok(());
+        return Ok(o);
     }
     if !path.is_file() {
         return Err(bad_input(anyhow!(
@@ -55,15 +82,19 @@ pub fn info(a: &InfoArgs) -> CmdResult {
     if ext == "json" {
         let loaded = sph_prepost::case::load_case(path).map_err(|e| bad_input(anyhow!(e)))?;
         let c = &loaded.case;
-        println!(
+        say!(
+            o,
             "case: {} (schema {}, {}-D, IFORM {})",
-            c.title, c.schema_version, c.control.idim, c.control.iform
+            c.title,
+            c.schema_version,
+            c.control.idim,
+            c.control.iform
         );
-        println!("end time: {:e}", c.control.end_time);
+        say!(o, "end time: {:e}", c.control.end_time);
         for p in &c.parts {
-            println!("part {}: {}", p.id, p.name);
+            say!(o, "part {}: {}", p.id, p.name);
         }
-        return Ok(());
+        return Ok(o);
     }
     if !(a.cslh.is_finite() && a.cslh > 0.0) {
         return Err(bad_input(anyhow!(
@@ -71,7 +102,29 @@ pub fn info(a: &InfoArgs) -> CmdResult {
             a.cslh
         )));
     }
-    let set = read_particles(path, None)?;
+    let set = if is_mesh(path)? {
+        let mesh = sph_prepost::mesh::read_mesh(path).map_err(|e| bad_input(anyhow!(e)))?;
+        let set = sph_prepost::mesh::hex_to_particles(&mesh, 1, |_| 1.0, 1, |_| true)
+            .map_err(|e| bad_input(anyhow!(e)))?;
+        if !a.json {
+            say!(
+                o,
+                "mesh: {} hexahedra on {} nodes",
+                mesh.elements.len(),
+                mesh.nodes.len()
+            );
+            for s in &mesh.skipped {
+                say!(o, "skipped: {s}");
+            }
+            say!(
+                o,
+                "(the particle figures below are for one particle per element at density 1)"
+            );
+        }
+        set
+    } else {
+        read_particles(path, None)?
+    };
     let r = regularity(&set, a.cslh);
     if a.json {
         let v = json!({
@@ -90,57 +143,86 @@ pub fn info(a: &InfoArgs) -> CmdResult {
             "regular": r.is_regular(),
             "reasons": r.reasons,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-        return Ok(());
+        say!(
+            o,
+            "{}",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        );
+        return Ok(o);
     }
-    let mut parts = set.parts.clone();
+    let mut parts: Vec<(u32, usize)> = Vec::new();
+    for &p in &set.parts {
+        match parts.iter_mut().find(|(q, _)| *q == p) {
+            Some(e) => e.1 += 1,
+            None => parts.push((p, 1)),
+        }
+    }
     parts.sort_unstable();
-    parts.dedup();
-    println!("file: {}", path.display());
-    println!("dimension: {}", set.dim);
-    println!("particles: {}", r.count);
-    println!(
+    say!(o, "file: {}", path.display());
+    say!(o, "dimension: {}", set.dim);
+    say!(o, "particles: {}", r.count);
+    say!(
+        o,
         "parts: {}",
         parts
             .iter()
-            .map(|p| p.to_string())
+            .map(|(p, n)| format!("{p} ({n})"))
             .collect::<Vec<_>>()
             .join(", ")
     );
-    println!("total mass: {:e}", r.total_mass);
+    say!(o, "total mass: {:e}", r.total_mass);
     if r.total_volume > 0.0 {
-        println!("total volume: {:e}", r.total_volume);
+        say!(o, "total volume: {:e}", r.total_volume);
     }
-    println!(
+    say!(
+        o,
         "bounding box: [{:e}, {:e}, {:e}] to [{:e}, {:e}, {:e}]",
-        r.bbox.0[0], r.bbox.0[1], r.bbox.0[2], r.bbox.1[0], r.bbox.1[1], r.bbox.1[2]
+        r.bbox.0[0],
+        r.bbox.0[1],
+        r.bbox.0[2],
+        r.bbox.1[0],
+        r.bbox.1[1],
+        r.bbox.1[2]
     );
-    println!("spacing: {:e}", r.spacing);
-    println!(
+    say!(o, "spacing: {:e}", r.spacing);
+    say!(
+        o,
         "nearest neighbour / spacing: min {:.4}, median {:.4}, max {:.4}",
-        r.nn[0], r.nn[1], r.nn[2]
+        r.nn[0],
+        r.nn[1],
+        r.nn[2]
     );
-    println!(
+    say!(
+        o,
         "mass: coefficient of variation {:.3e}, max/min {:.4}",
-        r.mass_cv, r.mass_ratio
+        r.mass_cv,
+        r.mass_ratio
     );
-    println!(
+    say!(
+        o,
         "neighbours within 2h (h = {} x spacing): min {}, mean {:.1}, max {}",
-        a.cslh, r.neighbours[0], r.neighbours[1], r.neighbours[2]
+        a.cslh,
+        r.neighbours[0],
+        r.neighbours[1],
+        r.neighbours[2]
     );
     if r.interior > 0 {
-        println!(
+        say!(
+            o,
             "Shepard sum over {} interior particles: min {:.4}, mean {:.4}, max {:.4}",
-            r.interior, r.shepard[0], r.shepard[1], r.shepard[2]
+            r.interior,
+            r.shepard[0],
+            r.shepard[1],
+            r.shepard[2]
         );
     }
     if r.is_regular() {
-        println!("lattice: regular");
+        say!(o, "lattice: regular");
     } else {
-        println!("lattice: irregular");
+        say!(o, "lattice: irregular");
         for reason in &r.reasons {
-            println!("  - {reason}");
+            say!(o, "  - {reason}");
         }
     }
-    Ok(())
+    Ok(o)
 }

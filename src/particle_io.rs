@@ -91,6 +91,26 @@ pub fn deck_has_solids(deck: &sph_prepost::keyword::Deck) -> bool {
     deck.find("ELEMENT_SOLID").next().is_some()
 }
 
+/// Whether a file is a hexahedral mesh (`.vtk`; `.k` with `*ELEMENT_SOLID` and no `*ELEMENT_SPH`; `.vtu`
+/// without a `mass` array, i.e. not a particle file of sph).
+pub fn is_mesh(path: &Path) -> CmdResult<bool> {
+    Ok(match ext(path).as_str() {
+        "vtk" => true,
+        "k" | "key" | "dyn" => {
+            let deck = read_deck(path).map_err(|e| bad_input(anyhow!(e)))?;
+            deck_has_solids(&deck) && deck.find("ELEMENT_SPH").next().is_none()
+        }
+        "vtu" => {
+            let head =
+                std::fs::read(path).map_err(|e| bad_input(anyhow!("{}: {e}", path.display())))?;
+            let head = &head[..head.len().min(1 << 16)];
+            let pat = b"Name=\"mass\"";
+            !head.windows(pat.len()).any(|w| w == pat)
+        }
+        _ => false,
+    })
+}
+
 /// Reads a particle file. `density` resolves particles given by volume and sets volumes from masses.
 pub fn read_particles(path: &Path, density: Option<f64>) -> CmdResult<ParticleSet> {
     match ext(path).as_str() {
@@ -99,7 +119,9 @@ pub fn read_particles(path: &Path, density: Option<f64>) -> CmdResult<ParticleSe
             if deck.find("ELEMENT_SPH").next().is_none() {
                 if deck_has_solids(&deck) {
                     return Err(bad_input(anyhow!(
-                        "{}: not supported yet: hexahedral meshes (*ELEMENT_SOLID) — conversion to particles comes with the pre-processor work",
+                        "{}: this deck holds hexahedra (*ELEMENT_SOLID), not particles: convert it with \
+                         `sph convert {} --density RHO -o particles.k`",
+                        path.display(),
                         path.display()
                     )));
                 }

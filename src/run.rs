@@ -86,9 +86,13 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> CmdResult {
 
 struct Writer<'a> {
     dir: &'a Path,
+    vtu: bool,
+    #[cfg(feature = "hdf5")]
+    h5: Option<sph_post::h5part::H5PartWriter>,
     fields: Vec<&'a str>,
     ghosts: bool,
     encoding: Encoding,
+    frames: usize,
     pvd: Vec<(f64, String)>,
     history: History,
 }
@@ -110,15 +114,34 @@ impl Writer<'_> {
             sim.step_count(),
             &self.fields,
         );
-        let name = format!("particles_{:05}.vtu", self.pvd.len());
-        sph_post::write_vtu(&self.dir.join(&name), &frame, self.encoding)
-            .map_err(|e| run_failed(anyhow!(e)))?;
-        self.pvd.push((sim.time(), name));
-        sph_post::pvd::write_pvd(&self.dir.join("particles.pvd"), &self.pvd)
-            .map_err(|e| run_failed(anyhow!(e)))?;
+        #[cfg(feature = "hdf5")]
+        if let Some(h5) = self.h5.as_mut() {
+            h5.write(&frame).map_err(|e| run_failed(anyhow!(e)))?;
+        }
+        let name = format!("particles_{:05}.vtu", self.frames);
+        self.frames += 1;
+        if self.vtu {
+            sph_post::write_vtu(&self.dir.join(&name), &frame, self.encoding)
+                .map_err(|e| run_failed(anyhow!(e)))?;
+            self.pvd.push((sim.time(), name));
+            sph_post::pvd::write_pvd(&self.dir.join("particles.pvd"), &self.pvd)
+                .map_err(|e| run_failed(anyhow!(e)))?;
+        }
         self.history
             .write(&self.dir.join("history.csv"))
             .map_err(|e| run_failed(anyhow!(e)))
+    }
+
+    /// Closes files that stay open during the run; returns the names of every particle file written.
+    fn finish(self) -> CmdResult<Vec<String>> {
+        #[allow(unused_mut)]
+        let mut outputs: Vec<String> = self.pvd.iter().map(|(_, f)| f.clone()).collect();
+        #[cfg(feature = "hdf5")]
+        if let Some(h5) = self.h5 {
+            h5.finish().map_err(|e| run_failed(anyhow!(e)))?;
+            outputs.push("particles.h5".into());
+        }
+        Ok(outputs)
     }
 }
 
@@ -146,8 +169,20 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         .as_ref()
         .map(|f| f.iter().map(|s| s.as_str()).collect())
         .unwrap_or_else(|| sph_post::ALL_FIELDS.to_vec());
+    let formats = &case.output.formats;
     let mut writer = Writer {
         dir: &dir,
+        vtu: formats.iter().any(|f| f == "vtu"),
+        #[cfg(feature = "hdf5")]
+        h5: if formats.iter().any(|f| f == "h5") {
+            Some(
+                sph_post::h5part::H5PartWriter::create(&dir.join("particles.h5"))
+                    .map_err(|e| run_failed(anyhow!(e)))?,
+            )
+        } else {
+            None
+        },
+        frames: 0,
         fields,
         ghosts: case.output.ghosts,
         encoding: if case.output.compression == "none" {
@@ -237,6 +272,11 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
     }
     // the final (or last good) state
     writer.frame(&sim)?;
+    let history = writer.history.clone();
+    let outputs = writer.finish()?;
+    history
+        .write(&dir.join("history.csv"))
+        .map_err(|e| run_failed(anyhow!(e)))?;
     let times = sim.phase_times();
     let mut phases = BTreeMap::new();
     phases.insert("eos_ghosts".to_string(), times.eos_ghosts.as_secs_f64());
@@ -254,7 +294,7 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         wall,
         particles: n,
         warnings: built.warnings.clone(),
-        outputs: writer.pvd.iter().map(|(_, f)| f.clone()).collect(),
+        outputs,
         phases,
         case_hash,
         error: failure.clone(),

@@ -418,3 +418,158 @@ fn decks_and_missing_features_say_not_supported_yet() {
     assert!(text(&o).1.contains("not supported yet"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_documented_cases_are_valid() {
+    let dir = temp_dir("docs");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (doc, k) in [("docs/case-file.md", 0), ("README.md", 0)] {
+        let text = std::fs::read_to_string(root.join(doc)).expect("doc");
+        let block = text
+            .split("```json")
+            .nth(k + 1)
+            .and_then(|b| b.split("```").next())
+            .expect("a json block");
+        let case = dir.join(format!("{}.json", doc.replace('/', "_")));
+        std::fs::write(&case, block).expect("write");
+        let o = sph(&["info", case.to_str().expect("utf-8")]);
+        assert!(o.status.success(), "{doc}: {}", text_of(&o));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn text_of(o: &Output) -> String {
+    text(o).1
+}
+
+fn shared_input(name: &str) -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/reference/inputs")
+        .join(name);
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!("skipping: {} is absent", p.display());
+        None
+    }
+}
+
+#[test]
+fn convert_meshes_to_particles_and_between_formats() {
+    let Some(mesh) = shared_input("taylor_bar_mesh.k") else {
+        return;
+    };
+    let dir = temp_dir("convert");
+    let k = dir.join("bar.k");
+    let o = sph(&[
+        "convert",
+        mesh.to_str().expect("utf-8"),
+        "--density",
+        "7.85e-9",
+        "--per-element",
+        "2",
+        "-o",
+        k.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let o = sph(&["info", k.to_str().expect("utf-8"), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(v["particles"], 6144);
+    let mass = v["total_mass"].as_f64().expect("mass");
+    assert!(
+        (mass - 7.85e-9 * 374.573).abs() < 1e-4 * mass,
+        "mass {mass}"
+    );
+    // .k → .vtu → .k keeps every particle
+    let vtu = dir.join("bar.vtu");
+    let k2 = dir.join("bar2.k");
+    assert!(sph(&[
+        "convert",
+        k.to_str().expect("utf-8"),
+        "--density",
+        "7.85e-9",
+        "-o",
+        vtu.to_str().expect("utf-8")
+    ])
+    .status
+    .success());
+    assert!(sph(&[
+        "convert",
+        vtu.to_str().expect("utf-8"),
+        "-o",
+        k2.to_str().expect("utf-8")
+    ])
+    .status
+    .success());
+    let a: serde_json::Value =
+        serde_json::from_slice(&sph(&["info", k.to_str().expect("utf-8"), "--json"]).stdout)
+            .expect("json");
+    let b: serde_json::Value =
+        serde_json::from_slice(&sph(&["info", k2.to_str().expect("utf-8"), "--json"]).stdout)
+            .expect("json");
+    assert_eq!(a["particles"], b["particles"]);
+    let (ma, mb) = (
+        a["total_mass"].as_f64().unwrap_or(0.0),
+        b["total_mass"].as_f64().unwrap_or(1.0),
+    );
+    assert!((ma - mb).abs() < 1e-9 * ma);
+    assert_eq!(a["bounding_box"], b["bounding_box"]);
+    // a mesh needs a density; a missing mesh and a bad per-element count are input errors
+    let o = sph(&[
+        "convert",
+        mesh.to_str().expect("utf-8"),
+        "-o",
+        k.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("--density"));
+    let o = sph(&[
+        "convert",
+        mesh.to_str().expect("utf-8"),
+        "--density",
+        "1",
+        "--per-element",
+        "0",
+        "-o",
+        k.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    // the LS-PrePost mesh is not a regular lattice, and info says why
+    let o = sph(&["info", mesh.to_str().expect("utf-8")]);
+    let (out, _) = text(&o);
+    assert!(
+        out.contains("lattice: irregular") && out.contains("nearest-neighbour"),
+        "{out}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_case_part_from_a_mesh() {
+    let Some(mesh) = shared_input("taylor_bar_mesh.k") else {
+        return;
+    };
+    let dir = temp_dir("meshcase");
+    let case = format!(
+        r#"{{ "schema_version": 1, "control": {{ "idim": 3, "end_time": 1e-6 }},
+            "parts": [{{ "id": 7, "geometry": {{ "mesh": {{ "file": "{}", "per_element": 2 }} }},
+                        "material": {{ "model": "null", "ro": 7.85e-9 }},
+                        "eos": {{ "model": "murnaghan", "gamma": 7, "c0": 5e6 }} }}] }}"#,
+        mesh.display()
+    );
+    let path = dir.join("bar.json");
+    std::fs::write(&path, case).expect("write");
+    let loaded = sph::prepost::case::load_case(&path).expect("loads");
+    let built = sph::prepost::case::build_model::<3>(&loaded).expect("builds");
+    let p = &built.model.particles;
+    assert_eq!(p.len(), 6144);
+    let mass: f64 = p.mass.iter().sum();
+    assert!((mass - 7.85e-9 * 374.573).abs() < 1e-4 * mass);
+    // h = CSLH × (sub-cell volume)^(1/3)
+    assert!(p
+        .h
+        .iter()
+        .zip(&p.mass)
+        .all(|(h, m)| (h - 1.2 * (m / 7.85e-9).cbrt()).abs() < 1e-9 * h));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,1 +1,159 @@
-fn main() {}
+//! Developer tasks: `cargo xtask ci | bench | validate`.
+//!
+//! - `ci`: what `.ci/run` does (tests, fmt, clippy, the hdf5 feature if the system library is there, the
+//!   README's main command).
+//! - `bench`: release runs of the shipped examples on 1 and 2 threads; writes BENCH.md.
+//! - `validate`: the validation cases at full resolution (the `validation` tests in release mode), with
+//!   the output kept in validation/REPORT.md.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::Instant;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+}
+
+fn cargo(args: &[&str]) -> Result<String, String> {
+    eprintln!("$ cargo {}", args.join(" "));
+    let out = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    eprint!("{text}");
+    if out.status.success() {
+        Ok(text)
+    } else {
+        Err(format!("cargo {} failed", args.join(" ")))
+    }
+}
+
+fn ci() -> Result<(), String> {
+    let status = Command::new("bash")
+        .arg(".ci/run")
+        .current_dir(root())
+        .status()
+        .map_err(|e| format!("cannot run .ci/run: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(".ci/run failed".into())
+    }
+}
+
+fn bench() -> Result<(), String> {
+    cargo(&["build", "--release", "--bin", "sph"])?;
+    let sph = root().join("target/release/sph");
+    let cases = [
+        "examples/sod_shock_tube.json",
+        "examples/dam_break_2d.json",
+        "examples/still_water.json",
+    ];
+    let mut rows = Vec::new();
+    for case in cases {
+        for threads in ["1", "2"] {
+            let out = std::env::temp_dir().join(format!("sph-bench-{}", std::process::id()));
+            let t0 = Instant::now();
+            let status = Command::new(&sph)
+                .args(["run", case, "-q", "--overwrite", "--threads", threads, "-o"])
+                .arg(&out)
+                .current_dir(root())
+                .status()
+                .map_err(|e| e.to_string())?;
+            if !status.success() {
+                return Err(format!("{case} failed"));
+            }
+            let wall = t0.elapsed().as_secs_f64();
+            let summary =
+                std::fs::read_to_string(out.join("summary.json")).map_err(|e| e.to_string())?;
+            let field = |key: &str| -> String {
+                summary
+                    .lines()
+                    .find(|l| l.trim_start().starts_with(&format!("\"{key}\"")))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|v| v.trim().trim_end_matches(',').to_string())
+                    .unwrap_or_default()
+            };
+            rows.push(format!(
+                "| {case} | {} | {threads} | {} | {} | {wall:.2} |",
+                field("particles"),
+                field("steps"),
+                field("particle_steps_per_second")
+                    .split('.')
+                    .next()
+                    .unwrap_or("")
+            ));
+            let _ = std::fs::remove_dir_all(&out);
+        }
+    }
+    let mut md = String::from(
+        "# Benchmarks\n\nWritten by `cargo xtask bench` (release build, output included).\n\n",
+    );
+    md.push_str("| case | particles | threads | steps | particle-steps/s | wall s |\n|---|---|---|---|---|---|\n");
+    for r in rows {
+        md.push_str(&r);
+        md.push('\n');
+    }
+    std::fs::write(root().join("BENCH.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    Ok(())
+}
+
+fn validate() -> Result<(), String> {
+    let text = cargo(&[
+        "test",
+        "--release",
+        "--test",
+        "sod_shock_tube",
+        "--test",
+        "free_surface_flows",
+        "--",
+        "--nocapture",
+    ])?;
+    let dir = root().join("validation");
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let measured: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            l.starts_with("Sod")
+                || l.starts_with("T =")
+                || l.starts_with("worst")
+                || l.starts_with("still")
+        })
+        .collect();
+    let report = format!(
+        "# Validation report\n\nWritten by `cargo xtask validate`. References and pass criteria: the project's \
+         validation notes (Sod: Toro's exact solution; dam break: Koshizuka & Oka 1996, Martin & Moyce 1952; \
+         still water: p = ρ0 g (H − y)).\n\n```text\n{}\n```\n",
+        measured.join("\n")
+    );
+    std::fs::write(dir.join("REPORT.md"), report).map_err(|e| e.to_string())?;
+    println!("wrote validation/REPORT.md");
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let task = std::env::args().nth(1).unwrap_or_default();
+    let result = match task.as_str() {
+        "ci" => ci(),
+        "bench" => bench(),
+        "validate" => validate(),
+        _ => Err("usage: cargo xtask ci | bench | validate".into()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

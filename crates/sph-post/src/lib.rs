@@ -6,6 +6,8 @@
 pub mod atomic;
 pub mod error;
 pub mod frame;
+#[cfg(feature = "hdf5")]
+pub mod h5part;
 pub mod history;
 pub mod pvd;
 pub mod summary;

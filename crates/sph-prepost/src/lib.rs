@@ -8,6 +8,7 @@ pub mod case;
 pub mod error;
 pub mod keyword;
 pub mod lattice;
+pub mod mesh;
 pub mod particle_set;
 pub mod regularity;
 

@@ -133,7 +133,50 @@ pub fn part_particles(
             }
             Ok(set)
         }
-        GeometrySpec::Mesh(_) => Err(not_yet("hexahedral mesh conversion (mesh geometry)")),
+        GeometrySpec::Mesh(m) => {
+            if dim != 3 {
+                return Err(PrepostError::Invalid {
+                    path: loaded.path.clone(),
+                    json_path: format!("{at}.mesh"),
+                    message: format!(
+                        "hexahedral meshes make 3-D particles; this case has idim = {dim}"
+                    ),
+                });
+            }
+            let file = loaded.resolve_path(&m.file);
+            let search: Vec<std::path::PathBuf> = m
+                .include_paths
+                .iter()
+                .map(|p| loaded.resolve_path(p))
+                .collect();
+            let mesh = crate::mesh::read_mesh_with(&file, &search)?;
+            for s in &mesh.skipped {
+                warnings.push(format!(
+                    "part {}: {} ignored in {}",
+                    part.id,
+                    s,
+                    file.display()
+                ));
+            }
+            let mut set = crate::mesh::hex_to_particles(
+                &mesh,
+                m.per_element,
+                |_| rho,
+                first_id,
+                |e| m.mesh_part.is_none_or(|p| e.part == p),
+            )?;
+            if set.is_empty() {
+                return Err(PrepostError::Invalid {
+                    path: loaded.path.clone(),
+                    json_path: format!("{at}.mesh"),
+                    message: format!("`{}` has no hexahedra for this part", file.display()),
+                });
+            }
+            for p in set.parts.iter_mut() {
+                *p = part.id;
+            }
+            Ok(set)
+        }
         GeometrySpec::Revolve(_) => Err(not_yet("revolved profiles (revolve geometry)")),
     }
 }

@@ -235,6 +235,9 @@ pub struct MeshSpec {
     /// Only the elements of this mesh part (default: all).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_part: Option<u32>,
+    /// Extra folders (relative to the case file) where `*INCLUDE` files of a `.k` mesh are looked for.
+    #[serde(default)]
+    pub include_paths: Vec<String>,
 }
 
 fn d_per_element() -> u32 {

@@ -55,8 +55,14 @@ impl Deck {
 
 /// Reads `path` and everything it includes.
 pub fn read_deck(path: &Path) -> Result<Deck> {
+    read_deck_with(path, &[])
+}
+
+/// Reads `path` and everything it includes, looking for included files also in `search` (after the
+/// including file's folder and before the `*INCLUDE_PATH` folders of the deck).
+pub fn read_deck_with(path: &Path, search_paths: &[PathBuf]) -> Result<Deck> {
     let mut deck = Deck::default();
-    let mut search = Vec::new();
+    let mut search = search_paths.to_vec();
     let mut stack = Vec::new();
     let mut long = false;
     read_into(path, &mut deck, &mut search, &mut stack, &mut long)?;

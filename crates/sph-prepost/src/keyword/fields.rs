@@ -44,8 +44,11 @@ pub fn parse_real(s: &str) -> Result<Option<f64>, String> {
     for k in (1..bytes.len()).rev() {
         if (bytes[k] == b'+' || bytes[k] == b'-') && bytes[k - 1] != b'e' && bytes[k - 1] != b'E' {
             let (m, e) = u.split_at(k);
-            if let (Ok(m), Ok(e)) = (m.parse::<f64>(), e.parse::<i32>()) {
-                return Ok(Some(m * 10f64.powi(e)));
+            if m.parse::<f64>().is_ok() && e.parse::<i32>().is_ok() {
+                // parse "m" + "e" + "exponent" so the value is correctly rounded
+                if let Ok(v) = format!("{m}e{e}").parse::<f64>() {
+                    return Ok(Some(v));
+                }
             }
             break;
         }

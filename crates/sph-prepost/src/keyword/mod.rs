@@ -7,7 +7,7 @@ mod fields;
 mod particles;
 mod writer;
 
-pub use deck::{read_deck, Card, Deck, Keyword};
+pub use deck::{read_deck, read_deck_with, Card, Deck, Keyword};
 pub use fields::{parse_int, parse_real, split_fields};
-pub use particles::{read_sph_particles, SphParticles};
+pub use particles::{read_nodes_table, read_sph_particles, NodeTable, SphParticles};
 pub use writer::{write_particle_deck, DeckSection};

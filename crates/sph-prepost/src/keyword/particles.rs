@@ -88,7 +88,7 @@ fn int(card: &Card, f: &str, what: &str) -> Result<Option<i64>> {
 pub type NodeTable = HashMap<i64, ([f64; 3], (PathBuf, usize))>;
 
 /// All nodes of a deck by id.
-pub fn read_nodes(deck: &Deck) -> Result<NodeTable> {
+pub fn read_nodes_table(deck: &Deck) -> Result<NodeTable> {
     let mut nodes = HashMap::new();
     for kw in deck.find("NODE") {
         if kw.name != "NODE" {
@@ -117,7 +117,7 @@ pub fn read_nodes(deck: &Deck) -> Result<NodeTable> {
 
 /// Reads every `*ELEMENT_SPH` particle of a deck.
 pub fn read_sph_particles(deck: &Deck) -> Result<SphParticles> {
-    let nodes = read_nodes(deck)?;
+    let nodes = read_nodes_table(deck)?;
     let mut out = SphParticles::default();
     for kw in deck.find("ELEMENT_SPH") {
         let by_volume = kw.name.contains("_VOLUME");
