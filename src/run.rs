@@ -49,14 +49,9 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
         loaded.case.control.end_time = t;
     }
     for (k, f) in loaded.case.output.formats.iter().enumerate() {
-        if f == "h5" {
-            let what = if cfg!(feature = "hdf5") {
-                "not supported yet: HDF5 particle output".to_string()
-            } else {
-                "HDF5 output needs sph built with `--features hdf5`".to_string()
-            };
+        if f == "h5" && !cfg!(feature = "hdf5") {
             return Err(bad_input(anyhow!(
-                "{}: at `output.formats[{k}]`: {what}",
+                "{}: at `output.formats[{k}]`: HDF5 output needs sph built with `--features hdf5`",
                 args.case.display()
             )));
         }

@@ -573,3 +573,70 @@ fn a_case_part_from_a_mesh() {
         .all(|(h, m)| (h - 1.2 * (m / 7.85e-9).cbrt()).abs() < 1e-9 * h));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn h5_output_with_and_without_the_feature() {
+    let dir = temp_dir("h5");
+    let case = dir.join("h5.json");
+    std::fs::write(
+        &case,
+        GOOD.replace(
+            "  ]\n}",
+            "  ],\n  \"output\": { \"formats\": [\"vtu\", \"h5\"] }\n}",
+        ),
+    )
+    .expect("write");
+    let out = dir.join("out");
+    let o = sph(&[
+        "run",
+        case.to_str().expect("utf-8"),
+        "-q",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    if cfg!(feature = "hdf5") {
+        assert!(o.status.success(), "{}", text(&o).1);
+        assert!(out.join("particles.h5").is_file());
+        let leftovers: Vec<_> = std::fs::read_dir(&out)
+            .expect("dir")
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+            .collect();
+        assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    } else {
+        assert_eq!(o.status.code(), Some(2));
+        assert!(text(&o).1.contains("--features hdf5"), "{}", text(&o).1);
+        assert!(!out.exists(), "nothing is written for bad input");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn one_and_two_threads_give_identical_bytes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = temp_dir("threads");
+    let case = root.join("examples/dam_break_2d.json");
+    let mut outs = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.join(format!("t{threads}"));
+        let o = sph(&[
+            "run",
+            case.to_str().expect("utf-8"),
+            "-q",
+            "--end-time",
+            "0.01",
+            "--threads",
+            threads,
+            "-o",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert!(o.status.success(), "{}", text(&o).1);
+        outs.push(out);
+    }
+    for f in ["particles_00000.vtu", "particles_00001.vtu", "history.csv"] {
+        let a = std::fs::read(outs[0].join(f)).expect("read");
+        let b = std::fs::read(outs[1].join(f)).expect("read");
+        assert!(a == b, "{f} differs between 1 and 2 threads");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

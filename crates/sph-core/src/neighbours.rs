@@ -3,9 +3,10 @@
 //! Cells are cubes of edge `SUPPORT · h_max` (2 h_max for the cubic spline), so every neighbour of a particle
 //! lies in its own cell or one of the 3^D − 1 around it. Particles j are neighbours of i when
 //! `|xᵢ − xⱼ| < SUPPORT · hᵢⱼ` with `hᵢⱼ = (hᵢ + hⱼ)/2`, a symmetric relation, so pair forces can be made
-//! antisymmetric and momentum is conserved. The lists are rebuilt each step in two parallel passes (count,
-//! then fill) over blocks of particles; the order inside a list is the cell order, which does not depend on
+//! antisymmetric and momentum is conserved. The lists are rebuilt each step in parallel over blocks of
+//! particles; the order inside a list is the cell order, which does not depend on
 //! the number of threads. There is no fixed neighbour limit: the arrays grow as needed and are reused.
+//! Each block of 512 query particles writes into its own reused buffer; the buffers are joined in order.
 
 use rayon::prelude::*;
 
@@ -56,6 +57,7 @@ pub struct CellList<const D: usize> {
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
     counts: Vec<usize>,
+    scratch: Vec<Vec<u32>>,
     /// The neighbour lists of the last build.
     pub list: NeighbourList,
 }
@@ -77,6 +79,7 @@ impl<const D: usize> CellList<D> {
             cell_start: Vec::new(),
             sorted: Vec::new(),
             counts: Vec::new(),
+            scratch: Vec::new(),
             list: NeighbourList::default(),
         }
     }
@@ -94,68 +97,50 @@ impl<const D: usize> CellList<D> {
     {
         self.bin(x, h, support);
         let n_blocks = n_query.div_ceil(BLOCK);
-        // Pass 1: count.
-        self.counts.clear();
-        self.counts.resize(n_query, 0);
+        // One pass: each block of query particles fills its own reused buffer, then the buffers are
+        // concatenated in block order (so the lists do not depend on the number of threads).
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.resize_with(n_blocks.max(scratch.len()), Vec::new);
+        let mut counts = std::mem::take(&mut self.counts);
+        counts.clear();
+        counts.resize(n_query, 0);
         {
-            let mut counts = std::mem::take(&mut self.counts);
             let this = &*self;
-            counts
-                .par_chunks_mut(BLOCK)
+            scratch[..n_blocks]
+                .par_iter_mut()
+                .zip(counts.par_chunks_mut(BLOCK))
                 .enumerate()
-                .for_each(|(b, chunk)| {
-                    for (k, c) in chunk.iter_mut().enumerate() {
+                .for_each(|(b, (buf, cnt))| {
+                    buf.clear();
+                    for (k, c) in cnt.iter_mut().enumerate() {
                         let i = b * BLOCK + k;
-                        let mut n = 0;
+                        let before = buf.len();
                         this.visit(x, h, support, i, |j| {
                             if keep(i, j) {
-                                n += 1;
+                                buf.push(j as u32);
                             }
                         });
-                        *c = n;
+                        *c = buf.len() - before;
                     }
                 });
-            self.counts = counts;
         }
         let mut offsets = std::mem::take(&mut self.list.offsets);
         offsets.clear();
         offsets.reserve(n_query + 1);
         offsets.push(0);
         let mut total = 0;
-        for &c in &self.counts {
+        for &c in &counts {
             total += c;
             offsets.push(total);
         }
         let mut indices = std::mem::take(&mut self.list.indices);
         indices.clear();
-        indices.resize(total, 0);
-        // Pass 2: fill, one contiguous slice per block.
-        {
-            let mut slices: Vec<&mut [u32]> = Vec::with_capacity(n_blocks);
-            let mut rest: &mut [u32] = &mut indices;
-            for b in 0..n_blocks {
-                let lo = offsets[b * BLOCK];
-                let hi = offsets[((b + 1) * BLOCK).min(n_query)];
-                let (head, tail) = rest.split_at_mut(hi - lo);
-                slices.push(head);
-                rest = tail;
-            }
-            let this = &*self;
-            let offsets = &offsets;
-            slices.into_par_iter().enumerate().for_each(|(b, out)| {
-                let base = offsets[b * BLOCK];
-                let end = ((b + 1) * BLOCK).min(n_query);
-                for i in b * BLOCK..end {
-                    let mut k = offsets[i] - base;
-                    this.visit(x, h, support, i, |j| {
-                        if keep(i, j) {
-                            out[k] = j as u32;
-                            k += 1;
-                        }
-                    });
-                }
-            });
+        indices.reserve(total);
+        for buf in &scratch[..n_blocks] {
+            indices.extend_from_slice(buf);
         }
+        self.counts = counts;
+        self.scratch = scratch;
         self.list.offsets = offsets;
         self.list.indices = indices;
     }
