@@ -1,6 +1,7 @@
 //! Writing particles as an LS-DYNA deck: `*KEYWORD`, `*PART` + `*SECTION_SPH` per part, `*NODE` (I8, 3×E16),
 //! `*ELEMENT_SPH` (NID I8, PID I8, MASS E16), `*END` — what LS-DYNA itself reads.
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
@@ -31,15 +32,25 @@ impl Default for DeckSection {
     }
 }
 
-/// A real in at most `w` columns, as `{:>w.ke}` with as many digits as fit.
-fn e(v: f64, w: usize) -> String {
+/// Appends a real right-aligned in `w` columns, as `{:.pe}` with the most digits that leave a blank column.
+fn e_into(out: &mut String, buf: &mut String, v: f64, w: usize) {
+    use std::fmt::Write as _;
     for digits in (1..=w.saturating_sub(7)).rev() {
-        let s = format!("{v:.digits$e}");
-        if s.len() < w {
-            return format!("{s:>w$}");
+        buf.clear();
+        let _ = write!(buf, "{v:.digits$e}");
+        if buf.len() < w {
+            let _ = write!(out, "{buf:>w$}");
+            return;
         }
     }
-    format!("{v:>w$e}")
+    let _ = write!(out, "{v:>w$e}");
+}
+
+/// A real in at most `w` columns (see [`e_into`]).
+fn e(v: f64, w: usize) -> String {
+    let mut out = String::new();
+    e_into(&mut out, &mut String::new(), v, w);
+    out
 }
 
 /// Writes `set` to `path` (atomically: to a temporary name, then renamed).
@@ -83,24 +94,19 @@ pub fn write_particle_deck(
         ));
     }
     s.push_str("*NODE\n$#   nid               x               y               z\n");
+    let mut buf = String::new();
     for k in 0..set.len() {
-        let x = set.x[k];
-        s.push_str(&format!(
-            "{:>wi$}{}{}{}\n",
-            set.ids[k],
-            e(x[0], wr),
-            e(x[1], wr),
-            e(x[2], wr)
-        ));
+        let _ = write!(s, "{:>wi$}", set.ids[k]);
+        for c in set.x[k] {
+            e_into(&mut s, &mut buf, c, wr);
+        }
+        s.push('\n');
     }
     s.push_str("*ELEMENT_SPH\n$#   nid     pid            mass\n");
     for k in 0..set.len() {
-        s.push_str(&format!(
-            "{:>wi$}{:>wi$}{}\n",
-            set.ids[k],
-            set.parts[k],
-            e(set.mass[k], wr)
-        ));
+        let _ = write!(s, "{:>wi$}{:>wi$}", set.ids[k], set.parts[k]);
+        e_into(&mut s, &mut buf, set.mass[k], wr);
+        s.push('\n');
     }
     s.push_str("*END\n");
     let tmp = path.with_extension(format!("k.tmp-{}", std::process::id()));
@@ -112,4 +118,57 @@ pub fn write_particle_deck(
         return Err(PrepostError::io(path, err));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::keyword::{read_deck, read_sph_particles};
+    use crate::lattice::BoxLattice;
+
+    #[test]
+    fn written_decks_read_back_as_the_same_particles() {
+        let dir = std::env::temp_dir().join(format!("sph-deck-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (first_id, name) in [(1u64, "short.k"), (123_456_789_000, "long.k")] {
+            let set = BoxLattice::with_counts(3, [-1.0, 0.0, 2.0], [1.0, 0.3, 2.5], [7, 3, 4])
+                .unwrap()
+                .generate(7.85e-9, 4, first_id);
+            let path = dir.join(name);
+            write_particle_deck(&path, &set, "round trip", DeckSection::default()).unwrap();
+            let back = read_sph_particles(&read_deck(&path).unwrap())
+                .unwrap()
+                .into_set(|_| Some(7.85e-9))
+                .unwrap();
+            assert_eq!(back.ids, set.ids, "{name}");
+            assert_eq!(back.parts, set.parts);
+            for k in 0..set.len() {
+                for a in 0..3 {
+                    assert!((back.x[k][a] - set.x[k][a]).abs() <= 1e-9 * (1.0 + set.x[k][a].abs()));
+                }
+                assert!((back.mass[k] - set.mass[k]).abs() <= 1e-9 * set.mass[k]);
+            }
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn reals_fit_their_columns() {
+        for v in [
+            0.0,
+            1.0,
+            -1.0,
+            1e-300,
+            -1.234567890123e-100,
+            6.02e23,
+            1.0e308,
+            -f64::MIN_POSITIVE,
+        ] {
+            let s = e(v, 16);
+            assert_eq!(s.len(), 16, "`{s}`");
+            assert!(s.starts_with(' '), "`{s}` has no separating blank");
+            let back: f64 = s.trim().parse().unwrap();
+            assert!((back - v).abs() <= 1e-6 * v.abs(), "{v} -> {s}");
+        }
+    }
 }
