@@ -58,7 +58,7 @@ pub struct RunArgs {
 pub enum GenerateCommand {
     /// A box (cube) lattice with particles at cell centres; mass = density × spacing^D each.
     Cube(CubeArgs),
-    /// A 2-D r,z profile revolved about an axis (not supported yet).
+    /// A closed r,z profile revolved about an axis: rings of particles with exact (Pappus) masses.
     Revolve(RevolveArgs),
 }
 
@@ -98,6 +98,12 @@ pub struct CubeArgs {
     /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing [default: 1.2].
     #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
     pub cslh: f64,
+    /// Fill only part of the box along this axis (LS-PrePost's fill percentage) [default: none].
+    #[arg(long, value_enum, value_name = "AXIS", requires = "fill_percent")]
+    pub fill_axis: Option<Axis>,
+    /// Percentage of the box filled along --fill-axis, from --min (0 < P <= 100).
+    #[arg(long, value_name = "P", requires = "fill_axis")]
+    pub fill_percent: Option<f64>,
     /// Output file: .k (LS-DYNA *NODE + *ELEMENT_SPH) or .vtu.
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,
@@ -121,6 +127,15 @@ pub struct RevolveArgs {
     /// Sector angle in degrees [default: 360].
     #[arg(long, value_name = "DEG", default_value_t = 360.0)]
     pub angle: f64,
+    /// Part id of the particles [default: 1].
+    #[arg(long, value_name = "ID", default_value_t = 1)]
+    pub part: u32,
+    /// Id of the first particle [default: 1].
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub first_id: u64,
+    /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing [default: 1.2].
+    #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
+    pub cslh: f64,
     /// Output file: .k or .vtu.
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,

@@ -3,7 +3,7 @@
 use anyhow::anyhow;
 use sph_prepost::lattice::BoxLattice;
 
-use crate::cli::{CubeArgs, GenerateCommand};
+use crate::cli::{Axis, CubeArgs, GenerateCommand, RevolveArgs};
 use crate::failure::{bad_input, CmdResult};
 use crate::particle_io::write_particles;
 
@@ -11,9 +11,7 @@ use crate::particle_io::write_particles;
 pub fn generate(cmd: &GenerateCommand, quiet: bool) -> CmdResult {
     match cmd {
         GenerateCommand::Cube(a) => cube(a, quiet),
-        GenerateCommand::Revolve(_) => Err(bad_input(anyhow!(
-            "not supported yet: revolved profiles (sph generate revolve)"
-        ))),
+        GenerateCommand::Revolve(a) => revolve(a, quiet),
     }
 }
 
@@ -50,8 +48,16 @@ fn cube(a: &CubeArgs, quiet: bool) -> CmdResult {
     let mut max = [0.0; 3];
     min[..dim].copy_from_slice(&a.min);
     max[..dim].copy_from_slice(&a.max);
-    let lattice =
+    let mut lattice =
         BoxLattice::with_spacing(dim, min, max, a.spacing).map_err(|e| bad_input(anyhow!(e)))?;
+    if let (Some(axis), Some(p)) = (a.fill_axis, a.fill_percent) {
+        let k = match axis {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        };
+        lattice = lattice.fill(k, p).map_err(|e| bad_input(anyhow!(e)))?;
+    }
     let d = lattice.spacing();
     for (axis, da) in d.iter().take(dim).enumerate() {
         if ((da - a.spacing) / a.spacing).abs() > 1e-9 {
@@ -74,6 +80,49 @@ fn cube(a: &CubeArgs, quiet: bool) -> CmdResult {
                 .collect::<Vec<_>>()
                 .join(" x "),
             set.total_mass(),
+            a.output.display()
+        );
+    }
+    Ok(())
+}
+
+fn revolve(a: &RevolveArgs, quiet: bool) -> CmdResult {
+    if !(a.density.is_finite() && a.density > 0.0) {
+        return Err(bad_input(anyhow!(
+            "--density {}: expected a positive density",
+            a.density
+        )));
+    }
+    let text = std::fs::read_to_string(&a.profile)
+        .map_err(|e| bad_input(anyhow!("{}: {e}", a.profile.display())))?;
+    let profile = sph_prepost::revolve::parse_profile(&text)
+        .map_err(|(line, m)| bad_input(anyhow!("{}:{line}: {m}", a.profile.display())))?;
+    let axis = match a.axis {
+        Axis::X => sph_prepost::revolve::Axis::X,
+        Axis::Y => sph_prepost::revolve::Axis::Y,
+        Axis::Z => sph_prepost::revolve::Axis::Z,
+    };
+    if a.part == 0 {
+        return Err(bad_input(anyhow!("--part must be a positive part id")));
+    }
+    let set = sph_prepost::revolve::revolve(
+        &profile, axis, a.spacing, a.angle, a.density, a.part, a.first_id,
+    )
+    .map_err(|e| bad_input(anyhow!("{}: {e}", a.profile.display())))?;
+    if set.is_empty() {
+        return Err(bad_input(anyhow!(
+            "{}: no lattice cell centre of spacing {} lies inside the profile",
+            a.profile.display(),
+            a.spacing
+        )));
+    }
+    write_particles(&a.output, &set, a.cslh, "sph generate revolve")?;
+    if !quiet {
+        println!(
+            "{} particles, total mass {:e}, total volume {:e}, written to {}",
+            set.len(),
+            set.total_mass(),
+            set.total_volume(),
             a.output.display()
         );
     }

@@ -404,7 +404,7 @@ fn decks_and_missing_features_say_not_supported_yet() {
         "generate",
         "revolve",
         "--profile",
-        "p.csv",
+        "no_such_profile.csv",
         "--axis",
         "z",
         "--spacing",
@@ -415,7 +415,7 @@ fn decks_and_missing_features_say_not_supported_yet() {
         "x.k",
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).1.contains("not supported yet"));
+    assert!(text(&o).1.contains("no_such_profile.csv"));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -638,5 +638,61 @@ fn one_and_two_threads_give_identical_bytes() {
         let b = std::fs::read(outs[1].join(f)).expect("read");
         assert!(a == b, "{f} differs between 1 and 2 threads");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn generate_revolve_makes_a_cylinder_with_the_exact_mass() {
+    let dir = temp_dir("revolve");
+    let csv = dir.join("rect.csv");
+    std::fs::write(&csv, "r,z\n0,0\n0.5,0\n0.5,2\n0,2\n").expect("write");
+    let out = dir.join("cyl.k");
+    let o = sph(&[
+        "generate",
+        "revolve",
+        "--profile",
+        csv.to_str().expect("utf-8"),
+        "--axis",
+        "y",
+        "--spacing",
+        "0.05",
+        "--density",
+        "8960",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let v: serde_json::Value =
+        serde_json::from_slice(&sph(&["info", out.to_str().expect("utf-8"), "--json"]).stdout)
+            .expect("json");
+    let mass = v["total_mass"].as_f64().expect("mass");
+    let exact = 8960.0 * std::f64::consts::PI * 0.25 * 2.0;
+    assert!(
+        (mass - exact).abs() < 1e-6 * exact,
+        "mass {mass} vs {exact}"
+    );
+    // the axis is y: radial coordinates x and z within the radius
+    let bb = &v["bounding_box"];
+    assert!(
+        bb["max"][0].as_f64().unwrap_or(9.0) <= 0.5 && bb["max"][1].as_f64().unwrap_or(9.0) < 2.0
+    );
+    // a bad profile line is named
+    std::fs::write(&csv, "0,0\n0.5,zero\n0.5,2\n").expect("write");
+    let o = sph(&[
+        "generate",
+        "revolve",
+        "--profile",
+        csv.to_str().expect("utf-8"),
+        "--axis",
+        "y",
+        "--spacing",
+        "0.05",
+        "--density",
+        "1",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("rect.csv:2"), "{}", text(&o).1);
     std::fs::remove_dir_all(&dir).ok();
 }

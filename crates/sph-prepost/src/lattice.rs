@@ -35,6 +35,11 @@ pub enum LatticeError {
     /// A count is zero.
     #[error("counts must be at least 1 along every axis")]
     ZeroCount,
+    /// A fill request outside the box's axes or (0, 100] %.
+    #[error(
+        "fill {percent} % along axis {axis}: expected an axis of the box and 0 < percent <= 100"
+    )]
+    BadFill { axis: usize, percent: f64 },
 }
 
 impl BoxLattice {
@@ -104,6 +109,19 @@ impl BoxLattice {
             counts,
             dim,
         })
+    }
+
+    /// LS-PrePost's fill percentage: keeps the first `percent` % of the cells along `axis` (rounded to whole
+    /// cells, at least one), so the filled part starts at `min` and the spacing is unchanged.
+    pub fn fill(mut self, axis: usize, percent: f64) -> Result<Self, LatticeError> {
+        if axis >= self.dim || !(percent > 0.0 && percent <= 100.0) {
+            return Err(LatticeError::BadFill { axis, percent });
+        }
+        let d = (self.max[axis] - self.min[axis]) / self.counts[axis] as f64;
+        let n = ((self.counts[axis] as f64 * percent / 100.0).round() as usize).max(1);
+        self.counts[axis] = n;
+        self.max[axis] = self.min[axis] + n as f64 * d;
+        Ok(self)
     }
 
     /// Spacing along each axis.
@@ -192,6 +210,26 @@ mod tests {
                 prop_assert!((bh[a] - (max[a] - 0.5 * d[a])).abs() < 1e-12 * (1.0 + max[a].abs()));
             }
         }
+    }
+
+    #[test]
+    fn fill_percentage_keeps_whole_cells_from_min() {
+        let b = BoxLattice::with_spacing(2, [0.0; 3], [1.0, 2.0, 0.0], 0.1)
+            .unwrap()
+            .fill(1, 50.0)
+            .unwrap();
+        assert_eq!(b.counts[..2], [10, 10]);
+        let set = b.generate(1000.0, 1, 1);
+        assert!((set.total_mass() - 1000.0).abs() < 1e-9);
+        assert!(set.x.iter().all(|p| p[1] < 1.0));
+        assert!(BoxLattice::with_spacing(2, [0.0; 3], [1.0; 3], 0.1)
+            .unwrap()
+            .fill(2, 50.0)
+            .is_err());
+        assert!(BoxLattice::with_spacing(2, [0.0; 3], [1.0; 3], 0.1)
+            .unwrap()
+            .fill(0, 0.0)
+            .is_err());
     }
 
     #[test]

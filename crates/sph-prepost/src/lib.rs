@@ -11,6 +11,7 @@ pub mod lattice;
 pub mod mesh;
 pub mod particle_set;
 pub mod regularity;
+pub mod revolve;
 
 pub use error::PrepostError;
 pub use particle_set::ParticleSet;

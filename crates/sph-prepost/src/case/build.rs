@@ -89,6 +89,10 @@ pub fn part_particles(
                 }
                 (None, None) => return unreachable_geometry(loaded, &at),
             }
+            .and_then(|l| match &b.fill {
+                Some(f) => l.fill(axis_index(&f.axis), f.percent),
+                None => Ok(l),
+            })
             .map_err(|e| PrepostError::Invalid {
                 path: loaded.path.clone(),
                 json_path: format!("{at}.box"),
@@ -177,7 +181,52 @@ pub fn part_particles(
             }
             Ok(set)
         }
-        GeometrySpec::Revolve(_) => Err(not_yet("revolved profiles (revolve geometry)")),
+        GeometrySpec::Revolve(r) => {
+            if dim != 3 {
+                return Err(PrepostError::Invalid {
+                    path: loaded.path.clone(),
+                    json_path: format!("{at}.revolve"),
+                    message: format!("revolved bodies are 3-D; this case has idim = {dim}"),
+                });
+            }
+            let profile = match (&r.profile, &r.profile_file) {
+                (Some(p), _) => p.clone(),
+                (None, Some(f)) => {
+                    let file = loaded.resolve_path(f);
+                    let text =
+                        std::fs::read_to_string(&file).map_err(|e| PrepostError::io(&file, e))?;
+                    crate::revolve::parse_profile(&text).map_err(|(line, message)| {
+                        PrepostError::Parse {
+                            path: file.clone(),
+                            line,
+                            message,
+                        }
+                    })?
+                }
+                (None, None) => return Err(not_yet("a revolve geometry without a profile")),
+            };
+            let axis = match r.axis.as_str() {
+                "x" => crate::revolve::Axis::X,
+                "y" => crate::revolve::Axis::Y,
+                _ => crate::revolve::Axis::Z,
+            };
+            crate::revolve::revolve(&profile, axis, r.spacing, r.angle, rho, part.id, first_id)
+                .map_err(|e| PrepostError::Invalid {
+                    path: loaded.path.clone(),
+                    json_path: format!("{at}.revolve"),
+                    message: e.to_string(),
+                })
+        }
+    }
+}
+
+/// 0, 1, 2 for `x`, `y`, `z` (3 for anything else, which the lattice rejects).
+fn axis_index(a: &str) -> usize {
+    match a {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        _ => 3,
     }
 }
 

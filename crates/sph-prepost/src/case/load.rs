@@ -366,6 +366,24 @@ fn validate_geometry(
                     ));
                 }
             }
+            if let Some(f) = &b.fill {
+                let axis = ["x", "y", "z"].iter().position(|a| *a == f.axis);
+                if axis.is_none_or(|a| a >= idim) {
+                    return Err(ck.invalid(
+                        format!("{at}.fill.axis"),
+                        format!(
+                            "expected one of the case's {idim} axes (x, y, z), got `{}`",
+                            f.axis
+                        ),
+                    ));
+                }
+                if !(f.percent > 0.0 && f.percent <= 100.0) {
+                    return Err(ck.invalid(
+                        format!("{at}.fill.percent"),
+                        format!("expected 0 < percent <= 100, got {}", f.percent),
+                    ));
+                }
+            }
             match (&b.spacing, &b.counts) {
                 (Some(d), None) => ck.positive(&format!("{at}.spacing"), *d)?,
                 (None, Some(n)) => {

@@ -221,6 +221,19 @@ pub struct BoxSpec {
     /// Cells along each axis (instead of `spacing`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub counts: Option<Vec<usize>>,
+    /// LS-PrePost's fill percentage: only the first part of the box along one axis is filled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fill: Option<FillSpec>,
+}
+
+/// Fill a percentage of a box along one axis.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FillSpec {
+    /// `x`, `y` or `z`.
+    pub axis: String,
+    /// Percentage of the box's cells along that axis, counted from `min` (0 < percent ≤ 100).
+    pub percent: f64,
 }
 
 /// A hexahedral mesh file.

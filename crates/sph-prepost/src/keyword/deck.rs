@@ -111,9 +111,16 @@ fn read_into(
         }
         if let Some(rest) = line.strip_prefix('*') {
             flush(&mut current, deck);
-            let word = rest.split_whitespace().next().unwrap_or("");
+            let mut words = rest.split_whitespace();
+            let word = words.next().unwrap_or("");
             let mut name = word.to_ascii_uppercase();
             let mut long = *long_default;
+            // `*NODE +` (a separate `+` word) is taken like `*NODE+`
+            match words.next() {
+                Some("+") => name.push('+'),
+                Some("-") => name.push('-'),
+                _ => {}
+            }
             if let Some(n) = name.strip_suffix('+') {
                 name = n.to_string();
                 long = true;

@@ -50,9 +50,19 @@ fn with_vtkio<F>(path: &Path, parse: F) -> Result<Geometry>
 where
     F: FnOnce() -> std::result::Result<vtkio::Vtk, vtkio::Error>,
 {
-    let vtk = std::panic::catch_unwind(std::panic::AssertUnwindSafe(parse))
-        .map_err(|_| bad(path, "the VTK reader failed on this file (malformed data)"))?
-        .map_err(|e| bad(path, format!("not a readable VTK file: {e}")))?;
+    // vtkio may panic on malformed data, while parsing or while converting cells: both run inside here,
+    // with the panic message silenced (the user gets the error below instead)
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| -> Result<Geometry> {
+        let vtk = parse().map_err(|e| bad(path, format!("not a readable VTK file: {e}")))?;
+        geometry_of(path, vtk)
+    }));
+    std::panic::set_hook(hook);
+    result.map_err(|_| bad(path, "the VTK reader failed on this file (malformed data)"))?
+}
+
+fn geometry_of(path: &Path, vtk: vtkio::Vtk) -> Result<Geometry> {
     let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         return Err(bad(path, "expected an UNSTRUCTURED_GRID data set"));
     };

@@ -1,0 +1,252 @@
+//! Axisymmetric bodies from a 2-D profile revolved about an axis (LS-PrePost's "axis of revolution").
+//!
+//! The profile is a closed polygon of (r, z) points in the half plane r ≥ 0. A regular lattice of spacing d
+//! is laid over it with cell edges on r = 0 (cell centres at r = (i + ½) d) and on the profile's lowest z;
+//! every cell whose centre lies inside the polygon becomes a ring. A ring at radius r carries
+//! n = max(1, round(θ r / d)) particles evenly spaced over the sector angle θ, each with the exact share of
+//! the revolved cell's volume (Pappus: V = d² θ r, the cell's centroid radius being r). Successive rings of
+//! a full revolution are turned by half a step so that no radial lines of particles form. A rectangle
+//! [0, R] × [0, L] with R/d whole therefore gets exactly the volume π R² L.
+
+use crate::particle_set::ParticleSet;
+
+/// Axis of revolution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    /// About x.
+    X,
+    /// About y.
+    Y,
+    /// About z.
+    Z,
+}
+
+impl Axis {
+    /// (axis, first radial direction, second radial direction) as coordinate indices, right-handed.
+    fn frame(self) -> (usize, usize, usize) {
+        match self {
+            Axis::X => (0, 1, 2),
+            Axis::Y => (1, 2, 0),
+            Axis::Z => (2, 0, 1),
+        }
+    }
+}
+
+/// Why a profile cannot be revolved.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RevolveError {
+    /// Fewer than 3 distinct points.
+    #[error("a closed profile needs at least 3 points, got {0}")]
+    TooFewPoints(usize),
+    /// A point with r < 0 or non-finite coordinates.
+    #[error("profile point {index} = ({r}, {z}) must be finite with r >= 0")]
+    BadPoint { index: usize, r: f64, z: f64 },
+    /// Bad spacing or angle.
+    #[error("{0}")]
+    BadParameter(String),
+    /// The lattice would be too large.
+    #[error("the profile would make {0:.3e} particles (more than 2^32)")]
+    TooMany(f64),
+}
+
+/// Whether (r, z) lies inside the polygon (even–odd rule).
+fn inside(poly: &[[f64; 2]], r: f64, z: f64) -> bool {
+    let mut c = false;
+    let n = poly.len();
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[j]);
+        if (a[1] > z) != (b[1] > z) {
+            let t = (z - a[1]) / (b[1] - a[1]);
+            if r < a[0] + t * (b[0] - a[0]) {
+                c = !c;
+            }
+        }
+        j = i;
+    }
+    c
+}
+
+/// Revolves `profile` about `axis` by `angle_deg` degrees with lattice spacing `d`, density `rho`.
+pub fn revolve(
+    profile: &[[f64; 2]],
+    axis: Axis,
+    d: f64,
+    angle_deg: f64,
+    rho: f64,
+    part: u32,
+    first_id: u64,
+) -> Result<ParticleSet, RevolveError> {
+    let mut poly: Vec<[f64; 2]> = profile.to_vec();
+    if poly.len() > 1 && poly.first() == poly.last() {
+        poly.pop();
+    }
+    if poly.len() < 3 {
+        return Err(RevolveError::TooFewPoints(poly.len()));
+    }
+    for (index, p) in poly.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite() && p[0] >= 0.0) {
+            return Err(RevolveError::BadPoint {
+                index,
+                r: p[0],
+                z: p[1],
+            });
+        }
+    }
+    if !(d.is_finite() && d > 0.0) {
+        return Err(RevolveError::BadParameter(format!(
+            "spacing {d} must be positive"
+        )));
+    }
+    if !(angle_deg > 0.0 && angle_deg <= 360.0) {
+        return Err(RevolveError::BadParameter(format!(
+            "angle {angle_deg} must be in (0, 360] degrees"
+        )));
+    }
+    let theta = angle_deg.to_radians();
+    let full = angle_deg == 360.0;
+    let r_max = poly.iter().map(|p| p[0]).fold(0.0, f64::max);
+    let z_min = poly.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+    let z_max = poly.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+    let nr = (r_max / d).ceil() as usize;
+    let nz = ((z_max - z_min) / d).ceil() as usize;
+    let estimate = nr as f64 * nz as f64 * (theta * r_max / d + 1.0);
+    if estimate > u32::MAX as f64 {
+        return Err(RevolveError::TooMany(estimate));
+    }
+    let (ax, b, c) = axis.frame();
+    let mut set = ParticleSet::new(3);
+    let mut id = first_id;
+    for j in 0..nz {
+        let z = z_min + (j as f64 + 0.5) * d;
+        for i in 0..nr {
+            let r = (i as f64 + 0.5) * d;
+            if !inside(&poly, r, z) {
+                continue;
+            }
+            let n = ((theta * r / d).round() as usize).max(1);
+            let dtheta = theta / n as f64;
+            let offset = if full && i % 2 == 1 { 0.5 } else { 0.0 };
+            let volume = d * d * theta * r / n as f64;
+            for k in 0..n {
+                let phi = (k as f64 + 0.5 + offset) * dtheta;
+                let mut x = [0.0; 3];
+                x[ax] = z;
+                x[b] = r * phi.cos();
+                x[c] = r * phi.sin();
+                set.push(id, part, x, rho * volume, volume, d);
+                id += 1;
+            }
+        }
+    }
+    Ok(set)
+}
+
+/// Reads a profile CSV: `r,z` per line, an optional header line, `#` comments and blank lines skipped.
+/// Errors name the line.
+pub fn parse_profile(text: &str) -> Result<Vec<[f64; 2]>, (usize, String)> {
+    let mut pts = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        let f: Vec<&str> = t
+            .split([',', ';', '\t', ' '])
+            .filter(|s| !s.is_empty())
+            .collect();
+        let nums: Option<Vec<f64>> = f.iter().map(|s| s.parse::<f64>().ok()).collect();
+        match nums {
+            Some(v) if v.len() == 2 => pts.push([v[0], v[1]]),
+            _ if pts.is_empty() && k == 0 => continue, // header
+            _ => return Err((k + 1, format!("expected two numbers `r,z`, got `{t}`"))),
+        }
+    }
+    Ok(pts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn cylinder_volume_is_exact_and_converges() {
+        let (r, l) = (1.0, 2.0);
+        let rect = [[0.0, 0.0], [r, 0.0], [r, l], [0.0, l]];
+        for n in [10, 20] {
+            let d = r / n as f64;
+            let set = revolve(&rect, Axis::Z, d, 360.0, 3.0, 1, 1).unwrap();
+            let exact = PI * r * r * l;
+            assert!((set.total_volume() - exact).abs() < 1e-12 * exact);
+            assert!((set.total_mass() - 3.0 * exact).abs() < 1e-12 * 3.0 * exact);
+            let (lo, hi) = set.bounding_box().unwrap();
+            assert!(hi[2] < l && lo[2] > 0.0 && hi[0] <= r && lo[0] >= -r);
+        }
+        // a partial sector keeps its share and stays inside the sector
+        let set = revolve(&rect, Axis::Y, 0.1, 90.0, 1.0, 1, 1).unwrap();
+        assert!((set.total_volume() - 0.25 * PI * 2.0).abs() < 1e-12);
+        assert!(
+            set.x.iter().all(|p| p[2] >= 0.0 && p[0] >= 0.0),
+            "axis y: radial directions z and x"
+        );
+    }
+
+    #[test]
+    fn sphere_from_a_half_disc_converges() {
+        let rr = 1.0;
+        let half: Vec<[f64; 2]> = (0..=200)
+            .map(|k| {
+                let a = -PI / 2.0 + PI * k as f64 / 200.0;
+                [rr * a.cos().max(0.0), rr * a.sin()]
+            })
+            .collect();
+        let exact = 4.0 / 3.0 * PI;
+        let mut prev = f64::INFINITY;
+        for n in [10, 20, 40] {
+            let set = revolve(&half, Axis::X, rr / n as f64, 360.0, 1.0, 1, 1).unwrap();
+            let err = ((set.total_volume() - exact) / exact).abs();
+            assert!(err < 0.03, "R/d = {n}: error {err}");
+            assert!(
+                err < prev + 1e-3,
+                "R/d = {n}: error {err} does not shrink from {prev}"
+            );
+            prev = err;
+        }
+        assert!(prev < 0.01);
+    }
+
+    #[test]
+    fn hollow_tube_and_bad_profiles() {
+        let tube = [[0.5, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 1.0]];
+        let set = revolve(&tube, Axis::Z, 0.05, 360.0, 1.0, 1, 1).unwrap();
+        let exact = PI * (1.0 - 0.25);
+        assert!((set.total_volume() - exact).abs() < 1e-12 * exact);
+        assert!(set
+            .x
+            .iter()
+            .all(|p| (p[0] * p[0] + p[1] * p[1]).sqrt() > 0.5));
+        assert!(matches!(
+            revolve(&[[0.0, 0.0], [1.0, 0.0]], Axis::Z, 0.1, 360.0, 1.0, 1, 1),
+            Err(RevolveError::TooFewPoints(2))
+        ));
+        assert!(matches!(
+            revolve(
+                &[[0.0, 0.0], [-1.0, 0.0], [0.0, 1.0]],
+                Axis::Z,
+                0.1,
+                360.0,
+                1.0,
+                1,
+                1
+            ),
+            Err(RevolveError::BadPoint { index: 1, .. })
+        ));
+        assert!(revolve(&tube, Axis::Z, 0.1, 0.0, 1.0, 1, 1).is_err());
+        assert_eq!(
+            parse_profile("r_mm,z_mm\n0,0\n1,0\n1,2\n").unwrap().len(),
+            3
+        );
+        assert_eq!(parse_profile("0,0\n1,x\n").unwrap_err().0, 2);
+    }
+}
