@@ -563,6 +563,14 @@ fn a_case_part_from_a_mesh() {
     let built = sph::prepost::case::build_model::<3>(&loaded).expect("builds");
     let p = &built.model.particles;
     assert_eq!(p.len(), 6144);
+    assert!(
+        built
+            .warnings
+            .iter()
+            .any(|w| w.contains("part 7 is not a regular lattice")),
+        "{:?}",
+        built.warnings
+    );
     let mass: f64 = p.mass.iter().sum();
     assert!((mass - 7.85e-9 * 374.573).abs() < 1e-4 * mass);
     // h = CSLH × (sub-cell volume)^(1/3)

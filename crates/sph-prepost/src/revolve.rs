@@ -11,24 +11,60 @@
 use crate::particle_set::ParticleSet;
 
 /// Axis of revolution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Axis {
-    /// About x.
+    /// About x (radial directions y, z).
     X,
-    /// About y.
+    /// About y (radial directions z, x).
     Y,
-    /// About z.
+    /// About z (radial directions x, y).
     Z,
+    /// About the line through `point` along `direction` (need not be unit length).
+    Line {
+        /// A point on the axis: z = 0 of the profile.
+        point: [f64; 3],
+        /// The axis direction: +z of the profile.
+        direction: [f64; 3],
+    },
+}
+
+fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    (n.is_finite() && n > 0.0).then(|| [v[0] / n, v[1] / n, v[2] / n])
 }
 
 impl Axis {
-    /// (axis, first radial direction, second radial direction) as coordinate indices, right-handed.
-    fn frame(self) -> (usize, usize, usize) {
-        match self {
-            Axis::X => (0, 1, 2),
-            Axis::Y => (1, 2, 0),
-            Axis::Z => (2, 0, 1),
-        }
+    /// Origin and right-handed orthonormal frame (axis, first radial, second radial).
+    fn frame(self) -> Option<([f64; 3], [[f64; 3]; 3])> {
+        let e = |k: usize| {
+            let mut v = [0.0; 3];
+            v[k] = 1.0;
+            v
+        };
+        Some(match self {
+            Axis::X => ([0.0; 3], [e(0), e(1), e(2)]),
+            Axis::Y => ([0.0; 3], [e(1), e(2), e(0)]),
+            Axis::Z => ([0.0; 3], [e(2), e(0), e(1)]),
+            Axis::Line { point, direction } => {
+                if !point.iter().all(|c| c.is_finite()) {
+                    return None;
+                }
+                let a = unit(direction)?;
+                // the coordinate axis least aligned with a, made orthogonal to it
+                let k = (0..3)
+                    .min_by(|&i, &j| a[i].abs().total_cmp(&a[j].abs()))
+                    .unwrap_or(0);
+                let h = e(k);
+                let d = h[0] * a[0] + h[1] * a[1] + h[2] * a[2];
+                let b = unit([h[0] - d * a[0], h[1] - d * a[1], h[2] - d * a[2]])?;
+                let c = [
+                    a[1] * b[2] - a[2] * b[1],
+                    a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0],
+                ];
+                (point, [a, b, c])
+            }
+        })
     }
 }
 
@@ -114,7 +150,9 @@ pub fn revolve(
     if estimate > u32::MAX as f64 {
         return Err(RevolveError::TooMany(estimate));
     }
-    let (ax, b, c) = axis.frame();
+    let (origin, [ea, eb, ec]) = axis.frame().ok_or_else(|| {
+        RevolveError::BadParameter("the axis needs a finite point and a non-zero direction".into())
+    })?;
     let mut set = ParticleSet::new(3);
     let mut id = first_id;
     for j in 0..nz {
@@ -130,10 +168,11 @@ pub fn revolve(
             let volume = d * d * theta * r / n as f64;
             for k in 0..n {
                 let phi = (k as f64 + 0.5 + offset) * dtheta;
+                let (u, w) = (r * phi.cos(), r * phi.sin());
                 let mut x = [0.0; 3];
-                x[ax] = z;
-                x[b] = r * phi.cos();
-                x[c] = r * phi.sin();
+                for k in 0..3 {
+                    x[k] = origin[k] + z * ea[k] + u * eb[k] + w * ec[k];
+                }
                 set.push(id, part, x, rho * volume, volume, d);
                 id += 1;
             }
@@ -214,6 +253,31 @@ mod tests {
             prev = err;
         }
         assert!(prev < 0.01);
+    }
+
+    #[test]
+    fn an_axis_through_a_point_and_direction() {
+        let rect = [[0.0, 0.0], [0.5, 0.0], [0.5, 3.0], [0.0, 3.0]];
+        let axis = Axis::Line {
+            point: [1.0, 2.0, 3.0],
+            direction: [1.0, 1.0, 0.0],
+        };
+        let set = revolve(&rect, axis, 0.05, 360.0, 1.0, 1, 1).unwrap();
+        assert!((set.total_volume() - PI * 0.25 * 3.0).abs() < 1e-12);
+        let a = [0.5f64.sqrt(), 0.5f64.sqrt(), 0.0];
+        for p in &set.x {
+            let q = [p[0] - 1.0, p[1] - 2.0, p[2] - 3.0];
+            let along = q[0] * a[0] + q[1] * a[1] + q[2] * a[2];
+            let radial =
+                ((q[0] - along * a[0]).powi(2) + (q[1] - along * a[1]).powi(2) + q[2].powi(2))
+                    .sqrt();
+            assert!((0.0..3.0).contains(&along) && radial < 0.5, "{p:?}");
+        }
+        let bad = Axis::Line {
+            point: [0.0; 3],
+            direction: [0.0; 3],
+        };
+        assert!(revolve(&rect, bad, 0.05, 360.0, 1.0, 1, 1).is_err());
     }
 
     #[test]

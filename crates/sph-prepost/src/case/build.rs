@@ -205,10 +205,14 @@ pub fn part_particles(
                 }
                 (None, None) => return Err(not_yet("a revolve geometry without a profile")),
             };
-            let axis = match r.axis.as_str() {
-                "x" => crate::revolve::Axis::X,
-                "y" => crate::revolve::Axis::Y,
-                _ => crate::revolve::Axis::Z,
+            let axis = match &r.axis {
+                AxisSpec::Named(a) if a == "x" => crate::revolve::Axis::X,
+                AxisSpec::Named(a) if a == "y" => crate::revolve::Axis::Y,
+                AxisSpec::Named(_) => crate::revolve::Axis::Z,
+                AxisSpec::Line(l) => crate::revolve::Axis::Line {
+                    point: l.point,
+                    direction: l.direction,
+                },
             };
             crate::revolve::revolve(&profile, axis, r.spacing, r.angle, rho, part.id, first_id)
                 .map_err(|e| PrepostError::Invalid {
@@ -383,6 +387,25 @@ pub fn build_model<const D: usize>(loaded: &LoadedCase) -> Result<BuiltModel<D>>
             }
             (None, None) => eos.initial_energy(rho0),
         };
+        let report = crate::regularity::regularity(&set, s.cslh);
+        log::info!(
+            "part {}: {} particles, nearest neighbour / spacing {:.3}..{:.3}, {}",
+            spec.id,
+            report.count,
+            report.nn[0],
+            report.nn[2],
+            if report.is_regular() {
+                "regular"
+            } else {
+                "irregular"
+            }
+        );
+        for reason in &report.reasons {
+            warnings.push(format!(
+                "part {} is not a regular lattice: {reason}",
+                spec.id
+            ));
+        }
         let v0: Vector<D> = vec_d(&spec.initial_velocity);
         let part_index = parts.len();
         for i in 0..set.len() {

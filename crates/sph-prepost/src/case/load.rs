@@ -417,8 +417,21 @@ fn validate_geometry(
                 }
                 _ => return Err(ck.invalid(at, "give exactly one of `profile_file` and `profile`")),
             }
-            if !["x", "y", "z"].contains(&r.axis.as_str()) {
-                return Err(ck.invalid(format!("{at}.axis"), "expected x, y or z"));
+            match &r.axis {
+                AxisSpec::Named(a) if !["x", "y", "z"].contains(&a.as_str()) => {
+                    return Err(ck.invalid(
+                        format!("{at}.axis"),
+                        "expected x, y, z or {\"point\": [..], \"direction\": [..]}",
+                    ))
+                }
+                AxisSpec::Line(l) => {
+                    ck.finite(&format!("{at}.axis.point"), &l.point)?;
+                    ck.finite(&format!("{at}.axis.direction"), &l.direction)?;
+                    if l.direction.iter().all(|c| *c == 0.0) {
+                        return Err(ck.invalid(format!("{at}.axis.direction"), "must not be zero"));
+                    }
+                }
+                _ => {}
             }
             ck.positive(&format!("{at}.spacing"), r.spacing)?;
             if !(r.angle > 0.0 && r.angle <= 360.0) {

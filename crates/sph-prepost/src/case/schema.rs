@@ -267,13 +267,33 @@ pub struct RevolveSpec {
     /// Inline profile points `[[r, z], …]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<Vec<[f64; 2]>>,
-    /// `x`, `y` or `z`.
-    pub axis: String,
+    /// `"x"`, `"y"`, `"z"`, or `{"point": [x, y, z], "direction": [dx, dy, dz]}`.
+    pub axis: AxisSpec,
     /// Lattice spacing.
     pub spacing: f64,
     /// Sector angle in degrees.
     #[serde(default = "d_angle")]
     pub angle: f64,
+}
+
+/// An axis of revolution.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum AxisSpec {
+    /// A coordinate axis through the origin: `"x"`, `"y"` or `"z"`.
+    Named(String),
+    /// A line through a point.
+    Line(AxisLineSpec),
+}
+
+/// The line through `point` along `direction`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AxisLineSpec {
+    /// A point on the axis (z = 0 of the profile).
+    pub point: [f64; 3],
+    /// Direction of +z of the profile.
+    pub direction: [f64; 3],
 }
 
 fn d_angle() -> f64 {
