@@ -208,6 +208,21 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         b
     };
     let n = sim.n_particles();
+    // SIGINT / SIGTERM: finish the step, write the output and the summary, exit 130 / 143; a second signal
+    // ends the process at once
+    let signal = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let armed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for (sig, code) in [
+        (signal_hook::consts::SIGINT, 130),
+        (signal_hook::consts::SIGTERM, 143),
+    ] {
+        let registered = signal_hook::flag::register_conditional_shutdown(sig, code, armed.clone())
+            .and_then(|_| signal_hook::flag::register(sig, armed.clone()))
+            .and_then(|_| signal_hook::flag::register_usize(sig, signal.clone(), sig as usize));
+        if let Err(e) = registered {
+            log::warn!("cannot handle signal {sig}: {e}");
+        }
+    }
     let started = Instant::now();
     let mut next_output = interval;
     let mut next_history = history_interval;
@@ -217,7 +232,13 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
     // the energy scale for the relative drift: the largest |kinetic| + |internal| + |potential| seen
     let magnitude = |d: &Diagnostics| d.kinetic.abs() + d.internal.abs() + d.potential.abs();
     let mut energy_scale = magnitude(&d0);
+    let mut caught = 0usize;
     while sim.time() < end_time * (1.0 - 1e-12) {
+        let s = signal.load(std::sync::atomic::Ordering::Relaxed);
+        if s != 0 {
+            caught = s;
+            break;
+        }
         sim.limit_dt(end_time - sim.time());
         match sim.step() {
             Ok(d) => {
@@ -272,6 +293,8 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
     history
         .write(&dir.join("history.csv"))
         .map_err(|e| run_failed(anyhow!(e)))?;
+    sph_post::plot::write_history_png(&dir.join("history.png"), &history, &case.title)
+        .map_err(|e| run_failed(anyhow!(e)))?;
     let times = sim.phase_times();
     let mut phases = BTreeMap::new();
     phases.insert("eos_ghosts".to_string(), times.eos_ghosts.as_secs_f64());
@@ -293,6 +316,7 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         phases,
         case_hash,
         error: failure.clone(),
+        interrupted: (caught != 0).then(|| signal_name(caught)),
     });
     summary
         .write(&dir.join("summary.json"))
@@ -301,6 +325,23 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         for (k, v) in &summary.phase_seconds {
             log::info!("phase {k}: {v:.3} s");
         }
+    }
+    if caught != 0 {
+        return Err(crate::failure::Failure {
+            code: if caught == signal_hook::consts::SIGTERM as usize {
+                143
+            } else {
+                130
+            },
+            error: anyhow!(
+                "{}: interrupted by {} at t = {:e} (step {}); the output so far is complete in {}",
+                loaded.path.display(),
+                signal_name(caught),
+                sim.time(),
+                steps,
+                dir.display()
+            ),
+        });
     }
     if let Some(e) = failure {
         return Err(run_failed(anyhow!(
@@ -338,6 +379,15 @@ struct SummaryInput<'a> {
     phases: BTreeMap<String, f64>,
     case_hash: String,
     error: Option<String>,
+    interrupted: Option<String>,
+}
+
+fn signal_name(sig: usize) -> String {
+    if sig == signal_hook::consts::SIGTERM as usize {
+        "SIGTERM".into()
+    } else {
+        "SIGINT".into()
+    }
 }
 
 fn make_summary(s: SummaryInput) -> Summary {
@@ -347,12 +397,15 @@ fn make_summary(s: SummaryInput) -> Summary {
         .sqrt();
     Summary {
         status: if s.error.is_some() {
-            "failed"
+            "failed".to_string()
+        } else if s.interrupted.is_some() {
+            "interrupted".to_string()
         } else {
-            "completed"
-        }
-        .into(),
-        error: s.error,
+            "completed".to_string()
+        },
+        error: s
+            .error
+            .or(s.interrupted.map(|sig| format!("interrupted by {sig}"))),
         title: s.title.to_string(),
         steps: s.steps,
         end_time: s.last.time,

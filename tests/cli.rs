@@ -704,3 +704,63 @@ fn generate_revolve_makes_a_cylinder_with_the_exact_mass() {
     assert!(text(&o).1.contains("rect.csv:2"), "{}", text(&o).1);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[cfg(unix)]
+#[test]
+fn sigint_finishes_the_step_writes_everything_and_exits_130() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = temp_dir("sigint");
+    let out = dir.join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args([
+            "run",
+            root.join("examples/dam_break_2d.json")
+                .to_str()
+                .expect("utf-8"),
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    // wait for the run to be under way
+    let t0 = std::time::Instant::now();
+    while !out.join("particles_00001.vtu").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(status.success());
+    let o = child.wait_with_output().expect("wait");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted by SIGINT"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["status"], "interrupted");
+    assert!(summary["end_time"].as_f64().unwrap_or(1.0) < 0.4);
+    for f in [
+        "history.csv",
+        "history.png",
+        "particles.pvd",
+        "resolved_case.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let mut frames = 0;
+    for e in std::fs::read_dir(&out).expect("dir").flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        assert!(!name.contains(".tmp-"), "temporary file {name} left");
+        if name.ends_with(".vtu") {
+            sph::post::read_vtu(&e.path())
+                .unwrap_or_else(|e| panic!("{name} is not complete: {e}"));
+            frames += 1;
+        }
+    }
+    assert!(frames >= 3, "the last state was written too");
+    std::fs::remove_dir_all(&dir).ok();
+}
