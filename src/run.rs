@@ -94,16 +94,18 @@ struct Writer<'a> {
 
 impl Writer<'_> {
     fn frame<const D: usize>(&mut self, sim: &Simulation<D>) -> CmdResult {
+        // real particles in id order (the solver sorts them by cell), then the ghosts if asked for
         let n_real = sim.n_particles();
-        let n = if self.ghosts {
-            n_real + sim.n_ghosts()
-        } else {
-            n_real
-        };
+        let ids = &sim.particles().id;
+        let mut indices: Vec<usize> = (0..n_real).collect();
+        indices.sort_by_key(|&i| ids[i]);
+        if self.ghosts {
+            indices.extend(n_real..n_real + sim.n_ghosts());
+        }
         let frame = Frame::from_particles(
             sim.model(),
             sim.particles(),
-            n,
+            &indices,
             n_real,
             sim.time(),
             sim.step_count(),

@@ -238,6 +238,12 @@ fn run_writes_its_outputs_and_refuses_foreign_folders() {
         assert!(summary.get(k).is_some(), "summary lacks {k}");
     }
     assert_eq!(summary["particles"], 100);
+    // frames list the particles in id order, whatever order the solver keeps them in
+    let last = sph::post::read_vtu(&out.join("particles_00001.vtu")).expect("frame");
+    let Some(sph::post::FieldValues::I64(ids)) = last.field("id") else {
+        panic!("no id field")
+    };
+    assert!(ids.windows(2).all(|w| w[0] < w[1]), "ids not in order");
     assert!((summary["end_time"].as_f64().unwrap_or(0.0) - 0.001).abs() < 1e-15);
     let resolved: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("resolved_case.json")).expect("resolved"),

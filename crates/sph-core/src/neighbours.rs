@@ -278,7 +278,7 @@ impl<const D: usize> CellList<D> {
         }
     }
 
-    /// The cell of every particle in the last build, and the particles sorted by cell: a locality order.
+    /// All particles of the last build sorted by cell (stable within a cell): a locality order.
     pub fn cell_order(&self) -> &[u32] {
         &self.sorted
     }

@@ -240,9 +240,35 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         Ok(())
     }
 
+    /// Sorts the real particles by the cells of the last neighbour build (`*CONTROL_SPH` NCBS), so that
+    /// neighbours are near each other in memory. Ids stay with their particles; the rates of the last
+    /// evaluation are permuted with them, so the next step is the same up to round-off.
+    fn reorder_by_cell(&mut self) {
+        let n = self.n_real;
+        let order: Vec<usize> = self
+            .cells
+            .cell_order()
+            .iter()
+            .map(|&k| k as usize)
+            .filter(|&k| k < n)
+            .collect();
+        if order.len() != n || order.iter().enumerate().all(|(k, &i)| k == i) {
+            return;
+        }
+        self.model.particles.truncate(n);
+        self.ghost_of.clear();
+        self.model.particles.permute(&order);
+        self.rates = order.iter().map(|&k| self.rates[k]).collect();
+        self.rho0 = order.iter().map(|&k| self.rho0[k]).collect();
+    }
+
     /// Advances one time step. On error the state of the last good step is restored.
     pub fn step(&mut self) -> Result<Diagnostics> {
         let t0 = Instant::now();
+        let ncbs = self.model.control.ncbs.max(1) as u64;
+        if self.step > 0 && self.step.is_multiple_of(ncbs) {
+            self.reorder_by_cell();
+        }
         self.save();
         let dt = self.dt;
         let n = self.n_real;

@@ -75,6 +75,46 @@ fn run(iform: Iform, steps: usize) -> (f64, f64) {
     (worst_p, drift)
 }
 
+/// Sorting particles by cell (NCBS) changes only the summation order: every particle, found by its id,
+/// ends where it ends without sorting, to round-off.
+#[test]
+fn sorting_by_cell_changes_nothing_but_round_off() {
+    let run = |ncbs: u32| {
+        let mut m = blocks(Iform::Standard);
+        m.control.ncbs = ncbs;
+        // shuffle the input order so that the sort has work to do
+        let n = m.particles.len();
+        let order: Vec<usize> = (0..n).map(|k| (k * 37) % n).collect();
+        m.particles.permute(&order);
+        let mut sim = Simulation::<2>::new(m).expect("valid model");
+        for _ in 0..200 {
+            sim.step().expect("step");
+        }
+        let p = sim.particles();
+        let mut by_id: Vec<(u64, [f64; 2], f64)> = (0..sim.n_particles())
+            .map(|i| (p.id[i], [p.x[i][0], p.x[i][1]], p.rho[i]))
+            .collect();
+        by_id.sort_by_key(|t| t.0);
+        (by_id, p.id[..sim.n_particles()].to_vec())
+    };
+    let (sorted, order_sorted) = run(1);
+    let (unsorted, order_unsorted) = run(1_000_000);
+    assert_ne!(
+        order_sorted, order_unsorted,
+        "NCBS = 1 did not reorder anything"
+    );
+    let mut worst: f64 = 0.0;
+    for (a, b) in sorted.iter().zip(&unsorted) {
+        assert_eq!(a.0, b.0);
+        worst = worst
+            .max((a.1[0] - b.1[0]).abs())
+            .max((a.1[1] - b.1[1]).abs());
+        worst = worst.max((a.2 - b.2).abs() / a.2);
+    }
+    println!("largest difference sorted vs unsorted after 200 steps: {worst:e}");
+    assert!(worst < 1e-10, "{worst}");
+}
+
 #[test]
 fn symmetric_form_conserves_momentum_and_energy() {
     let (p, e) = run(Iform::Symmetric, 1000);

@@ -3,7 +3,8 @@
 //! Point data names are the contract of the project's DESIGN: `id`, `part`, `mass`, `density`, `pressure`,
 //! `velocity` (3 components, zero-padded in 1-D/2-D), `smoothing_length`, `internal_energy`, `stress`
 //! (symmetric, 6 components in VTK's order XX, YY, ZZ, XY, YZ, XZ), `neighbours`, `active`, and `ghost`
-//! when ghosts are written. Fields a model does not have are left out, not written as zeros.
+//! when ghosts are written. Fields a model does not have are left out, not written as zeros. Writers take
+//! the particles in the order given (the binary writes them in id order).
 
 use sph_core::{Model, Particles, Tensor};
 
@@ -97,47 +98,53 @@ pub fn voigt6<const D: usize>(t: &Tensor<D>) -> [f64; 6] {
 }
 
 impl Frame {
-    /// A frame of the first `n` particles of a model (the real ones, or with ghosts if `n` covers them),
-    /// with the fields named in `fields` (unknown names are ignored; the caller validates them).
+    /// A frame of the particles `indices` (into `particles`; indices ≥ `n_real` are ghosts and get a `ghost`
+    /// flag field), with the fields named in `fields` (unknown names are ignored; the caller validates them).
     pub fn from_particles<const D: usize>(
         model: &Model<D>,
         particles: &Particles<D>,
-        n: usize,
+        indices: &[usize],
         n_real: usize,
         time: f64,
         step: u64,
         fields: &[&str],
     ) -> Self {
         let p = particles;
-        let points = (0..n).map(|i| pad(&p.x[i])).collect();
+        let points = indices.iter().map(|&i| pad(&p.x[i])).collect();
         let mut out = Vec::new();
         let f64s = |f: &dyn Fn(usize) -> f64| FieldValues::F64 {
             components: 1,
-            data: (0..n).map(f).collect(),
+            data: indices.iter().map(|&i| f(i)).collect(),
         };
         for &name in fields {
             let values = match name {
-                "id" => FieldValues::I64((0..n).map(|i| p.id[i] as i64).collect()),
-                "part" => {
-                    FieldValues::I32((0..n).map(|i| model.parts[p.part[i]].id as i32).collect())
-                }
+                "id" => FieldValues::I64(indices.iter().map(|&i| p.id[i] as i64).collect()),
+                "part" => FieldValues::I32(
+                    indices
+                        .iter()
+                        .map(|&i| model.parts[p.part[i]].id as i32)
+                        .collect(),
+                ),
                 "mass" => f64s(&|i| p.mass[i]),
                 "density" => f64s(&|i| p.rho[i]),
                 "pressure" => f64s(&|i| p.p[i]),
                 "velocity" => FieldValues::F64 {
                     components: 3,
-                    data: (0..n).flat_map(|i| pad(&p.v[i])).collect(),
+                    data: indices.iter().flat_map(|&i| pad(&p.v[i])).collect(),
                 },
                 "smoothing_length" => f64s(&|i| p.h[i]),
                 "internal_energy" => f64s(&|i| p.e[i]),
                 "stress" => FieldValues::F64 {
                     components: 6,
-                    data: (0..n)
-                        .flat_map(|i| voigt6(&(p.s[i] - Tensor::<D>::identity() * p.p[i])))
+                    data: indices
+                        .iter()
+                        .flat_map(|&i| voigt6(&(p.s[i] - Tensor::<D>::identity() * p.p[i])))
                         .collect(),
                 },
-                "neighbours" => FieldValues::I32((0..n).map(|i| p.neighbours[i] as i32).collect()),
-                "active" => FieldValues::U8((0..n).map(|i| p.active[i] as u8).collect()),
+                "neighbours" => {
+                    FieldValues::I32(indices.iter().map(|&i| p.neighbours[i] as i32).collect())
+                }
+                "active" => FieldValues::U8(indices.iter().map(|&i| p.active[i] as u8).collect()),
                 _ => continue,
             };
             out.push(Field {
@@ -145,10 +152,10 @@ impl Frame {
                 values,
             });
         }
-        if n > n_real {
+        if indices.iter().any(|&i| i >= n_real) {
             out.push(Field {
                 name: "ghost".into(),
-                values: FieldValues::U8((0..n).map(|i| (i >= n_real) as u8).collect()),
+                values: FieldValues::U8(indices.iter().map(|&i| (i >= n_real) as u8).collect()),
             });
         }
         Frame {
