@@ -74,7 +74,7 @@ impl H5PartWriter {
                     let arr = ndarray_2d(data, n, *components);
                     let mut b = g.new_dataset_builder();
                     if n > 0 {
-                        b = b.chunk((n.min(4096), *components)).shuffle().deflate(4);
+                        b = b.chunk((n.min(1 << 16), *components)).shuffle().deflate(1);
                     }
                     b.with_data(&arr).create(f.name.as_str()).map(|_| ())
                 }
@@ -102,7 +102,7 @@ fn ndarray_2d(data: &[f64], n: usize, c: usize) -> ndarray::Array2<f64> {
 fn dataset_1d<T: hdf5::H5Type>(g: &hdf5::Group, name: &str, v: &[T]) -> hdf5::Result<()> {
     let mut b = g.new_dataset_builder();
     if !v.is_empty() {
-        b = b.chunk(v.len().min(4096)).shuffle().deflate(4);
+        b = b.chunk(v.len().min(1 << 16)).shuffle().deflate(1);
     }
     b.with_data(v).create(name).map(|_| ())
 }
