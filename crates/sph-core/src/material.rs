@@ -1,7 +1,8 @@
 //! Materials of SPH parts.
 //!
 //! `*MAT_NULL` (LS-DYNA 009): a fluid whose pressure comes from an equation of state, with a pressure cut-off
-//! PC (the most negative pressure allowed, ≤ 0) and a dynamic viscosity MU. Solids (`*MAT_ELASTIC`,
+//! PC (the most negative pressure allowed, ≤ 0) and a dynamic viscosity MU (deviatoric stress S = 2 μ dev D,
+//! computed by the simulation from the SPH velocity gradient). Solids (`*MAT_ELASTIC`,
 //! `*MAT_PLASTIC_KINEMATIC`, `*MAT_JOHNSON_COOK`) come with the solid-mechanics work.
 
 use crate::eos::Eos;
@@ -32,6 +33,13 @@ impl Material {
     pub fn rho0(&self) -> f64 {
         match self {
             Material::Null(m) => m.rho0,
+        }
+    }
+
+    /// Dynamic viscosity (MU of `*MAT_NULL`; 0 for inviscid).
+    pub fn viscosity(&self) -> f64 {
+        match self {
+            Material::Null(m) => m.mu,
         }
     }
 
@@ -69,11 +77,11 @@ impl Material {
                         message: format!("pressure cut-off PC = {} must be <= 0", m.pc),
                     });
                 }
-                if m.mu != 0.0 {
-                    return Err(CoreError::NotSupported(format!(
-                        "{what}: physical viscosity MU = {} (only MU = 0 is implemented)",
-                        m.mu
-                    )));
+                if !(m.mu.is_finite() && m.mu >= 0.0) {
+                    return Err(CoreError::InvalidParameter {
+                        what: what.into(),
+                        message: format!("viscosity MU = {} must be >= 0", m.mu),
+                    });
                 }
                 m.eos.validate(what)
             }

@@ -84,6 +84,8 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     model: Model<D>,
     n_real: usize,
     ghost_of: Vec<usize>,
+    ghost_reflection: Vec<Tensor<D>>,
+    viscous: bool,
     cells: CellList<D>,
     rates: Vec<Rate<D>>,
     v_half: Vec<Vector<D>>,
@@ -123,6 +125,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             model,
             n_real: n,
             ghost_of: Vec::new(),
+            ghost_reflection: Vec::new(),
+            viscous: false,
             cells,
             rates: vec![Rate::default(); n],
             v_half: vec![Vector::<D>::zeros(); n],
@@ -147,6 +151,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             times: PhaseTimes::default(),
             _kernel: PhantomData,
         };
+        sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
         sim.check_coincident()?;
         sim.evaluate();
         sim.dt = sim.next_dt()?;
@@ -439,6 +444,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let signal =
                 p.c[i] + p.v[i].norm() + 0.6 * (visc.alpha * p.c[i] + visc.beta * r.mu_max);
             let mut dt = p.h[i] / signal;
+            let mu = self.model.parts[p.part[i]].material.viscosity();
+            if mu > 0.0 {
+                // viscous diffusion limit (Morris, Fox & Zhu 1997), before the TSSFAC factor
+                dt = dt.min(
+                    0.125 * p.h[i] * p.h[i] * p.rho[i] / mu / self.model.control.tssfac.max(1e-300),
+                );
+            }
             let a = r.a.norm();
             if a > 0.0 {
                 dt = dt.min((p.h[i] / a).sqrt());
@@ -501,6 +513,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if interacting && control.density == DensityUpdate::Summation {
             self.summation_density();
         }
+        if interacting && self.viscous {
+            self.viscous_stress();
+        }
         let gravity = self.model.gravity_at(self.time);
         if interacting {
             self.interactions();
@@ -525,6 +540,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Mirrors every particle within the support of each plane (ghosts of ghosts at corners).
     fn make_ghosts(&mut self) {
         self.ghost_of.clear();
+        self.ghost_reflection.clear();
         let n = self.n_real;
         let p = &mut self.model.particles;
         for plane in &self.model.planes {
@@ -536,6 +552,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let d = plane.distance(&p.x[k]);
                 if d >= 0.0 && d < K::SUPPORT * p.h[k] {
                     let src = if k < n { k } else { self.ghost_of[k - n] };
+                    let parent = if k < n {
+                        Tensor::<D>::identity()
+                    } else {
+                        self.ghost_reflection[k - n]
+                    };
+                    let r = Tensor::<D>::identity() - plane.normal * plane.normal.transpose() * 2.0;
+                    self.ghost_reflection.push(r * parent);
                     let x = plane.reflect_point(&p.x[k]);
                     let v = plane.reflect_vector(&p.v[k]);
                     let s = plane.reflect_tensor(&p.s[k]);
@@ -556,6 +579,43 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     self.ghost_of.push(src);
                 }
             }
+        }
+    }
+
+    /// The physical viscous stress of `*MAT_NULL` MU: Sᵢ = 2 μ dev(Dᵢ), with the strain rate D = sym L from
+    /// Lᵢ = Σⱼ (mⱼ/ρⱼ) (vⱼ − vᵢ) ⊗ ∇ᵢW(xᵢ − xⱼ, hᵢ) and the 3-D deviator dev D = D − (tr D / 3) I (in 2-D the
+    /// out-of-plane strain rate is zero: plane strain). Ghosts take R S Rᵀ of their source. The stress enters
+    /// the momentum and energy equations through σ = −p I + S, so the viscous work becomes internal energy.
+    fn viscous_stress(&mut self) {
+        let n = self.n_real;
+        let list = &self.cells.list;
+        let p = &self.model.particles;
+        let parts = &self.model.parts;
+        let s: Vec<Tensor<D>> = (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|i| {
+                let mu = parts[p.part[i]].material.viscosity();
+                if mu == 0.0 {
+                    return Tensor::<D>::zeros();
+                }
+                let mut l = Tensor::<D>::zeros();
+                for &j in list.of(i) {
+                    let j = j as usize;
+                    let xij = p.x[i] - p.x[j];
+                    let g = K::gradient(&xij, xij.norm(), p.h[i]);
+                    l += (p.v[j] - p.v[i]) * g.transpose() * (p.mass[j] / p.rho[j]);
+                }
+                let d = (l + l.transpose()) * 0.5;
+                let tr = d.trace();
+                (d - Tensor::<D>::identity() * (tr / 3.0)) * (2.0 * mu)
+            })
+            .collect();
+        let p = &mut self.model.particles;
+        p.s[..n].copy_from_slice(&s);
+        for (g, &src) in self.ghost_of.iter().enumerate() {
+            let r = self.ghost_reflection[g];
+            p.s[n + g] = r * p.s[src] * r.transpose();
         }
     }
 
