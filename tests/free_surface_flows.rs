@@ -18,6 +18,11 @@ fn example(name: &str, spacing: f64) -> Simulation<2> {
     Simulation::new(build_model::<2>(&loaded).expect("model").model).expect("simulation")
 }
 
+/// `cargo xtask validate` sets `SPH_VALIDATE_FULL` to run these cases at twice the CI resolution.
+fn full() -> bool {
+    std::env::var_os("SPH_VALIDATE_FULL").is_some()
+}
+
 fn run_to(sim: &mut Simulation<2>, t: f64) {
     while sim.time() < t * (1.0 - 1e-12) {
         sim.limit_dt(t - sim.time());
@@ -59,9 +64,9 @@ fn dam_break_front_follows_the_references() {
         eprintln!("skipping: ../shared/reference/validation is absent");
         return;
     };
-    // column L = 0.25 m; 20 x 40 particles
+    // column L = 0.25 m; 20 x 40 particles (40 x 80 in `cargo xtask validate`)
     let l: f64 = 0.25;
-    let mut sim = example("dam_break_2d.json", 0.0125);
+    let mut sim = example("dam_break_2d.json", if full() { 0.00625 } else { 0.0125 });
     let scale = (2.0 * 9.81 / l).sqrt();
     let mut worst_mps: f64 = 0.0;
     let mut lead = Vec::new();
@@ -106,8 +111,9 @@ fn dam_break_front_follows_the_references() {
 
 #[test]
 fn still_water_is_hydrostatic() {
-    // 1 m x 0.5 m tank, 40 x 20 particles, gravity ramped in over 0.5 s, checked at 1.5 s
-    let mut sim = example("still_water.json", 0.025);
+    // 1 m x 0.5 m tank, 40 x 20 particles (80 x 40 in `cargo xtask validate`), gravity ramped in over
+    // 0.5 s, checked at 1.5 s
+    let mut sim = example("still_water.json", if full() { 0.0125 } else { 0.025 });
     run_to(&mut sim, 1.5);
     let (h, g, rho0): (f64, f64, f64) = (0.5, 9.81, 1000.0);
     let p = sim.particles();

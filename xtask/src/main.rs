@@ -109,6 +109,8 @@ fn bench() -> Result<(), String> {
 }
 
 fn validate() -> Result<(), String> {
+    // the free-surface cases at twice the CI resolution (Sod runs at the reference resolution in CI already)
+    std::env::set_var("SPH_VALIDATE_FULL", "1");
     let text = cargo(&[
         "test",
         "--release",
