@@ -770,3 +770,47 @@ fn sigint_finishes_the_step_writes_everything_and_exits_130() {
     assert!(frames >= 3, "the last state was written too");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_collapsing_time_step_stops_the_run_with_exit_1_and_the_last_good_state() {
+    let dir = temp_dir("collapse");
+    // gravity is multiplied by 1e30 after 0.5 ms: the force criterion drives dt below dt_min
+    let case = GOOD.replace(
+        "\"end_time\": 0.001",
+        "\"end_time\": 0.001, \"dt_min\": 1e-9, \"maxvel\": 1e40, \"gravity\": [0, -9.81], \"gravity_curve\": [[0, 1], [0.0005, 1], [0.0006, 1e30]]",
+    );
+    let path = dir.join("collapse.json");
+    std::fs::write(&path, case).expect("write");
+    let out = dir.join("out");
+    let o = sph(&[
+        "run",
+        path.to_str().expect("utf-8"),
+        "-q",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("time step") && err.contains("particle") && err.contains("step"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["status"], "failed");
+    let t = summary["end_time"].as_f64().unwrap_or(1.0);
+    assert!(t > 0.0002 && t < 0.0006, "stopped at {t}");
+    // the last good state is on disk and complete
+    let pvd = std::fs::read_to_string(out.join("particles.pvd")).expect("pvd");
+    let last = pvd
+        .lines()
+        .rev()
+        .find_map(|l| l.split("file=\"").nth(1))
+        .and_then(|r| r.split('"').next())
+        .expect("a frame");
+    let frame = sph::post::read_vtu(&out.join(last)).expect("complete frame");
+    assert_eq!(frame.points.len(), 100);
+    assert!(frame.points.iter().all(|p| p.iter().all(|c| c.is_finite())));
+    std::fs::remove_dir_all(&dir).ok();
+}

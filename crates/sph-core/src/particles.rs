@@ -7,6 +7,21 @@
 use crate::error::{CoreError, Result};
 use crate::{Tensor, Vector};
 
+/// The names of the per-particle output fields, in output order (the project's point-data contract).
+pub const FIELD_NAMES: &[&str] = &[
+    "id",
+    "part",
+    "mass",
+    "density",
+    "pressure",
+    "velocity",
+    "smoothing_length",
+    "internal_energy",
+    "stress",
+    "neighbours",
+    "active",
+];
+
 /// Particle fields. All vectors have the same length.
 #[derive(Debug, Clone, Default)]
 pub struct Particles<const D: usize> {

@@ -467,7 +467,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             // nothing limits the step (no active particle, no signal): cover the remaining time at once
             return Ok((c.end_time - self.time).max(f64::MIN_POSITIVE));
         }
-        if dt < c.dt_min {
+        if dt < c.dt_min || dt <= 0.0 {
             return Err(CoreError::TimeStepTooSmall {
                 dt,
                 dt_min: c.dt_min,

@@ -56,19 +56,7 @@ pub struct Field {
 }
 
 /// Every field name the solver can write, in output order.
-pub const ALL_FIELDS: &[&str] = &[
-    "id",
-    "part",
-    "mass",
-    "density",
-    "pressure",
-    "velocity",
-    "smoothing_length",
-    "internal_energy",
-    "stress",
-    "neighbours",
-    "active",
-];
+pub const ALL_FIELDS: &[&str] = sph_core::particles::FIELD_NAMES;
 
 /// One output time: positions (always 3-D) and point data.
 #[derive(Debug, Clone, PartialEq)]

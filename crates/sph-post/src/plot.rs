@@ -38,15 +38,71 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draws the history to `path` (PNG, 1200 × 800).
+/// One panel: the `curves` of the history against time, with a legend.
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+    rows: &[sph_core::Diagnostics],
+    curves: &[Curve],
+) -> std::result::Result<(), String> {
+    let t_range = range(rows.iter().map(|d| d.time));
+    let y_range = range(
+        rows.iter()
+            .flat_map(|d| curves.iter().map(move |(_, _, f)| f(d))),
+    );
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(90)
+        .caption(caption, ("sans-serif", 18))
+        .build_cartesian_2d(t_range.0..t_range.1, y_range.0..y_range.1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("time")
+        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for &(name, color, f) in curves {
+        chart
+            .draw_series(LineSeries::new(
+                rows.iter().map(|d| (d.time, f(d))),
+                color.stroke_width(2),
+            ))
+            .map_err(|e| e.to_string())?
+            .label(name)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+const ENERGY: [Curve; 4] = [
+    ("kinetic", RED, |d| d.kinetic),
+    ("internal", BLUE, |d| d.internal),
+    ("potential", GREEN, |d| d.potential),
+    ("total", BLACK, |d| d.total),
+];
+
+const MOMENTUM: [Curve; 3] = [
+    ("x", RED, |d| d.momentum[0]),
+    ("y", BLUE, |d| d.momentum[1]),
+    ("z", GREEN, |d| d.momentum[2]),
+];
+
+/// Draws the history to `path` (PNG, 1200 × 800): energies on top, momentum below.
 pub fn write_history_png(path: &Path, history: &History, title: &str) -> Result<()> {
     let fail = |m: String| PostError::Format {
         path: path.to_path_buf(),
         message: m,
     };
     register_font().map_err(fail)?;
-    let rows = &history.rows;
-    let t_range = range(rows.iter().map(|d| d.time));
     let tmp = temp_name(path).with_extension("tmp.png");
     let draw = || -> std::result::Result<(), String> {
         let root = BitMapBackend::new(&tmp, (1200, 800)).into_drawing_area();
@@ -55,82 +111,8 @@ pub fn write_history_png(path: &Path, history: &History, title: &str) -> Result<
             .titled(title, ("sans-serif", 24))
             .map_err(|e| e.to_string())?;
         let (top, bottom) = root.split_vertically(380);
-        let energy: [Curve; 4] = [
-            ("kinetic", RED, |d| d.kinetic),
-            ("internal", BLUE, |d| d.internal),
-            ("potential", GREEN, |d| d.potential),
-            ("total", BLACK, |d| d.total),
-        ];
-        let e_range = range(
-            rows.iter()
-                .flat_map(|d| energy.iter().map(move |(_, _, f)| f(d))),
-        );
-        let mut chart = ChartBuilder::on(&top)
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(90)
-            .caption("energy", ("sans-serif", 18))
-            .build_cartesian_2d(t_range.0..t_range.1, e_range.0..e_range.1)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc("time")
-            .y_label_formatter(&|v| format!("{v:.3e}"))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for (name, color, f) in energy {
-            chart
-                .draw_series(LineSeries::new(
-                    rows.iter().map(|d| (d.time, f(d))),
-                    color.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?
-                .label(name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        let m_range = range(rows.iter().flat_map(|d| d.momentum));
-        let mut chart = ChartBuilder::on(&bottom)
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(90)
-            .caption("momentum", ("sans-serif", 18))
-            .build_cartesian_2d(t_range.0..t_range.1, m_range.0..m_range.1)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc("time")
-            .y_label_formatter(&|v| format!("{v:.3e}"))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for (k, (name, color)) in [("x", RED), ("y", BLUE), ("z", GREEN)]
-            .into_iter()
-            .enumerate()
-        {
-            chart
-                .draw_series(LineSeries::new(
-                    rows.iter().map(|d| (d.time, d.momentum[k])),
-                    color.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?
-                .label(name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
+        panel(&top, "energy", &history.rows, &ENERGY)?;
+        panel(&bottom, "momentum", &history.rows, &MOMENTUM)?;
         root.present().map_err(|e| e.to_string())
     };
     if let Err(m) = draw() {

@@ -324,19 +324,7 @@ fn validate(case: &Case, path: &Path, dir: &Path) -> Result<()> {
 
 /// Field names a case may ask for.
 pub fn sph_fields() -> &'static [&'static str] {
-    &[
-        "id",
-        "part",
-        "mass",
-        "density",
-        "pressure",
-        "velocity",
-        "smoothing_length",
-        "internal_energy",
-        "stress",
-        "neighbours",
-        "active",
-    ]
+    sph_core::particles::FIELD_NAMES
 }
 
 fn validate_geometry(
