@@ -5,7 +5,7 @@ use anyhow::anyhow;
 
 use crate::cli::ConvertArgs;
 use crate::failure::{bad_input, CmdResult};
-use crate::particle_io::{is_mesh, read_particles, write_particles};
+use crate::particle_io::{is_mesh, read_particles, write_and_report};
 
 /// Entry point of `sph convert`.
 pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
@@ -64,15 +64,5 @@ pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
         }
         read_particles(&a.input, a.density)?
     };
-    write_particles(&a.output, &set, a.cslh, "sph convert")?;
-    if !quiet {
-        println!(
-            "{} particles, total mass {:e}, total volume {:e}, written to {}",
-            set.len(),
-            set.total_mass(),
-            set.total_volume(),
-            a.output.display()
-        );
-    }
-    Ok(())
+    write_and_report(&a.output, &set, a.cslh, "sph convert", quiet)
 }

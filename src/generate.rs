@@ -5,7 +5,7 @@ use sph_prepost::lattice::BoxLattice;
 
 use crate::cli::{Axis, CubeArgs, GenerateCommand, RevolveArgs};
 use crate::failure::{bad_input, CmdResult};
-use crate::particle_io::write_particles;
+use crate::particle_io::{write_and_report, write_particles};
 
 /// Entry point of `sph generate`.
 pub fn generate(cmd: &GenerateCommand, quiet: bool) -> CmdResult {
@@ -116,15 +116,5 @@ fn revolve(a: &RevolveArgs, quiet: bool) -> CmdResult {
             a.spacing
         )));
     }
-    write_particles(&a.output, &set, a.cslh, "sph generate revolve")?;
-    if !quiet {
-        println!(
-            "{} particles, total mass {:e}, total volume {:e}, written to {}",
-            set.len(),
-            set.total_mass(),
-            set.total_volume(),
-            a.output.display()
-        );
-    }
-    Ok(())
+    write_and_report(&a.output, &set, a.cslh, "sph generate revolve", quiet)
 }

@@ -86,6 +86,27 @@ pub fn write_particles(path: &Path, set: &ParticleSet, cslh: f64, title: &str) -
     }
 }
 
+/// Writes a particle set and, unless `quiet`, says what was written.
+pub fn write_and_report(
+    path: &Path,
+    set: &ParticleSet,
+    cslh: f64,
+    title: &str,
+    quiet: bool,
+) -> CmdResult {
+    write_particles(path, set, cslh, title)?;
+    if !quiet {
+        println!(
+            "{} particles, total mass {:e}, total volume {:e}, written to {}",
+            set.len(),
+            set.total_mass(),
+            set.total_volume(),
+            path.display()
+        );
+    }
+    Ok(())
+}
+
 /// Whether a deck holds solid elements (a mesh to convert) rather than SPH particles.
 pub fn deck_has_solids(deck: &sph_prepost::keyword::Deck) -> bool {
     deck.find("ELEMENT_SOLID").next().is_some()

@@ -89,6 +89,24 @@ impl<const D: usize> Particles<D> {
         self.neighbours.push(0);
     }
 
+    /// Appends a copy of particle `k` with a new position, velocity and deviatoric stress (a mirror ghost).
+    pub fn push_image(&mut self, k: usize, x: Vector<D>, v: Vector<D>, s: Tensor<D>) {
+        self.id.push(self.id[k]);
+        self.part.push(self.part[k]);
+        self.x.push(x);
+        self.v.push(v);
+        self.mass.push(self.mass[k]);
+        self.rho.push(self.rho[k]);
+        self.e.push(self.e[k]);
+        self.h.push(self.h[k]);
+        self.h0.push(self.h0[k]);
+        self.p.push(self.p[k]);
+        self.c.push(self.c[k]);
+        self.s.push(s);
+        self.active.push(self.active[k]);
+        self.neighbours.push(0);
+    }
+
     /// Truncates every field to `n` particles.
     pub fn truncate(&mut self, n: usize) {
         self.id.truncate(n);

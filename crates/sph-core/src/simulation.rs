@@ -562,20 +562,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let x = plane.reflect_point(&p.x[k]);
                     let v = plane.reflect_vector(&p.v[k]);
                     let s = plane.reflect_tensor(&p.s[k]);
-                    p.id.push(p.id[k]);
-                    p.part.push(p.part[k]);
-                    p.x.push(x);
-                    p.v.push(v);
-                    p.mass.push(p.mass[k]);
-                    p.rho.push(p.rho[k]);
-                    p.e.push(p.e[k]);
-                    p.h.push(p.h[k]);
-                    p.h0.push(p.h0[k]);
-                    p.p.push(p.p[k]);
-                    p.c.push(p.c[k]);
-                    p.s.push(s);
-                    p.active.push(true);
-                    p.neighbours.push(0);
+                    p.push_image(k, x, v, s);
                     self.ghost_of.push(src);
                 }
             }

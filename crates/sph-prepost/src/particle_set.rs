@@ -52,18 +52,6 @@ impl ParticleSet {
         self.h.push(0.0);
     }
 
-    /// Appends all particles of another set.
-    pub fn extend(&mut self, other: &ParticleSet) {
-        self.dim = self.dim.max(other.dim);
-        self.ids.extend_from_slice(&other.ids);
-        self.parts.extend_from_slice(&other.parts);
-        self.x.extend_from_slice(&other.x);
-        self.mass.extend_from_slice(&other.mass);
-        self.volume.extend_from_slice(&other.volume);
-        self.spacing.extend_from_slice(&other.spacing);
-        self.h.extend_from_slice(&other.h);
-    }
-
     /// Σ mass.
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
