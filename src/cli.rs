@@ -38,7 +38,15 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// The case file (JSON, schema version 1; see docs/case-file.md).
-    pub case: PathBuf,
+    #[arg(required_unless_present = "restart", conflicts_with = "restart")]
+    pub case: Option<PathBuf>,
+    /// Continue from a restart state instead: a checkpoint (.sphstate) or a run's particles.h5 (needs the
+    /// hdf5 feature). The case is read from the file; output goes to DIR-restart beside its run folder DIR.
+    #[arg(long, value_name = "FILE")]
+    pub restart: Option<PathBuf>,
+    /// With --restart on an HDF5 file: continue from its /Step#N [default: the last step with a state].
+    #[arg(long, value_name = "N", requires = "restart")]
+    pub step: Option<usize>,
     /// Output folder [default: a folder named after the case, next to it].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,

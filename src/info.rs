@@ -96,6 +96,62 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
         }
         return Ok(o);
     }
+    if ext == "sphstate" {
+        let s = sph_post::state_file::read_state(path).map_err(|e| bad_input(anyhow!(e)))?;
+        let title = sph_prepost::case::parse_case(&s.case, path)
+            .map(|c| c.title)
+            .unwrap_or_default();
+        let n = s.columns.first().map(|c| c.data.rows()).unwrap_or(0);
+        if a.json {
+            let v = json!({
+                "file": path.display().to_string(),
+                "restart_state": true,
+                "dimension": s.dimension,
+                "particles": n,
+                "time": s.time,
+                "step": s.step,
+                "dt": s.dt,
+                "case_title": title,
+                "columns": s.columns.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
+            });
+            say!(
+                o,
+                "{}",
+                serde_json::to_string_pretty(&v).unwrap_or_default()
+            );
+        } else {
+            say!(o, "restart state: {}", path.display());
+            say!(o, "case: {title} ({}-D)", s.dimension);
+            say!(o, "particles: {n}");
+            say!(
+                o,
+                "time: {:e} after {} steps; next dt {:e}",
+                s.time,
+                s.step,
+                s.dt
+            );
+            say!(o, "continue with: sph run --restart {}", path.display());
+        }
+        return Ok(o);
+    }
+    #[cfg(feature = "hdf5")]
+    if ext == "h5" && !a.json {
+        let steps = sph_post::h5part::steps(path).map_err(|e| bad_input(anyhow!(e)))?;
+        let states = sph_post::h5part::restart_steps(path).map_err(|e| bad_input(anyhow!(e)))?;
+        say!(
+            o,
+            "H5Part steps: {} (t = {:e} to {:e}), {} with a restart state{}",
+            steps.len(),
+            steps.first().map(|s| s.1).unwrap_or(0.0),
+            steps.last().map(|s| s.1).unwrap_or(0.0),
+            states.len(),
+            states
+                .last()
+                .map(|s| format!(" (the last at Step#{}, t = {:e})", s.0, s.1))
+                .unwrap_or_default()
+        );
+        say!(o, "the particles below are those of the last step");
+    }
     if !(a.cslh.is_finite() && a.cslh > 0.0) {
         return Err(bad_input(anyhow!(
             "--cslh {}: expected a positive factor",

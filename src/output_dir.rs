@@ -19,6 +19,7 @@ pub fn is_run_output(name: &str) -> bool {
             | "summary.json"
             | "particles.h5"
     ) || (name.starts_with("particles_") && name.ends_with(".vtu"))
+        || (name.starts_with("checkpoint_") && name.ends_with(".sphstate"))
         || name.contains(".tmp-")
 }
 
@@ -29,6 +30,28 @@ pub fn default_for(case: &Path) -> PathBuf {
         .map(|s| s.to_os_string())
         .unwrap_or_else(|| "sph-run".into());
     case.parent().unwrap_or(Path::new(".")).join(stem)
+}
+
+/// The default output folder of a run restarted from `file`: beside the file's run folder `DIR`, named
+/// `DIR-restart`.
+pub fn default_for_restart(file: &Path) -> PathBuf {
+    let run_dir = file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    // a named folder keeps its relative path; `.` or `..` are resolved to find a name
+    let run_dir = match run_dir.file_name() {
+        Some(_) => run_dir.to_path_buf(),
+        None => run_dir
+            .canonicalize()
+            .unwrap_or_else(|_| PathBuf::from("sph-run")),
+    };
+    let mut name = run_dir
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_else(|| "sph-run".into());
+    name.push("-restart");
+    run_dir.with_file_name(name)
 }
 
 /// Makes `dir` ready for a new run.

@@ -1,5 +1,5 @@
-//! Particle files by extension: `.k` (LS-DYNA `*NODE` + `*ELEMENT_SPH`) and `.vtu` (sph's VTK layout).
-//! `.h5` answers "not supported yet".
+//! Particle files by extension: `.k` (LS-DYNA `*NODE` + `*ELEMENT_SPH`), `.vtu` (sph's VTK layout) and,
+//! with the `hdf5` feature, `.h5` (H5Part: written as one `/Step#0`, read from the last step).
 
 use std::path::Path;
 
@@ -30,59 +30,81 @@ pub fn write_particles(path: &Path, set: &ParticleSet, cslh: f64, title: &str) -
             },
         )
         .map_err(|e| run_failed(anyhow!(e))),
-        "vtu" => {
-            let n = set.len();
-            let f = |name: &str, data: Vec<f64>| Field {
-                name: name.into(),
-                values: FieldValues::F64 {
-                    components: 1,
-                    data,
-                },
-            };
-            let frame = Frame {
-                time: 0.0,
-                step: 0,
-                points: set.x.clone(),
-                fields: vec![
-                    Field {
-                        name: "id".into(),
-                        values: FieldValues::I64(set.ids.iter().map(|&i| i as i64).collect()),
-                    },
-                    Field {
-                        name: "part".into(),
-                        values: FieldValues::I32(set.parts.iter().map(|&p| p as i32).collect()),
-                    },
-                    f("mass", set.mass.clone()),
-                    f("volume", set.volume.clone()),
-                    f(
-                        "density",
-                        (0..n)
-                            .map(|i| {
-                                if set.volume[i] > 0.0 {
-                                    set.mass[i] / set.volume[i]
-                                } else {
-                                    0.0
-                                }
-                            })
-                            .collect(),
-                    ),
-                    f(
-                        "smoothing_length",
-                        set.spacing.iter().map(|s| cslh * s).collect(),
-                    ),
-                ],
-            };
-            sph_post::write_vtu(path, &frame, sph_post::Encoding::default())
-                .map_err(|e| run_failed(anyhow!(e)))
-        }
-        "h5" => Err(bad_input(anyhow!(
-            "{}: not supported yet: HDF5 particle files",
-            path.display()
-        ))),
+        "vtu" => sph_post::write_vtu(path, &set_frame(set, cslh), sph_post::Encoding::default())
+            .map_err(|e| run_failed(anyhow!(e))),
+        "h5" => write_h5(path, &set_frame(set, cslh)),
         other => Err(bad_input(anyhow!(
-            "{}: unknown output type `.{other}`; expected .k or .vtu",
+            "{}: unknown output type `.{other}`; expected .k, .vtu or .h5",
             path.display()
         ))),
+    }
+}
+
+#[cfg(feature = "hdf5")]
+fn write_h5(path: &Path, frame: &Frame) -> CmdResult {
+    sph_post::h5part::H5PartWriter::create(path)
+        .and_then(|mut w| {
+            w.write(frame)?;
+            w.finish()
+        })
+        .map_err(|e| run_failed(anyhow!(e)))
+}
+
+#[cfg(not(feature = "hdf5"))]
+fn write_h5(path: &Path, _frame: &Frame) -> CmdResult {
+    Err(bad_input(no_hdf5(path)))
+}
+
+#[cfg(not(feature = "hdf5"))]
+fn no_hdf5(path: &Path) -> anyhow::Error {
+    anyhow!(
+        "{}: HDF5 particle files need sph built with `--features hdf5`",
+        path.display()
+    )
+}
+
+/// The frame of a particle file: id, part, mass, volume, density and h = `cslh` × spacing.
+fn set_frame(set: &ParticleSet, cslh: f64) -> Frame {
+    let n = set.len();
+    let f = |name: &str, data: Vec<f64>| Field {
+        name: name.into(),
+        values: FieldValues::F64 {
+            components: 1,
+            data,
+        },
+    };
+    Frame {
+        time: 0.0,
+        step: 0,
+        points: set.x.clone(),
+        fields: vec![
+            Field {
+                name: "id".into(),
+                values: FieldValues::I64(set.ids.iter().map(|&i| i as i64).collect()),
+            },
+            Field {
+                name: "part".into(),
+                values: FieldValues::I32(set.parts.iter().map(|&p| p as i32).collect()),
+            },
+            f("mass", set.mass.clone()),
+            f("volume", set.volume.clone()),
+            f(
+                "density",
+                (0..n)
+                    .map(|i| {
+                        if set.volume[i] > 0.0 {
+                            set.mass[i] / set.volume[i]
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect(),
+            ),
+            f(
+                "smoothing_length",
+                set.spacing.iter().map(|s| cslh * s).collect(),
+            ),
+        ],
     }
 }
 
@@ -161,44 +183,57 @@ pub fn read_particles(path: &Path, density: Option<f64>) -> CmdResult<ParticleSe
         }
         "vtu" => {
             let frame = sph_post::read_vtu(path).map_err(|e| bad_input(anyhow!(e)))?;
-            let n = frame.points.len();
-            let f64s = |name: &str| match frame.field(name) {
-                Some(FieldValues::F64 {
-                    components: 1,
-                    data,
-                }) => Some(data.clone()),
-                _ => None,
-            };
-            let mass = f64s("mass")
-                .ok_or_else(|| bad_input(anyhow!("{}: no `mass` point data", path.display())))?;
-            let ids: Vec<u64> = match frame.field("id") {
-                Some(FieldValues::I64(v)) => v.iter().map(|&i| i as u64).collect(),
-                _ => (1..=n as u64).collect(),
-            };
-            let parts: Vec<u32> = match frame.field("part") {
-                Some(FieldValues::I32(v)) => v.iter().map(|&p| p as u32).collect(),
-                _ => vec![1; n],
-            };
-            let volume = f64s("volume")
-                .or_else(|| f64s("density").map(|rho| (0..n).map(|i| mass[i] / rho[i]).collect()))
-                .unwrap_or_else(|| vec![0.0; n]);
-            let mut set = ParticleSet::new(3);
-            for i in 0..n {
-                set.push(ids[i], parts[i], frame.points[i], mass[i], volume[i], 0.0);
-            }
-            set.dim = infer_dim(&set);
-            fix_spacing(&mut set);
-            Ok(set)
+            frame_set(&frame, path)
         }
-        "h5" => Err(bad_input(anyhow!(
-            "{}: not supported yet: HDF5 particle files",
-            path.display()
-        ))),
+        "h5" => frame_set(&read_h5(path)?, path),
         other => Err(bad_input(anyhow!(
-            "{}: unknown particle file type `.{other}`; expected .k or .vtu",
+            "{}: unknown particle file type `.{other}`; expected .k, .vtu or .h5",
             path.display()
         ))),
     }
+}
+
+#[cfg(feature = "hdf5")]
+fn read_h5(path: &Path) -> CmdResult<Frame> {
+    sph_post::h5part::read_frame(path, None).map_err(|e| bad_input(anyhow!(e)))
+}
+
+#[cfg(not(feature = "hdf5"))]
+fn read_h5(path: &Path) -> CmdResult<Frame> {
+    Err(bad_input(no_hdf5(path)))
+}
+
+/// The particles of a frame (from `.vtu` or `.h5`): `mass` is required; volumes from `volume` or
+/// `density`; ids and parts default to 1.. and 1.
+fn frame_set(frame: &Frame, path: &Path) -> CmdResult<ParticleSet> {
+    let n = frame.points.len();
+    let f64s = |name: &str| match frame.field(name) {
+        Some(FieldValues::F64 {
+            components: 1,
+            data,
+        }) => Some(data.clone()),
+        _ => None,
+    };
+    let mass = f64s("mass")
+        .ok_or_else(|| bad_input(anyhow!("{}: no `mass` point data", path.display())))?;
+    let ids: Vec<u64> = match frame.field("id") {
+        Some(FieldValues::I64(v)) => v.iter().map(|&i| i as u64).collect(),
+        _ => (1..=n as u64).collect(),
+    };
+    let parts: Vec<u32> = match frame.field("part") {
+        Some(FieldValues::I32(v)) => v.iter().map(|&p| p as u32).collect(),
+        _ => vec![1; n],
+    };
+    let volume = f64s("volume")
+        .or_else(|| f64s("density").map(|rho| (0..n).map(|i| mass[i] / rho[i]).collect()))
+        .unwrap_or_else(|| vec![0.0; n]);
+    let mut set = ParticleSet::new(3);
+    for i in 0..n {
+        set.push(ids[i], parts[i], frame.points[i], mass[i], volume[i], 0.0);
+    }
+    set.dim = infer_dim(&set);
+    fix_spacing(&mut set);
+    Ok(set)
 }
 
 /// 3-D unless every z (and y) is zero.

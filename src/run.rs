@@ -10,9 +10,12 @@ use std::time::{Duration, Instant};
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::{Diagnostics, Simulation};
+use sph_post::state_file::SavedState;
 use sph_post::summary::{fnv1a_hex, EnergySummary, MomentumSummary};
 use sph_post::{Encoding, Frame, History, Summary};
-use sph_prepost::case::{build_model, load_case, LoadedCase};
+use sph_prepost::case::{
+    build_model, build_model_without_particles, load_case, saved_case, LoadedCase,
+};
 use sph_prepost::PrepostError;
 
 use crate::cli::RunArgs;
@@ -24,22 +27,65 @@ pub fn input_error(e: PrepostError) -> crate::failure::Failure {
     bad_input(anyhow!(e))
 }
 
-/// Entry point of `sph run`.
-pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
-    let ext = args
-        .case
+/// Reads a restart state: a `.sphstate` checkpoint, or an H5Part file's `/Step#N/restart` group.
+fn read_saved(path: &Path, step: Option<usize>) -> CmdResult<SavedState> {
+    let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    if ext == "k" || ext == "key" || ext == "dyn" {
+    if ext == "h5" || ext == "hdf5" || ext == "h5part" {
+        #[cfg(feature = "hdf5")]
+        return sph_post::h5part::read_state(path, step).map_err(|e| bad_input(anyhow!(e)));
+        #[cfg(not(feature = "hdf5"))]
         return Err(bad_input(anyhow!(
-            "{}: not supported yet: running LS-DYNA keyword decks directly; write a JSON case (docs/case-file.md) \
-             that reads the particles with a `particles` geometry",
-            args.case.display()
+            "{}: restarting from HDF5 needs sph built with `--features hdf5` (or restart from a \
+             .sphstate checkpoint)",
+            path.display()
         )));
     }
-    let mut loaded = load_case(&args.case).map_err(input_error)?;
+    if step.is_some() {
+        return Err(bad_input(anyhow!(
+            "{}: --step selects a step of an HDF5 file; a .sphstate checkpoint holds one state",
+            path.display()
+        )));
+    }
+    sph_post::state_file::read_state(path).map_err(|e| bad_input(anyhow!(e)))
+}
+
+/// Entry point of `sph run`.
+pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
+    let (mut loaded, saved) = match (&args.case, &args.restart) {
+        (_, Some(file)) => {
+            let saved = read_saved(file, args.step)?;
+            let loaded = saved_case(&saved.case, file).map_err(input_error)?;
+            if saved.dimension != loaded.case.control.idim as usize {
+                return Err(bad_input(anyhow!(
+                    "{}: the state is {}-D but its case says control.idim = {}",
+                    file.display(),
+                    saved.dimension,
+                    loaded.case.control.idim
+                )));
+            }
+            (loaded, Some(saved))
+        }
+        (Some(case), None) => {
+            let ext = case
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("")
+                .to_ascii_lowercase();
+            if ext == "k" || ext == "key" || ext == "dyn" {
+                return Err(bad_input(anyhow!(
+                    "{}: not supported yet: running LS-DYNA keyword decks directly; write a JSON case \
+                     (docs/case-file.md) that reads the particles with a `particles` geometry",
+                    case.display()
+                )));
+            }
+            (load_case(case).map_err(input_error)?, None)
+        }
+        (None, None) => return Err(bad_input(anyhow!("give a case file or --restart FILE"))),
+    };
     if let Some(t) = args.end_time {
         if !(t.is_finite() && t > 0.0) {
             return Err(bad_input(anyhow!(
@@ -52,7 +98,7 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
         if f == "h5" && !cfg!(feature = "hdf5") {
             return Err(bad_input(anyhow!(
                 "{}: at `output.formats[{k}]`: HDF5 output needs sph built with `--features hdf5`",
-                args.case.display()
+                loaded.path.display()
             )));
         }
     }
@@ -66,9 +112,9 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
             .map_err(|e| run_failed(anyhow!("cannot start {n} threads: {e}")))?;
     }
     match loaded.case.control.idim {
-        1 => run_dim::<1>(&loaded, args, quiet),
-        2 => run_dim::<2>(&loaded, args, quiet),
-        _ => run_dim::<3>(&loaded, args, quiet),
+        1 => run_dim::<1>(&loaded, saved, args, quiet),
+        2 => run_dim::<2>(&loaded, saved, args, quiet),
+        _ => run_dim::<3>(&loaded, saved, args, quiet),
     }
 }
 
@@ -79,8 +125,61 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> CmdResult {
         .map_err(|e| run_failed(anyhow!(e)))
 }
 
+/// The saved form of the simulation's state, with the case it runs.
+fn saved_state<const D: usize>(sim: &Simulation<D>, case_json: &str) -> SavedState {
+    let st = sim.state();
+    SavedState {
+        dimension: D,
+        time: st.time,
+        step: st.step,
+        dt: st.dt,
+        case: case_json.to_string(),
+        columns: st.columns(),
+    }
+}
+
+/// Checkpoints: `checkpoint_NNNNNNNN.sphstate` every `steps` steps or `wall` seconds; the last two kept.
+struct Checkpoints {
+    steps: u64,
+    wall: f64,
+    last: Instant,
+    written: Vec<String>,
+}
+
+impl Checkpoints {
+    fn due(&self, step: u64) -> bool {
+        (self.steps > 0 && step.is_multiple_of(self.steps))
+            || (self.wall > 0.0 && self.last.elapsed().as_secs_f64() >= self.wall)
+    }
+
+    fn write<const D: usize>(
+        &mut self,
+        dir: &Path,
+        sim: &Simulation<D>,
+        case_json: &str,
+    ) -> CmdResult {
+        let name = format!("checkpoint_{:08}.sphstate", sim.step_count());
+        if self.written.last() == Some(&name) {
+            return Ok(());
+        }
+        sph_post::state_file::write_state(&dir.join(&name), &saved_state(sim, case_json))
+            .map_err(|e| run_failed(anyhow!(e)))?;
+        self.last = Instant::now();
+        self.written.push(name);
+        while self.written.len() > 2 {
+            let old = self.written.remove(0);
+            if let Err(e) = std::fs::remove_file(dir.join(&old)) {
+                log::warn!("cannot remove the old checkpoint {old}: {e}");
+            }
+        }
+        Ok(())
+    }
+}
+
 struct Writer<'a> {
     dir: &'a Path,
+    #[cfg_attr(not(feature = "hdf5"), allow(dead_code))]
+    case_json: &'a str,
     vtu: bool,
     #[cfg(feature = "hdf5")]
     h5: Option<sph_post::h5part::H5PartWriter>,
@@ -113,7 +212,9 @@ impl Writer<'_> {
         );
         #[cfg(feature = "hdf5")]
         if let Some(h5) = self.h5.as_mut() {
-            h5.write(&frame).map_err(|e| run_failed(anyhow!(e)))?;
+            h5.write(&frame)
+                .and_then(|_| h5.write_state(&saved_state(sim, self.case_json)))
+                .map_err(|e| run_failed(anyhow!(e)))?;
         }
         let name = format!("particles_{:05}.vtu", self.frames);
         self.frames += 1;
@@ -142,21 +243,51 @@ impl Writer<'_> {
     }
 }
 
-fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> CmdResult {
-    let built = build_model::<D>(loaded).map_err(input_error)?;
-    for w in &built.warnings {
-        log::warn!("{w}");
-    }
-    let mut sim = Simulation::<D>::new(built.model)
-        .map_err(|e| bad_input(anyhow!("{}: {e}", loaded.path.display())))?;
-    let dir = args
-        .output
-        .clone()
-        .unwrap_or_else(|| output_dir::default_for(&loaded.path));
+fn run_dim<const D: usize>(
+    loaded: &LoadedCase,
+    saved: Option<SavedState>,
+    args: &RunArgs,
+    quiet: bool,
+) -> CmdResult {
+    let in_file = |e: sph_core::CoreError| bad_input(anyhow!("{}: {e}", loaded.path.display()));
+    let restarting = saved.is_some();
+    let (mut sim, warnings) = match saved {
+        None => {
+            let built = build_model::<D>(loaded).map_err(input_error)?;
+            for w in &built.warnings {
+                log::warn!("{w}");
+            }
+            (
+                Simulation::<D>::new(built.model).map_err(in_file)?,
+                built.warnings,
+            )
+        }
+        Some(s) => {
+            let model = build_model_without_particles::<D>(loaded).map_err(input_error)?;
+            let state = sph_core::State::<D>::from_columns(s.time, s.step, s.dt, &s.columns)
+                .map_err(in_file)?;
+            let sim = Simulation::<D>::resume(model, state).map_err(in_file)?;
+            log::info!(
+                "restarting from {} at t = {:e}, step {}",
+                loaded.path.display(),
+                sim.time(),
+                sim.step_count()
+            );
+            (sim, Vec::new())
+        }
+    };
+    let dir = args.output.clone().unwrap_or_else(|| {
+        if restarting {
+            output_dir::default_for_restart(&loaded.path)
+        } else {
+            output_dir::default_for(&loaded.path)
+        }
+    });
     output_dir::prepare(&dir, args.overwrite)?;
     let case = &loaded.case;
     write_json(&dir.join("resolved_case.json"), case)?;
-    let case_hash = fnv1a_hex(serde_json::to_string(case).unwrap_or_default().as_bytes());
+    let case_json = serde_json::to_string(case).unwrap_or_default();
+    let case_hash = fnv1a_hex(case_json.as_bytes());
     let end_time = case.control.end_time;
     let interval = case.output.interval.unwrap_or(end_time / 20.0);
     let history_interval = case.output.history_interval;
@@ -169,12 +300,17 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
     let formats = &case.output.formats;
     let mut writer = Writer {
         dir: &dir,
+        case_json: &case_json,
         vtu: formats.iter().any(|f| f == "vtu"),
         #[cfg(feature = "hdf5")]
         h5: if formats.iter().any(|f| f == "h5") {
             Some(
-                sph_post::h5part::H5PartWriter::create(&dir.join("particles.h5"))
-                    .map_err(|e| run_failed(anyhow!(e)))?,
+                sph_post::h5part::H5PartWriter::create_with(
+                    &dir.join("particles.h5"),
+                    (case.output.h5_compression != "none").then_some(1),
+                )
+                .and_then(|mut w| w.set_case(&case_json).map(|_| w))
+                .map_err(|e| run_failed(anyhow!(e)))?,
             )
         } else {
             None
@@ -226,8 +362,23 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         }
     }
     let started = Instant::now();
-    let mut next_output = interval;
-    let mut next_history = history_interval;
+    // the output and history schedules continue those of the run a restart continues
+    let t_start = sim.time();
+    let next_after = |every: f64| {
+        if every > 0.0 {
+            every * ((t_start / every) * (1.0 + 1e-12)).floor() + every
+        } else {
+            t_start
+        }
+    };
+    let mut next_output = next_after(interval);
+    let mut next_history = next_after(history_interval);
+    let mut checkpoints = Checkpoints {
+        steps: case.output.checkpoint_steps,
+        wall: case.output.checkpoint_wall_seconds,
+        last: Instant::now(),
+        written: Vec::new(),
+    };
     let mut last = d0;
     let mut failure: Option<String> = None;
     let mut last_draw = Instant::now();
@@ -268,6 +419,9 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
                 next_output += interval;
             }
         }
+        if checkpoints.due(sim.step_count()) {
+            checkpoints.write(&dir, &sim, &case_json)?;
+        }
         if last_draw.elapsed() > Duration::from_millis(100) {
             last_draw = Instant::now();
             bar.set_position((1000.0 * t / end_time) as u64);
@@ -288,10 +442,18 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
     if writer.history.rows.last().map(|r| r.step) != Some(last.step) {
         writer.history.record(last);
     }
-    // the final (or last good) state
+    // the final (or last good) state; a checkpoint of it if checkpoints are on or the run did not finish
     writer.frame(&sim)?;
+    if failure.is_some()
+        || caught != 0
+        || case.output.checkpoint_steps > 0
+        || case.output.checkpoint_wall_seconds > 0.0
+    {
+        checkpoints.write(&dir, &sim, &case_json)?;
+    }
     let history = writer.history.clone();
-    let outputs = writer.finish()?;
+    let mut outputs = writer.finish()?;
+    outputs.extend(checkpoints.written.iter().cloned());
     history
         .write(&dir.join("history.csv"))
         .map_err(|e| run_failed(anyhow!(e)))?;
@@ -313,7 +475,7 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         steps,
         wall,
         particles: n,
-        warnings: built.warnings.clone(),
+        warnings,
         outputs,
         phases,
         case_hash,
@@ -336,20 +498,23 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
                 130
             },
             error: anyhow!(
-                "{}: interrupted by {} at t = {:e} (step {}); the output so far is complete in {}",
+                "{}: interrupted by {} at t = {:e} (step {}); the output so far is complete in {}; \
+                 continue with `sph run --restart {}`",
                 loaded.path.display(),
                 signal_name(caught),
                 sim.time(),
                 steps,
-                dir.display()
+                dir.display(),
+                last_checkpoint(&dir, &checkpoints)
             ),
         });
     }
     if let Some(e) = failure {
         return Err(run_failed(anyhow!(
-            "{}: the run stopped: {e}; the last good state is in {}",
+            "{}: the run stopped: {e}; the last good state is in {} (restart state {})",
             loaded.path.display(),
-            dir.display()
+            dir.display(),
+            last_checkpoint(&dir, &checkpoints)
         )));
     }
     if !quiet {
@@ -365,6 +530,13 @@ fn run_dim<const D: usize>(loaded: &LoadedCase, args: &RunArgs, quiet: bool) -> 
         );
     }
     Ok(())
+}
+
+fn last_checkpoint(dir: &Path, c: &Checkpoints) -> String {
+    c.written
+        .last()
+        .map(|n| dir.join(n).display().to_string())
+        .unwrap_or_default()
 }
 
 struct SummaryInput<'a> {

@@ -520,6 +520,36 @@ fn convert_meshes_to_particles_and_between_formats() {
     );
     assert!((ma - mb).abs() < 1e-9 * ma);
     assert_eq!(a["bounding_box"], b["bounding_box"]);
+    // .vtu → .h5 → .vtu: the same particles, bit for bit (or a clear "needs the feature")
+    let h5 = dir.join("bar.h5");
+    let vtu2 = dir.join("bar2.vtu");
+    let o = sph(&[
+        "convert",
+        vtu.to_str().expect("utf-8"),
+        "-o",
+        h5.to_str().expect("utf-8"),
+    ]);
+    if cfg!(feature = "hdf5") {
+        assert!(o.status.success(), "{}", text(&o).1);
+        let o = sph(&[
+            "convert",
+            h5.to_str().expect("utf-8"),
+            "-o",
+            vtu2.to_str().expect("utf-8"),
+        ]);
+        assert!(o.status.success(), "{}", text(&o).1);
+        let f1 = sph::post::read_vtu(&vtu).expect("vtu");
+        let f2 = sph::post::read_vtu(&vtu2).expect("vtu");
+        assert_eq!(f1.points, f2.points);
+        for name in ["id", "part", "mass", "volume"] {
+            assert_eq!(f1.field(name), f2.field(name), "{name}");
+        }
+        let o = sph(&["info", h5.to_str().expect("utf-8")]);
+        assert!(text(&o).0.contains("particles: 6144"), "{}", text(&o).0);
+    } else {
+        assert_eq!(o.status.code(), Some(2));
+        assert!(text(&o).1.contains("--features hdf5"), "{}", text(&o).1);
+    }
     // a mesh needs a density; a missing mesh and a bad per-element count are input errors
     let o = sph(&[
         "convert",
@@ -768,6 +798,14 @@ fn sigint_finishes_the_step_writes_everything_and_exits_130() {
         }
     }
     assert!(frames >= 3, "the last state was written too");
+    // and a restart state of it
+    let states: Vec<_> = std::fs::read_dir(&out)
+        .expect("dir")
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".sphstate"))
+        .collect();
+    assert_eq!(states.len(), 1, "one checkpoint of the last state");
+    assert!(err.contains("--restart"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -92,6 +92,10 @@ def main(run):
                 mesh = meshio.read(run / entries[k][1])
                 check(np.array_equal(g["x"][...], mesh.points[:, 0]), f"{name}: x agrees with the .vtu")
                 check(np.array_equal(g["velocity"][...], mesh.point_data["velocity"]), f"{name}: velocity agrees")
+                check("restart" in g and set(g["restart"]["id"][...]) == set(g["id"][...]),
+                      f"{name}: a restart state with the same particles")
+            case = json.loads(f.attrs["sph_case"])
+            check(case.get("schema_version") == 1, "the root attribute sph_case holds the resolved case")
     print(f"{checks - failures} passed, {failures} failed")
     return 1 if failures else 0
 

@@ -19,6 +19,7 @@ pub mod neighbours;
 pub mod particles;
 pub mod simulation;
 pub mod smoothing_length;
+pub mod state;
 pub mod symmetry_plane;
 
 pub use diagnostics::Diagnostics;
@@ -29,6 +30,7 @@ pub use material::{Material, NullMaterial};
 pub use model::{Control, Model, Part, Section};
 pub use particles::Particles;
 pub use simulation::Simulation;
+pub use state::State;
 pub use symmetry_plane::SymmetryPlane;
 
 /// A D-dimensional vector of f64.

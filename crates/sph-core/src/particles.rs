@@ -23,7 +23,7 @@ pub const FIELD_NAMES: &[&str] = &[
 ];
 
 /// Particle fields. All vectors have the same length.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Particles<const D: usize> {
     /// Stable particle (node) id.
     pub id: Vec<u64>,

@@ -30,6 +30,7 @@ use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
 use crate::neighbours::CellList;
 use crate::smoothing_length::HState;
+use crate::state::{Rates, State};
 use crate::{Tensor, Vector};
 
 /// Time spent in each phase since the start.
@@ -99,12 +100,95 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     dt_particle: u64,
     pairs: usize,
     times: PhaseTimes,
+    /// The cell order of a resumed state, applied at the first step if it sorts by cell.
+    pending_order: Option<Vec<usize>>,
     _kernel: PhantomData<K>,
 }
 
 impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Validates the model, evaluates the initial rates and the first time step.
     pub fn new(model: Model<D>) -> Result<Self> {
+        let mut sim = Self::prepare(model)?;
+        sim.check_coincident()?;
+        sim.evaluate();
+        sim.dt = sim.next_dt()?;
+        sim.check_finite()?;
+        Ok(sim)
+    }
+
+    /// Continues from a saved [`State`] of a run of `model` (whose particles are replaced by the state's):
+    /// the next step is bit for bit the one the saved run would have taken.
+    pub fn resume(mut model: Model<D>, state: State<D>) -> Result<Self> {
+        let n = state.particles.len();
+        let lens = [
+            ("rate_a", state.rates.acceleration.len()),
+            ("rate_rho", state.rates.density.len()),
+            ("rate_e", state.rates.energy.len()),
+            ("rate_div_v", state.rates.velocity_divergence.len()),
+            ("rate_mu_max", state.rates.mu_max.len()),
+        ];
+        for (field, len) in lens {
+            if len != n {
+                return Err(CoreError::LengthMismatch {
+                    field,
+                    len,
+                    expected: n,
+                });
+            }
+        }
+        model.particles = state.particles;
+        let mut sim = Self::prepare(model)?;
+        let r = &state.rates;
+        for i in 0..n {
+            sim.rates[i] = Rate {
+                a: r.acceleration[i],
+                drho: r.density[i],
+                de: r.energy[i],
+                div_v: r.velocity_divergence[i],
+                mu_max: r.mu_max[i],
+            };
+        }
+        sim.time = state.time;
+        sim.step = state.step;
+        sim.dt = state.dt;
+        if state.next_order.len() == n {
+            sim.pending_order = Some(state.next_order.iter().map(|&k| k as usize).collect());
+        }
+        sim.check_finite()?;
+        Ok(sim)
+    }
+
+    /// The complete state (real particles, last rates, time, step, next time step), from which
+    /// [`Simulation::resume`] continues exactly.
+    pub fn state(&self) -> State<D> {
+        let n = self.n_real;
+        let mut particles = self.model.particles.clone();
+        particles.truncate(n);
+        let r = &self.rates[..n];
+        State {
+            particles,
+            rates: Rates {
+                acceleration: r.iter().map(|r| r.a).collect(),
+                density: r.iter().map(|r| r.drho).collect(),
+                energy: r.iter().map(|r| r.de).collect(),
+                velocity_divergence: r.iter().map(|r| r.div_v).collect(),
+                mu_max: r.iter().map(|r| r.mu_max).collect(),
+            },
+            next_order: self
+                .pending_order
+                .clone()
+                .unwrap_or_else(|| self.cell_sort_order())
+                .into_iter()
+                .map(|k| k as u32)
+                .collect(),
+            time: self.time,
+            step: self.step,
+            dt: self.dt,
+        }
+    }
+
+    /// Validates the model and allocates the solver's arrays (no evaluation).
+    fn prepare(model: Model<D>) -> Result<Self> {
         if !(1..=3).contains(&D) {
             return Err(CoreError::InvalidParameter {
                 what: "dimension".into(),
@@ -149,13 +233,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             dt_particle: 0,
             pairs: 0,
             times: PhaseTimes::default(),
+            pending_order: None,
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
-        sim.check_coincident()?;
-        sim.evaluate();
-        sim.dt = sim.next_dt()?;
-        sim.check_finite()?;
         Ok(sim)
     }
 
@@ -248,15 +329,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Sorts the real particles by the cells of the last neighbour build (`*CONTROL_SPH` NCBS), so that
     /// neighbours are near each other in memory. Ids stay with their particles; the rates of the last
     /// evaluation are permuted with them, so the next step is the same up to round-off.
-    fn reorder_by_cell(&mut self) {
+    fn reorder_by_cell(&mut self, pending: Option<Vec<usize>>) {
         let n = self.n_real;
-        let order: Vec<usize> = self
-            .cells
-            .cell_order()
-            .iter()
-            .map(|&k| k as usize)
-            .filter(|&k| k < n)
-            .collect();
+        let order = pending.unwrap_or_else(|| self.cell_sort_order());
         if order.len() != n || order.iter().enumerate().all(|(k, &i)| k == i) {
             return;
         }
@@ -267,12 +342,24 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.rho0 = order.iter().map(|&k| self.rho0[k]).collect();
     }
 
+    /// The real particles in the cell order of the last neighbour build.
+    fn cell_sort_order(&self) -> Vec<usize> {
+        let n = self.n_real;
+        self.cells
+            .cell_order()
+            .iter()
+            .map(|&k| k as usize)
+            .filter(|&k| k < n)
+            .collect()
+    }
+
     /// Advances one time step. On error the state of the last good step is restored.
     pub fn step(&mut self) -> Result<Diagnostics> {
         let t0 = Instant::now();
         let ncbs = self.model.control.ncbs.max(1) as u64;
+        let pending = self.pending_order.take();
         if self.step > 0 && self.step.is_multiple_of(ncbs) {
-            self.reorder_by_cell();
+            self.reorder_by_cell(pending);
         }
         self.save();
         let dt = self.dt;

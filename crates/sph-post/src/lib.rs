@@ -11,6 +11,7 @@ pub mod h5part;
 pub mod history;
 pub mod plot;
 pub mod pvd;
+pub mod state_file;
 pub mod summary;
 pub mod vtu;
 

@@ -293,6 +293,16 @@ fn eos_of(e: &EosSpec, rho0: f64) -> Eos {
 
 /// Builds the `D`-dimensional model of a loaded case. `D` must equal `control.idim`.
 pub fn build_model<const D: usize>(loaded: &LoadedCase) -> Result<BuiltModel<D>> {
+    build(loaded, true)
+}
+
+/// The model of a case without its particles (parts, materials, sections, controls, planes, gravity), for
+/// resuming from a saved state that brings its own particles. Names no file and reads none.
+pub fn build_model_without_particles<const D: usize>(loaded: &LoadedCase) -> Result<Model<D>> {
+    build(loaded, false).map(|b| b.model)
+}
+
+fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<BuiltModel<D>> {
     let case = &loaded.case;
     let path = &loaded.path;
     let mut warnings = Vec::new();
@@ -368,6 +378,21 @@ pub fn build_model<const D: usize>(loaded: &LoadedCase) -> Result<BuiltModel<D>>
             sphini: s.sphini,
             law,
         };
+        let part_index = parts.len();
+        parts.push(Part {
+            id: spec.id,
+            name: if spec.name.is_empty() {
+                format!("part {}", spec.id)
+            } else {
+                spec.name.clone()
+            },
+            material: material.clone(),
+            section,
+        });
+        if !with_particles {
+            continue;
+        }
+        let s = &spec.section;
         let first = spec.first_id.unwrap_or(next_id);
         let set = part_particles(loaded, k, first, &mut warnings)?;
         // initial energy
@@ -407,7 +432,6 @@ pub fn build_model<const D: usize>(loaded: &LoadedCase) -> Result<BuiltModel<D>>
             ));
         }
         let v0: Vector<D> = vec_d(&spec.initial_velocity);
-        let part_index = parts.len();
         for i in 0..set.len() {
             let h = if s.sphini > 0.0 {
                 s.sphini
@@ -427,16 +451,6 @@ pub fn build_model<const D: usize>(loaded: &LoadedCase) -> Result<BuiltModel<D>>
             particles.e[n] = e0;
             next_id = next_id.max(set.ids[i] + 1);
         }
-        parts.push(Part {
-            id: spec.id,
-            name: if spec.name.is_empty() {
-                format!("part {}", spec.id)
-            } else {
-                spec.name.clone()
-            },
-            material,
-            section,
-        });
     }
     // duplicate particle ids across parts would make output ambiguous
     {
@@ -475,6 +489,9 @@ pub fn build_model<const D: usize>(loaded: &LoadedCase) -> Result<BuiltModel<D>>
         gravity: vec_d(&c.gravity),
         gravity_curve: c.gravity_curve.iter().map(|p| (p[0], p[1])).collect(),
     };
+    if !with_particles {
+        return Ok(BuiltModel { model, warnings });
+    }
     model.validate().map_err(|e| match e {
         sph_core::CoreError::NotSupported(what) => not_supported(path, "parts", &what),
         source => PrepostError::Model {

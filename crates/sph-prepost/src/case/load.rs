@@ -30,7 +30,21 @@ pub fn load_case(path: &Path) -> Result<LoadedCase> {
     let text = std::fs::read_to_string(path).map_err(|e| PrepostError::io(path, e))?;
     let mut case = parse_case(&text, path)?;
     let dir = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
-    validate(&case, path, &dir)?;
+    validate(&case, path, &dir, true)?;
+    resolve(&mut case);
+    Ok(LoadedCase {
+        case,
+        path: path.to_path_buf(),
+        dir,
+    })
+}
+
+/// A resolved case stored inside a restart file at `path` (its JSON text `text`): parsed and checked like
+/// a case file, except that the files it names need not exist (the particles come from the saved state).
+pub fn saved_case(text: &str, path: &Path) -> Result<LoadedCase> {
+    let mut case = parse_case(text, path)?;
+    let dir = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
+    validate(&case, path, &dir, false)?;
     resolve(&mut case);
     Ok(LoadedCase {
         case,
@@ -66,6 +80,9 @@ pub fn parse_case(text: &str, path: &Path) -> Result<Case> {
 
 struct Checker<'a> {
     path: &'a Path,
+    /// Whether files the case names must exist (not for a case saved in a restart file, whose
+    /// particles come from the saved state).
+    check_files: bool,
 }
 
 impl Checker<'_> {
@@ -127,7 +144,7 @@ impl Checker<'_> {
 
     fn file(&self, dir: &Path, json_path: &str, file: &str) -> Result<()> {
         let p = dir.join(file);
-        if p.is_file() {
+        if !self.check_files || p.is_file() {
             Ok(())
         } else {
             Err(self.invalid(json_path, format!("file `{}` does not exist", p.display())))
@@ -135,8 +152,8 @@ impl Checker<'_> {
     }
 }
 
-fn validate(case: &Case, path: &Path, dir: &Path) -> Result<()> {
-    let ck = Checker { path };
+fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<()> {
+    let ck = Checker { path, check_files };
     if case.schema_version != SCHEMA_VERSION {
         return Err(ck.invalid(
             "schema_version",
@@ -292,6 +309,7 @@ fn validate(case: &Case, path: &Path, dir: &Path) -> Result<()> {
         ck.positive("output.interval", i)?;
     }
     ck.non_negative("output.history_interval", o.history_interval)?;
+    ck.non_negative("output.checkpoint_wall_seconds", o.checkpoint_wall_seconds)?;
     for (k, f) in o.formats.iter().enumerate() {
         if f != "vtu" && f != "h5" {
             return Err(ck.invalid(
@@ -317,6 +335,12 @@ fn validate(case: &Case, path: &Path, dir: &Path) -> Result<()> {
         return Err(ck.invalid(
             "output.compression",
             format!("expected zlib or none, got `{}`", o.compression),
+        ));
+    }
+    if o.h5_compression != "deflate" && o.h5_compression != "none" {
+        return Err(ck.invalid(
+            "output.h5_compression",
+            format!("expected deflate or none, got `{}`", o.h5_compression),
         ));
     }
     Ok(())

@@ -579,6 +579,9 @@ fn d_formats() -> Vec<String> {
 fn d_compression() -> String {
     "zlib".into()
 }
+fn d_h5_compression() -> String {
+    "deflate".into()
+}
 
 /// Output settings.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -602,6 +605,16 @@ pub struct OutputSpec {
     /// `zlib` (default) or `none`.
     #[serde(default = "d_compression")]
     pub compression: String,
+    /// `deflate` (default: shuffle + deflate level 1) or `none` for the HDF5 datasets.
+    #[serde(default = "d_h5_compression")]
+    pub h5_compression: String,
+    /// Write a checkpoint (`checkpoint_NNNNNNNN.sphstate`, a full restart state) every this many steps
+    /// (0: none). The last two are kept.
+    #[serde(default)]
+    pub checkpoint_steps: u64,
+    /// Also write a checkpoint when this many wall-clock seconds have passed since the last (0: never).
+    #[serde(default)]
+    pub checkpoint_wall_seconds: f64,
 }
 
 impl Default for OutputSpec {
@@ -613,6 +626,9 @@ impl Default for OutputSpec {
             fields: None,
             ghosts: false,
             compression: d_compression(),
+            h5_compression: d_h5_compression(),
+            checkpoint_steps: 0,
+            checkpoint_wall_seconds: 0.0,
         }
     }
 }

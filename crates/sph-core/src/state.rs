@@ -1,0 +1,380 @@
+//! The complete state of a running simulation, for restarts and checkpoints.
+//!
+//! The leapfrog step of [`crate::Simulation`] starts from the rates evaluated at the *predicted* state of the
+//! previous step, so the particle fields alone do not determine the next step: a [`State`] also carries those
+//! rates, the next time step, the time and step count, and the particle order the next cell sort will apply.
+//! Resuming from a state therefore continues bit for bit as if the run had never stopped.
+//!
+//! This crate does no I/O: [`State::columns`] flattens the state into named, typed columns and
+//! [`State::from_columns`] rebuilds it, checking every name, type and length, so that any file format (the
+//! HDF5 restart groups, the project's own binary state file) stores it without knowing the solver's types.
+
+use crate::error::{CoreError, Result};
+use crate::particles::Particles;
+use crate::{Tensor, Vector};
+
+/// One column of a flattened state: `count × components` values, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnData {
+    /// Floating-point values with `components` per particle.
+    F64 {
+        /// Values per particle.
+        components: usize,
+        /// `count × components` values.
+        data: Vec<f64>,
+    },
+    /// Unsigned 64-bit integers, one per particle.
+    U64(Vec<u64>),
+    /// Unsigned 32-bit integers, one per particle.
+    U32(Vec<u32>),
+    /// Bytes (flags), one per particle.
+    U8(Vec<u8>),
+}
+
+impl ColumnData {
+    /// Number of rows (particles).
+    pub fn rows(&self) -> usize {
+        match self {
+            ColumnData::F64 { components, data } => data.len() / (*components).max(1),
+            ColumnData::U64(v) => v.len(),
+            ColumnData::U32(v) => v.len(),
+            ColumnData::U8(v) => v.len(),
+        }
+    }
+
+    /// A short name of the type, for error messages and file headers.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ColumnData::F64 { .. } => "f64",
+            ColumnData::U64(_) => "u64",
+            ColumnData::U32(_) => "u32",
+            ColumnData::U8(_) => "u8",
+        }
+    }
+}
+
+/// A named column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    /// The column's name (stable across versions of the file formats).
+    pub name: String,
+    /// Its values.
+    pub data: ColumnData,
+}
+
+/// The per-particle rates of the last evaluation (at the predicted state of the last step).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Rates<const D: usize> {
+    /// Acceleration dv/dt, including gravity.
+    pub acceleration: Vec<Vector<D>>,
+    /// dρ/dt.
+    pub density: Vec<f64>,
+    /// de/dt (specific internal energy).
+    pub energy: Vec<f64>,
+    /// ∇·v (drives the smoothing-length law).
+    pub velocity_divergence: Vec<f64>,
+    /// Largest |μᵢⱼ| of the artificial viscosity (enters the time step).
+    pub mu_max: Vec<f64>,
+}
+
+/// Everything needed to continue a run exactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State<const D: usize> {
+    /// The real particles (no ghosts), in the solver's current memory order.
+    pub particles: Particles<D>,
+    /// Their rates from the last evaluation.
+    pub rates: Rates<D>,
+    /// The order (indices into `particles`) the next cell sort will apply; empty for none.
+    pub next_order: Vec<u32>,
+    /// Time.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// The time step of the next step.
+    pub dt: f64,
+}
+
+fn f64_col(name: &str, components: usize, data: Vec<f64>) -> Column {
+    Column {
+        name: name.into(),
+        data: ColumnData::F64 { components, data },
+    }
+}
+
+fn vectors<const D: usize>(v: &[Vector<D>]) -> Vec<f64> {
+    v.iter().flat_map(|x| x.iter().copied()).collect()
+}
+
+fn tensors<const D: usize>(v: &[Tensor<D>]) -> Vec<f64> {
+    // row-major: component (a, b) at a·D + b
+    v.iter()
+        .flat_map(|t| (0..D * D).map(move |k| t[(k / D, k % D)]))
+        .collect()
+}
+
+impl<const D: usize> State<D> {
+    /// The state as named columns (the rates prefixed `rate_`). Scalars (time, step, dt) are not columns.
+    pub fn columns(&self) -> Vec<Column> {
+        let p = &self.particles;
+        let r = &self.rates;
+        vec![
+            Column {
+                name: "id".into(),
+                data: ColumnData::U64(p.id.clone()),
+            },
+            Column {
+                name: "part".into(),
+                data: ColumnData::U64(p.part.iter().map(|&k| k as u64).collect()),
+            },
+            f64_col("x", D, vectors(&p.x)),
+            f64_col("v", D, vectors(&p.v)),
+            f64_col("mass", 1, p.mass.clone()),
+            f64_col("rho", 1, p.rho.clone()),
+            f64_col("e", 1, p.e.clone()),
+            f64_col("h", 1, p.h.clone()),
+            f64_col("h0", 1, p.h0.clone()),
+            f64_col("p", 1, p.p.clone()),
+            f64_col("c", 1, p.c.clone()),
+            f64_col("s", D * D, tensors(&p.s)),
+            Column {
+                name: "active".into(),
+                data: ColumnData::U8(p.active.iter().map(|&a| a as u8).collect()),
+            },
+            Column {
+                name: "neighbours".into(),
+                data: ColumnData::U32(p.neighbours.clone()),
+            },
+            f64_col("rate_a", D, vectors(&r.acceleration)),
+            f64_col("rate_rho", 1, r.density.clone()),
+            f64_col("rate_e", 1, r.energy.clone()),
+            f64_col("rate_div_v", 1, r.velocity_divergence.clone()),
+            f64_col("rate_mu_max", 1, r.mu_max.clone()),
+            Column {
+                name: "next_order".into(),
+                data: ColumnData::U32(self.next_order.clone()),
+            },
+        ]
+    }
+
+    /// Rebuilds a state from columns; every column of [`State::columns`] must be present with its type,
+    /// component count and the particle count of `id` (`next_order` may be empty).
+    pub fn from_columns(time: f64, step: u64, dt: f64, columns: &[Column]) -> Result<Self> {
+        let find = |name: &str| -> Result<&ColumnData> {
+            columns
+                .iter()
+                .find(|c| c.name == name)
+                .map(|c| &c.data)
+                .ok_or_else(|| bad(format!("column `{name}` is missing")))
+        };
+        let n = match find("id")? {
+            ColumnData::U64(v) => v.len(),
+            other => {
+                return Err(bad(format!(
+                    "column `id` is {}, expected u64",
+                    other.kind()
+                )))
+            }
+        };
+        let f64s = |name: &str, components: usize| -> Result<Vec<f64>> {
+            match find(name)? {
+                ColumnData::F64 {
+                    components: c,
+                    data,
+                } if *c == components => {
+                    if data.len() != n * components {
+                        Err(bad(format!(
+                            "column `{name}` has {} values, expected {}",
+                            data.len(),
+                            n * components
+                        )))
+                    } else {
+                        Ok(data.clone())
+                    }
+                }
+                ColumnData::F64 { components: c, .. } => Err(bad(format!(
+                    "column `{name}` has {c} components, expected {components} (a state of another dimension?)"
+                ))),
+                other => Err(bad(format!(
+                    "column `{name}` is {}, expected f64",
+                    other.kind()
+                ))),
+            }
+        };
+        fn rows<T: Clone>(name: &str, v: &[T], n: usize) -> Result<Vec<T>> {
+            if v.len() != n {
+                return Err(bad(format!(
+                    "column `{name}` has {} rows, expected {n}",
+                    v.len()
+                )));
+            }
+            Ok(v.to_vec())
+        }
+        let u64s = |name: &str| -> Result<Vec<u64>> {
+            match find(name)? {
+                ColumnData::U64(v) => rows(name, v, n),
+                other => Err(bad(format!(
+                    "column `{name}` is {}, expected u64",
+                    other.kind()
+                ))),
+            }
+        };
+        let u32s = |name: &str, len: usize| -> Result<Vec<u32>> {
+            match find(name)? {
+                ColumnData::U32(v) => rows(name, v, len),
+                other => Err(bad(format!(
+                    "column `{name}` is {}, expected u32",
+                    other.kind()
+                ))),
+            }
+        };
+        let vecs = |name: &str| -> Result<Vec<Vector<D>>> {
+            Ok(f64s(name, D)?
+                .chunks_exact(D)
+                .map(Vector::<D>::from_column_slice)
+                .collect())
+        };
+        let active = match find("active")? {
+            ColumnData::U8(v) => rows("active", v, n)?.into_iter().map(|a| a != 0).collect(),
+            other => {
+                return Err(bad(format!(
+                    "column `active` is {}, expected u8",
+                    other.kind()
+                )))
+            }
+        };
+        let part = u64s("part")?
+            .into_iter()
+            .map(|k| usize::try_from(k).unwrap_or(usize::MAX))
+            .collect();
+        let s = f64s("s", D * D)?
+            .chunks_exact(D * D)
+            .map(|c| Tensor::<D>::from_fn(|a, b| c[a * D + b]))
+            .collect();
+        let particles = Particles {
+            id: u64s("id")?,
+            part,
+            x: vecs("x")?,
+            v: vecs("v")?,
+            mass: f64s("mass", 1)?,
+            rho: f64s("rho", 1)?,
+            e: f64s("e", 1)?,
+            h: f64s("h", 1)?,
+            h0: f64s("h0", 1)?,
+            p: f64s("p", 1)?,
+            c: f64s("c", 1)?,
+            s,
+            active,
+            neighbours: u32s("neighbours", n)?,
+        };
+        let rates = Rates {
+            acceleration: vecs("rate_a")?,
+            density: f64s("rate_rho", 1)?,
+            energy: f64s("rate_e", 1)?,
+            velocity_divergence: f64s("rate_div_v", 1)?,
+            mu_max: f64s("rate_mu_max", 1)?,
+        };
+        let next_order = match find("next_order")? {
+            ColumnData::U32(v) if v.is_empty() || v.len() == n => v.clone(),
+            ColumnData::U32(v) => {
+                return Err(bad(format!(
+                    "column `next_order` has {} rows, expected 0 or {n}",
+                    v.len()
+                )))
+            }
+            other => {
+                return Err(bad(format!(
+                    "column `next_order` is {}, expected u32",
+                    other.kind()
+                )))
+            }
+        };
+        if !next_order.is_empty() {
+            let mut seen = vec![false; n];
+            for &k in &next_order {
+                let k = k as usize;
+                if k >= n || seen[k] {
+                    return Err(bad("column `next_order` is not a permutation".into()));
+                }
+                seen[k] = true;
+            }
+        }
+        if !(time.is_finite() && dt.is_finite() && dt > 0.0) {
+            return Err(bad(format!(
+                "time {time} and time step {dt} must be finite, the step positive"
+            )));
+        }
+        Ok(Self {
+            particles,
+            rates,
+            next_order,
+            time,
+            step,
+            dt,
+        })
+    }
+}
+
+fn bad(message: String) -> CoreError {
+    CoreError::InvalidParameter {
+        what: "restart state".into(),
+        message,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> State<2> {
+        let mut p = Particles::<2>::new();
+        for i in 0..5 {
+            p.push(10 + i, 0, Vector::<2>::new(i as f64, 0.5), 1.0, 2.0, 0.3);
+            p.s[i as usize] = Tensor::<2>::new(1.0, 2.0, 3.0, i as f64);
+        }
+        p.active[3] = false;
+        let r = Rates {
+            acceleration: vec![Vector::<2>::new(0.1, -0.2); 5],
+            density: vec![1e-3; 5],
+            energy: vec![-2.0; 5],
+            velocity_divergence: vec![0.25; 5],
+            mu_max: vec![0.0; 5],
+        };
+        State {
+            particles: p,
+            rates: r,
+            next_order: vec![4, 3, 2, 1, 0],
+            time: 0.125,
+            step: 9,
+            dt: 1e-4,
+        }
+    }
+
+    #[test]
+    fn columns_round_trip_exactly() {
+        let s = sample();
+        let back = State::<2>::from_columns(s.time, s.step, s.dt, &s.columns()).unwrap();
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn missing_or_mistyped_columns_are_errors() {
+        let s = sample();
+        let mut cols = s.columns();
+        cols.retain(|c| c.name != "h0");
+        let e = State::<2>::from_columns(0.0, 0, 1.0, &cols).unwrap_err();
+        assert!(e.to_string().contains("`h0` is missing"), "{e}");
+        // a 2-D state read as 3-D
+        let e = State::<3>::from_columns(0.0, 0, 1.0, &s.columns()).unwrap_err();
+        assert!(e.to_string().contains("components"), "{e}");
+        let mut cols = s.columns();
+        for c in cols.iter_mut() {
+            if c.name == "next_order" {
+                c.data = ColumnData::U32(vec![0, 0, 1, 2, 3]);
+            }
+        }
+        let e = State::<2>::from_columns(0.0, 0, 1.0, &cols).unwrap_err();
+        assert!(e.to_string().contains("permutation"), "{e}");
+        let e = State::<2>::from_columns(0.0, 0, 0.0, &s.columns()).unwrap_err();
+        assert!(e.to_string().contains("positive"), "{e}");
+    }
+}
