@@ -177,27 +177,39 @@ fn bad_case_files_exit_2_with_file_and_json_path() {
     // unsupported physics says so, and never runs something else
     let (code, err) = bad_case(
         &dir,
-        "elastic",
-        &GOOD.replace(
-            r#""model": "null", "ro": 1000.0"#,
-            r#""model": "elastic", "ro": 1000.0, "e": 1e6, "pr": 0.3"#,
-        ),
+        "axisymmetric",
+        &GOOD.replace("\"idim\": 2,", "\"idim\": -2,"),
     );
     assert_eq!(code, 2);
     assert!(
-        err.contains("not supported yet") && err.contains("elastic"),
+        err.contains("not supported yet") && err.contains("axisymmetric"),
         "{err}"
     );
     let (code, err) = bad_case(
         &dir,
-        "renormalised",
-        &GOOD.replace("\"idim\": 2,", "\"idim\": 2, \"iform\": 1,"),
+        "iform4",
+        &GOOD.replace("\"idim\": 2,", "\"idim\": 2, \"iform\": 4,"),
     );
     assert_eq!(code, 2);
     assert!(
-        err.contains("not supported yet") && err.contains("IFORM 1"),
+        err.contains("not supported yet") && err.contains("IFORM 4"),
         "{err}"
     );
+    // a material that needs an EOS without one
+    let (code, err) = bad_case(
+        &dir,
+        "jc_without_eos",
+        &GOOD.replace(
+            r#""model": "null", "ro": 1000.0"#,
+            r#""model": "johnson_cook", "ro": 8960.0, "g": 46e9, "a": 90e6, "b": 292e6, "n": 0.31, "c": 0.025, "m": 1.09, "tm": 1356, "tr": 294, "cp": 383"#,
+        )
+        .replace(
+            ",\n      \"eos\": { \"model\": \"murnaghan\", \"gamma\": 7, \"c0\": 20 }",
+            "",
+        ),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("equation of state"), "{err}");
     // no output folder was made for any of them
     assert!(!dir.join("negative_density").exists());
     std::fs::remove_dir_all(&dir).ok();

@@ -113,7 +113,10 @@ fn a_run_restarted_from_a_checkpoint_ends_bit_for_bit_where_the_whole_run_ends()
     let step: u64 = kept[0]["checkpoint_".len()..kept[0].len() - ".sphstate".len()]
         .parse()
         .expect("step in the name");
-    assert!(step.is_multiple_of(25) && step > 0 && step < steps, "{kept:?}");
+    assert!(
+        step.is_multiple_of(25) && step > 0 && step < steps,
+        "{kept:?}"
+    );
     let o = sph(&["info", &s(&from)]);
     let info = String::from_utf8_lossy(&o.stdout).to_string();
     assert!(

@@ -22,10 +22,18 @@
 //! dρᵢ/dt = ρᵢ Σⱼ (mⱼ/ρⱼ) vᵢⱼ · Aᵢⱼ    IFORM 5 (LS-DYNA's default continuity form)
 //! ```
 //!
-//! so that for a pure pressure deᵢ/dt = (pᵢ/ρᵢ²) dρᵢ/dt, the first law. IFORM 1, 3 and 6 (renormalised) belong
-//! to the solid-mechanics work and are refused until then.
+//! so that for a pure pressure deᵢ/dt = (pᵢ/ρᵢ²) dρᵢ/dt, the first law.
+//!
+//! IFORM 1, 3 and 6 are the renormalised versions of 0, 2 and 5 (Randles & Libersky 1996; Bonet & Lok 1999):
+//! every kernel gradient seen from particle i is replaced by ∇̃ᵢW = Cᵢ ∇W with Cᵢ = Bᵢᵀ,
+//! Bᵢ = [Σⱼ (mⱼ/ρⱼ) (xⱼ − xᵢ) ⊗ ∇ᵢWᵢⱼ]⁻¹, so that the SPH gradient of any linear field is exact. Particle j's
+//! term uses its own Cⱼ, so every pair term stays antisymmetric and momentum and energy are conserved as
+//! for the plain forms. Where Bᵢ is near-singular (det Mᵢ < [`RENORMALISATION_MIN_DET`], Mᵢ the matrix
+//! inverted; Mᵢ = I for a full regular neighbourhood: free surfaces, few neighbours) the particle falls back
+//! to the plain gradient (Cᵢ = I); the simulation counts these fallbacks.
 
 use crate::error::{CoreError, Result};
+use crate::Tensor;
 
 /// The particle approximation of the momentum equation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -36,6 +44,49 @@ pub enum Iform {
     Symmetric,
     /// IFORM 5.
     Fluid,
+    /// IFORM 1: IFORM 0 with renormalised gradients.
+    StandardRenormalised,
+    /// IFORM 3: IFORM 2 with renormalised gradients.
+    SymmetricRenormalised,
+    /// IFORM 6: IFORM 5 with renormalised gradients.
+    FluidRenormalised,
+}
+
+/// The smallest det Mᵢ for which the renormalisation is applied (see the module documentation).
+pub const RENORMALISATION_MIN_DET: f64 = 0.1;
+
+/// The renormalisation Cᵢ = Mᵢ⁻ᵀ of the kernel gradient, or `None` where det Mᵢ is below
+/// [`RENORMALISATION_MIN_DET`] (the guarded inverse; the caller falls back to Cᵢ = I).
+pub fn renormalisation<const D: usize>(m: &Tensor<D>) -> Option<Tensor<D>> {
+    let at = |a: usize, b: usize| m[(a, b)];
+    let (det, adj_t): (f64, Tensor<D>) = match D {
+        1 => (at(0, 0), Tensor::<D>::from_element(1.0)),
+        2 => (
+            at(0, 0) * at(1, 1) - at(0, 1) * at(1, 0),
+            // the cofactor matrix (= adjugate transposed)
+            Tensor::<D>::from_fn(|a, b| match (a, b) {
+                (0, 0) => at(1, 1),
+                (0, 1) => -at(1, 0),
+                (1, 0) => -at(0, 1),
+                _ => at(0, 0),
+            }),
+        ),
+        _ => {
+            let cof = |a: usize, b: usize| {
+                let (r0, r1) = ((a + 1) % 3, (a + 2) % 3);
+                let (c0, c1) = ((b + 1) % 3, (b + 2) % 3);
+                at(r0, c0) * at(r1, c1) - at(r0, c1) * at(r1, c0)
+            };
+            let det = at(0, 0) * cof(0, 0) + at(0, 1) * cof(0, 1) + at(0, 2) * cof(0, 2);
+            (det, Tensor::<D>::from_fn(cof))
+        }
+    };
+    if !(det.is_finite() && det >= RENORMALISATION_MIN_DET) {
+        return None;
+    }
+    // M⁻¹ = adj(M)/det, so M⁻ᵀ = cof(M)/det
+    let c = adj_t / det;
+    c.iter().all(|v| v.is_finite()).then_some(c)
 }
 
 impl Iform {
@@ -45,6 +96,27 @@ impl Iform {
             Iform::Standard => 0,
             Iform::Symmetric => 2,
             Iform::Fluid => 5,
+            Iform::StandardRenormalised => 1,
+            Iform::SymmetricRenormalised => 3,
+            Iform::FluidRenormalised => 6,
+        }
+    }
+
+    /// Whether the kernel gradients are renormalised (IFORM 1, 3, 6).
+    pub fn is_renormalised(self) -> bool {
+        matches!(
+            self,
+            Iform::StandardRenormalised | Iform::SymmetricRenormalised | Iform::FluidRenormalised
+        )
+    }
+
+    /// The plain form this one renormalises (itself for 0, 2, 5).
+    pub fn base(self) -> Iform {
+        match self {
+            Iform::StandardRenormalised => Iform::Standard,
+            Iform::SymmetricRenormalised => Iform::Symmetric,
+            Iform::FluidRenormalised => Iform::Fluid,
+            other => other,
         }
     }
 }
@@ -56,11 +128,11 @@ impl TryFrom<i32> for Iform {
             0 => Ok(Iform::Standard),
             2 => Ok(Iform::Symmetric),
             5 => Ok(Iform::Fluid),
-            1 | 3 | 6 => Err(CoreError::NotSupported(format!(
-                "IFORM {v} (renormalised formulation; it comes with the solid-mechanics work)"
-            ))),
+            1 => Ok(Iform::StandardRenormalised),
+            3 => Ok(Iform::SymmetricRenormalised),
+            6 => Ok(Iform::FluidRenormalised),
             4 | 7..=16 => Err(CoreError::NotSupported(format!(
-                "IFORM {v} (sph implements IFORM 0, 2 and 5)"
+                "IFORM {v} (sph implements IFORM 0, 1, 2, 3, 5 and 6)"
             ))),
             _ => Err(CoreError::InvalidParameter {
                 what: "IFORM".into(),

@@ -19,6 +19,7 @@ pub mod neighbours;
 pub mod particles;
 pub mod simulation;
 pub mod smoothing_length;
+pub mod solid;
 pub mod state;
 pub mod symmetry_plane;
 
@@ -26,7 +27,7 @@ pub use diagnostics::Diagnostics;
 pub use error::CoreError;
 pub use formulation::{DensityUpdate, Iform};
 pub use kernel::{CubicSpline, Kernel};
-pub use material::{Material, NullMaterial};
+pub use material::{ElasticMaterial, JohnsonCook, Material, NullMaterial, PlasticKinematic};
 pub use model::{Control, Model, Part, Section};
 pub use particles::Particles;
 pub use simulation::Simulation;

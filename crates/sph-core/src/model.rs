@@ -25,6 +25,10 @@ pub struct Section {
     pub sphini: f64,
     /// The law for h (`*SECTION_SPH_USER`): the divergence law by default.
     pub law: Arc<dyn SmoothingLengthLaw>,
+    /// ε of Monaghan's artificial stress against the tensile instability (0: off; 0.3 for solids).
+    pub artificial_stress: f64,
+    /// The exponent n of the artificial stress, (W(r)/W(Δp))ⁿ (4).
+    pub artificial_stress_n: f64,
 }
 
 impl Default for Section {
@@ -35,6 +39,8 @@ impl Default for Section {
             hmax: 2.0,
             sphini: 0.0,
             law: Arc::new(DivergenceLaw),
+            artificial_stress: 0.0,
+            artificial_stress_n: 4.0,
         }
     }
 }
@@ -163,6 +169,19 @@ impl<const D: usize> Model<D> {
         for p in &self.parts {
             p.material.validate(&format!("part {}", p.id))?;
             let s = &p.section;
+            if !(s.artificial_stress.is_finite()
+                && s.artificial_stress >= 0.0
+                && s.artificial_stress_n.is_finite()
+                && s.artificial_stress_n > 0.0)
+            {
+                return Err(CoreError::InvalidParameter {
+                    what: format!("part {} artificial stress", p.id),
+                    message: format!(
+                        "need epsilon >= 0 and n > 0, got {} and {}",
+                        s.artificial_stress, s.artificial_stress_n
+                    ),
+                });
+            }
             if !(s.hmin > 0.0 && s.hmin <= 1.0 && s.hmax >= 1.0 && s.hmax.is_finite()) {
                 return Err(CoreError::InvalidParameter {
                     what: format!("part {} section", p.id),

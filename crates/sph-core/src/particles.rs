@@ -18,6 +18,8 @@ pub const FIELD_NAMES: &[&str] = &[
     "smoothing_length",
     "internal_energy",
     "stress",
+    "plastic_strain",
+    "temperature",
     "neighbours",
     "active",
 ];
@@ -49,6 +51,16 @@ pub struct Particles<const D: usize> {
     pub c: Vec<f64>,
     /// Deviatoric stress S (σ = −p I + S, tension positive). Zero for inviscid fluids.
     pub s: Vec<Tensor<D>>,
+    /// Back stress α of kinematic hardening (deviatoric; zero unless the material hardens kinematically).
+    pub alpha: Vec<Tensor<D>>,
+    /// Effective plastic strain.
+    pub eps_p: Vec<f64>,
+    /// Temperature (Johnson–Cook's adiabatic heating; the room temperature TR otherwise).
+    pub temperature: Vec<f64>,
+    /// Whether the material has failed (failure strain FS or spall): no deviatoric stress, no tension.
+    pub failed: Vec<bool>,
+    /// Translational constraints: bit a (1 = x, 2 = y, 4 = z) keeps that velocity component at zero.
+    pub constraint: Vec<u8>,
     /// Whether the particle takes part in the computation (MAXVEL deactivates it).
     pub active: Vec<bool>,
     /// Number of neighbours found in the last step.
@@ -85,6 +97,11 @@ impl<const D: usize> Particles<D> {
         self.p.push(0.0);
         self.c.push(0.0);
         self.s.push(Tensor::<D>::zeros());
+        self.alpha.push(Tensor::<D>::zeros());
+        self.eps_p.push(0.0);
+        self.temperature.push(0.0);
+        self.failed.push(false);
+        self.constraint.push(0);
         self.active.push(true);
         self.neighbours.push(0);
     }
@@ -103,6 +120,11 @@ impl<const D: usize> Particles<D> {
         self.p.push(self.p[k]);
         self.c.push(self.c[k]);
         self.s.push(s);
+        self.alpha.push(Tensor::<D>::zeros());
+        self.eps_p.push(self.eps_p[k]);
+        self.temperature.push(self.temperature[k]);
+        self.failed.push(self.failed[k]);
+        self.constraint.push(0);
         self.active.push(self.active[k]);
         self.neighbours.push(0);
     }
@@ -121,6 +143,11 @@ impl<const D: usize> Particles<D> {
         self.p.truncate(n);
         self.c.truncate(n);
         self.s.truncate(n);
+        self.alpha.truncate(n);
+        self.eps_p.truncate(n);
+        self.temperature.truncate(n);
+        self.failed.truncate(n);
+        self.constraint.truncate(n);
         self.active.truncate(n);
         self.neighbours.truncate(n);
     }
@@ -143,6 +170,11 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.p, order);
         apply(&mut self.c, order);
         apply(&mut self.s, order);
+        apply(&mut self.alpha, order);
+        apply(&mut self.eps_p, order);
+        apply(&mut self.temperature, order);
+        apply(&mut self.failed, order);
+        apply(&mut self.constraint, order);
         apply(&mut self.active, order);
         apply(&mut self.neighbours, order);
     }
@@ -151,7 +183,7 @@ impl<const D: usize> Particles<D> {
     /// positions, velocities and energies finite, and part indices below `n_parts`.
     pub fn validate(&self, n_parts: usize) -> Result<()> {
         let n = self.x.len();
-        let lens: [(&'static str, usize); 13] = [
+        let lens: [(&'static str, usize); 18] = [
             ("id", self.id.len()),
             ("part", self.part.len()),
             ("v", self.v.len()),
@@ -163,6 +195,11 @@ impl<const D: usize> Particles<D> {
             ("p", self.p.len()),
             ("c", self.c.len()),
             ("s", self.s.len()),
+            ("alpha", self.alpha.len()),
+            ("eps_p", self.eps_p.len()),
+            ("temperature", self.temperature.len()),
+            ("failed", self.failed.len()),
+            ("constraint", self.constraint.len()),
             ("active", self.active.len()),
             ("neighbours", self.neighbours.len()),
         ];

@@ -14,9 +14,16 @@
 //! CFL condition of LS-DYNA with Monaghan's viscous correction and a force criterion:
 //! `dt = TSSFAC · minᵢ min( hᵢ / (cᵢ + |vᵢ| + 0.6 (α cᵢ + β max|μᵢⱼ|)), √(hᵢ/|aᵢ|) )`.
 //!
+//! Solids integrate their deviatoric stress S (and the back stress α of kinematic hardening) in the same
+//! way, S½ = Sⁿ + dt/2 Ṡⁿ, …, and return it to the yield surface after the prediction (without committing
+//! plastic strain) and after the correction (committing plastic strain, temperature and failure); see
+//! [`crate::solid`].
+//!
 //! Phases of [`Simulation::evaluate`]: equation of state → ghosts → neighbours → (summation density) →
-//! interactions (one gather pass over the real particles, rayon-parallel, each particle writing only its own
-//! rates) → time step. Nothing in a step depends on the number of threads.
+//! gradients (renormalisation matrices, velocity gradient → stress rates, viscous stress, artificial
+//! stress; only when the model needs them) → interactions (one gather pass over the real particles,
+//! rayon-parallel, each particle writing only its own rates) → time step. Nothing in a step depends on the
+//! number of threads.
 
 use std::marker::PhantomData;
 use std::time::{Duration, Instant};
@@ -53,6 +60,9 @@ struct Rate<const D: usize> {
     de: f64,
     div_v: f64,
     mu_max: f64,
+    ds: Tensor<D>,
+    dalpha: Tensor<D>,
+    eps_rate: f64,
 }
 
 impl<const D: usize> Default for Rate<D> {
@@ -63,6 +73,50 @@ impl<const D: usize> Default for Rate<D> {
             de: 0.0,
             div_v: 0.0,
             mu_max: 0.0,
+            ds: Tensor::<D>::zeros(),
+            dalpha: Tensor::<D>::zeros(),
+            eps_rate: 0.0,
+        }
+    }
+}
+
+/// What the gradient pass gives each particle (ghosts take their source's, reflected).
+#[derive(Debug, Clone, Copy)]
+struct Gradients<const D: usize> {
+    /// Cᵢ: the renormalisation of the kernel gradient (identity for the plain forms).
+    corr: Tensor<D>,
+    /// Monaghan's artificial stress Rᵢ.
+    art: Tensor<D>,
+}
+
+impl<const D: usize> Default for Gradients<D> {
+    fn default() -> Self {
+        Self {
+            corr: Tensor::<D>::identity(),
+            art: Tensor::<D>::zeros(),
+        }
+    }
+}
+
+/// Pressure and sound speed of a particle; failed material carries no tension.
+#[inline]
+fn eos_of(material: &crate::Material, rho: f64, e: f64, failed: bool) -> (f64, f64) {
+    let (p, c) = material.pressure(rho, e);
+    if failed {
+        (p.max(0.0), c)
+    } else {
+        (p, c)
+    }
+}
+
+/// Zeroes the constrained components (bit a of `mask`) of a vector.
+#[inline]
+fn constrain<const D: usize>(v: &mut Vector<D>, mask: u8) {
+    if mask != 0 {
+        for a in 0..D {
+            if mask & (1 << a) != 0 {
+                v[a] = 0.0;
+            }
         }
     }
 }
@@ -77,6 +131,11 @@ struct Saved<const D: usize> {
     active: Vec<bool>,
     p: Vec<f64>,
     c: Vec<f64>,
+    s: Vec<Tensor<D>>,
+    alpha: Vec<Tensor<D>>,
+    eps_p: Vec<f64>,
+    temperature: Vec<f64>,
+    failed: Vec<bool>,
 }
 
 /// An explicit SPH simulation of a [`Model`] with kernel `K`.
@@ -86,9 +145,21 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     n_real: usize,
     ghost_of: Vec<usize>,
     ghost_reflection: Vec<Tensor<D>>,
+    /// For every ghost, the normal (into the body) of the rigid wall it images, if it images one.
+    ghost_wall: Vec<Option<Vector<D>>>,
+    walls: bool,
     viscous: bool,
     cells: CellList<D>,
     rates: Vec<Rate<D>>,
+    grads: Vec<Gradients<D>>,
+    /// Initial particle spacing Δp = h₀ / CSLH of every particle (ghosts included), for the artificial stress.
+    spacing: Vec<f64>,
+    /// Whether any part is a solid / has artificial stress / the form is renormalised.
+    solid: bool,
+    artificial: bool,
+    fallbacks: usize,
+    s_half: Vec<Tensor<D>>,
+    alpha_half: Vec<Tensor<D>>,
     v_half: Vec<Vector<D>>,
     rho_half: Vec<f64>,
     e_half: Vec<f64>,
@@ -126,6 +197,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ("rate_e", state.rates.energy.len()),
             ("rate_div_v", state.rates.velocity_divergence.len()),
             ("rate_mu_max", state.rates.mu_max.len()),
+            ("rate_s", state.rates.stress.len()),
+            ("rate_alpha", state.rates.back_stress.len()),
+            ("rate_eps", state.rates.strain_rate.len()),
         ];
         for (field, len) in lens {
             if len != n {
@@ -146,6 +220,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 de: r.energy[i],
                 div_v: r.velocity_divergence[i],
                 mu_max: r.mu_max[i],
+                ds: r.stress[i],
+                dalpha: r.back_stress[i],
+                eps_rate: r.strain_rate[i],
             };
         }
         sim.time = state.time;
@@ -173,6 +250,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 energy: r.iter().map(|r| r.de).collect(),
                 velocity_divergence: r.iter().map(|r| r.div_v).collect(),
                 mu_max: r.iter().map(|r| r.mu_max).collect(),
+                stress: r.iter().map(|r| r.ds).collect(),
+                back_stress: r.iter().map(|r| r.dalpha).collect(),
+                strain_rate: r.iter().map(|r| r.eps_rate).collect(),
             },
             next_order: self
                 .pending_order
@@ -210,9 +290,18 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             n_real: n,
             ghost_of: Vec::new(),
             ghost_reflection: Vec::new(),
+            ghost_wall: Vec::new(),
+            walls: false,
             viscous: false,
             cells,
             rates: vec![Rate::default(); n],
+            grads: Vec::new(),
+            spacing: Vec::new(),
+            solid: false,
+            artificial: false,
+            fallbacks: 0,
+            s_half: vec![Tensor::<D>::zeros(); n],
+            alpha_half: vec![Tensor::<D>::zeros(); n],
             v_half: vec![Vector::<D>::zeros(); n],
             rho_half: vec![0.0; n],
             e_half: vec![0.0; n],
@@ -226,6 +315,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 active: Vec::new(),
                 p: Vec::new(),
                 c: Vec::new(),
+                s: Vec::new(),
+                alpha: Vec::new(),
+                eps_p: Vec::new(),
+                temperature: Vec::new(),
+                failed: Vec::new(),
             },
             time: 0.0,
             step: 0,
@@ -237,6 +331,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
+        sim.solid = sim.model.parts.iter().any(|p| p.material.is_solid());
+        sim.walls = sim.model.planes.iter().any(|p| p.wall);
+        sim.artificial = sim
+            .model
+            .parts
+            .iter()
+            .any(|p| p.section.artificial_stress > 0.0);
         Ok(sim)
     }
 
@@ -286,6 +387,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Number of ghost particles of the last evaluation.
     pub fn n_ghosts(&self) -> usize {
         self.ghost_of.len()
+    }
+
+    /// Particles whose renormalisation matrix was near-singular in the last evaluation (they used the plain
+    /// kernel gradient; see [`crate::formulation`]).
+    pub fn renormalisation_fallbacks(&self) -> usize {
+        self.fallbacks
     }
 
     /// Time per phase so far.
@@ -373,6 +480,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
                 let r = &self.rates[i];
                 self.v_half[i] = p.v[i] + r.a * (0.5 * dt);
+                constrain(&mut self.v_half[i], p.constraint[i]);
                 self.rho_half[i] = p.rho[i] + 0.5 * dt * r.drho;
                 self.e_half[i] = p.e[i] + 0.5 * dt * r.de;
                 p.x[i] += self.v_half[i] * dt;
@@ -389,10 +497,27 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let h = section.law.advance(&hs, dt);
                 p.h[i] = h.clamp(section.hmin * p.h0[i], section.hmax * p.h0[i]);
                 p.v[i] = self.v_half[i] + r.a * (0.5 * dt);
+                constrain(&mut p.v[i], p.constraint[i]);
                 if !summation {
                     p.rho[i] = self.rho_half[i] + 0.5 * dt * r.drho;
                 }
                 p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
+                let material = &self.model.parts[p.part[i]].material;
+                if material.is_solid() {
+                    self.s_half[i] = p.s[i] + r.ds * (0.5 * dt);
+                    self.alpha_half[i] = p.alpha[i] + r.dalpha * (0.5 * dt);
+                    // the predicted stress, returned to the yield surface without committing plastic strain
+                    let ret = material.return_map(
+                        self.s_half[i] + r.ds * (0.5 * dt),
+                        self.alpha_half[i] + r.dalpha * (0.5 * dt),
+                        p.eps_p[i],
+                        r.eps_rate,
+                        p.temperature[i],
+                        p.failed[i],
+                    );
+                    p.s[i] = ret.s;
+                    p.alpha[i] = ret.alpha;
+                }
             }
             // rigid walls: particles that crossed a plane are reflected back
             for plane in &self.model.planes {
@@ -418,13 +543,54 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
                 let r = &self.rates[i];
                 p.v[i] = self.v_half[i] + r.a * (0.5 * dt);
+                constrain(&mut p.v[i], p.constraint[i]);
                 if !summation {
                     p.rho[i] = self.rho_half[i] + 0.5 * dt * r.drho;
                 }
                 p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
-                let (pr, c) = self.model.parts[p.part[i]]
-                    .material
-                    .pressure(p.rho[i], p.e[i]);
+                let material = &self.model.parts[p.part[i]].material;
+                if material.is_solid() {
+                    let ret = material.return_map(
+                        self.s_half[i] + r.ds * (0.5 * dt),
+                        self.alpha_half[i] + r.dalpha * (0.5 * dt),
+                        p.eps_p[i],
+                        r.eps_rate,
+                        p.temperature[i],
+                        p.failed[i],
+                    );
+                    p.s[i] = ret.s;
+                    p.alpha[i] = ret.alpha;
+                    if ret.d_eps_p > 0.0 {
+                        p.eps_p[i] += ret.d_eps_p;
+                        match material {
+                            crate::Material::PlasticKinematic(m) if p.eps_p[i] > m.fs => {
+                                p.failed[i] = true;
+                            }
+                            crate::Material::JohnsonCook(m) => {
+                                // adiabatic: all plastic work heats the material
+                                p.temperature[i] +=
+                                    ret.yield_stress * ret.d_eps_p / (p.rho[i] * m.cp);
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+                let (mut pr, c) = eos_of(material, p.rho[i], p.e[i], p.failed[i]);
+                if let crate::Material::JohnsonCook(m) = material {
+                    let spalls = match m.spall {
+                        2 => crate::solid::max_principal(&p.s[i], pr) >= -m.pc,
+                        3 => pr < m.pc,
+                        _ => false,
+                    };
+                    if spalls && !p.failed[i] {
+                        p.failed[i] = true;
+                        pr = pr.max(0.0);
+                    }
+                }
+                if p.failed[i] {
+                    p.s[i] = Tensor::<D>::zeros();
+                    p.alpha[i] = Tensor::<D>::zeros();
+                }
                 p.p[i] = pr;
                 p.c[i] = c;
                 if p.v[i].norm() > maxvel {
@@ -467,6 +633,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         s.p.extend_from_slice(&p.p[..n]);
         s.c.clear();
         s.c.extend_from_slice(&p.c[..n]);
+        s.s.clear();
+        s.s.extend_from_slice(&p.s[..n]);
+        s.alpha.clear();
+        s.alpha.extend_from_slice(&p.alpha[..n]);
+        s.eps_p.clear();
+        s.eps_p.extend_from_slice(&p.eps_p[..n]);
+        s.temperature.clear();
+        s.temperature.extend_from_slice(&p.temperature[..n]);
+        s.failed.clear();
+        s.failed.extend_from_slice(&p.failed[..n]);
     }
 
     fn restore(&mut self) {
@@ -483,6 +659,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         p.active.copy_from_slice(&s.active);
         p.p.copy_from_slice(&s.p);
         p.c.copy_from_slice(&s.c);
+        p.s.copy_from_slice(&s.s);
+        p.alpha.copy_from_slice(&s.alpha);
+        p.eps_p.copy_from_slice(&s.eps_p);
+        p.temperature.copy_from_slice(&s.temperature);
+        p.failed.copy_from_slice(&s.failed);
         self.time -= self.dt;
         self.step -= 1;
     }
@@ -521,6 +702,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn next_dt(&mut self) -> Result<f64> {
         let p = &self.model.particles;
         let visc = self.model.control.viscosity;
+        let renorm = self.model.control.iform.is_renormalised();
         let mut best = f64::INFINITY;
         let mut who = 0;
         for i in 0..self.n_real {
@@ -528,8 +710,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 continue;
             }
             let r = &self.rates[i];
-            let signal =
-                p.c[i] + p.v[i].norm() + 0.6 * (visc.alpha * p.c[i] + visc.beta * r.mu_max);
+            // a renormalised gradient stiffens the particle by up to the size of its correction Cᵢ
+            let stiffening = if renorm && i < self.grads.len() {
+                (self.grads[i].corr.norm() / (D as f64).sqrt()).max(1.0)
+            } else {
+                1.0
+            };
+            let signal = p.c[i] * stiffening
+                + p.v[i].norm()
+                + 0.6 * (visc.alpha * p.c[i] + visc.beta * r.mu_max);
             let mut dt = p.h[i] / signal;
             let mu = self.model.parts[p.part[i]].material.viscosity();
             if mu > 0.0 {
@@ -575,7 +764,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let p = &mut self.model.particles;
             p.truncate(n);
             for i in 0..n {
-                let (pr, c) = parts[p.part[i]].material.pressure(p.rho[i], p.e[i]);
+                let (pr, c) = eos_of(&parts[p.part[i]].material, p.rho[i], p.e[i], p.failed[i]);
                 p.p[i] = pr;
                 p.c[i] = c;
             }
@@ -600,8 +789,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if interacting && control.density == DensityUpdate::Summation {
             self.summation_density();
         }
-        if interacting && self.viscous {
-            self.viscous_stress();
+        if interacting {
+            self.gradients();
         }
         let gravity = self.model.gravity_at(self.time);
         if interacting {
@@ -628,6 +817,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn make_ghosts(&mut self) {
         self.ghost_of.clear();
         self.ghost_reflection.clear();
+        self.ghost_wall.clear();
         let n = self.n_real;
         let p = &mut self.model.particles;
         for plane in &self.model.planes {
@@ -651,45 +841,134 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let s = plane.reflect_tensor(&p.s[k]);
                     p.push_image(k, x, v, s);
                     self.ghost_of.push(src);
+                    let wall = if plane.wall {
+                        Some(plane.normal)
+                    } else if k >= n {
+                        self.ghost_wall[k - n].map(|w| plane.reflect_vector(&w))
+                    } else {
+                        None
+                    };
+                    self.ghost_wall.push(wall);
                 }
             }
         }
     }
 
-    /// The physical viscous stress of `*MAT_NULL` MU: Sᵢ = 2 μ dev(Dᵢ), with the strain rate D = sym L from
-    /// Lᵢ = Σⱼ (mⱼ/ρⱼ) (vⱼ − vᵢ) ⊗ ∇ᵢW(xᵢ − xⱼ, hᵢ) and the 3-D deviator dev D = D − (tr D / 3) I (in 2-D the
-    /// out-of-plane strain rate is zero: plane strain). Ghosts take R S Rᵀ of their source. The stress enters
-    /// the momentum and energy equations through σ = −p I + S, so the viscous work becomes internal energy.
-    fn viscous_stress(&mut self) {
+    /// The gradient pass, run when the model needs it (renormalised form, solids, `*MAT_NULL` MU, artificial
+    /// stress). Per real particle i:
+    /// - the renormalisation Cᵢ = Mᵢ⁻ᵀ, Mᵢ = Σⱼ (mⱼ/ρⱼ) (xⱼ − xᵢ) ⊗ ∇ᵢWᵢⱼ (IFORM 1/3/6; the plain gradient,
+    ///   counted as a fallback, where det Mᵢ < [`crate::formulation::RENORMALISATION_MIN_DET`]);
+    /// - the velocity gradient Lᵢ = Σⱼ (mⱼ/ρⱼ) (vⱼ − vᵢ) ⊗ Cᵢ∇ᵢWᵢⱼ, D = sym L, Ω = skew L;
+    /// - solids: the stress rates Ṡ = 2G dev D + Ω S − S Ω and α̇ = Ω α − α Ω, and the effective strain rate;
+    /// - `*MAT_NULL` MU: the viscous stress S = 2μ dev D (plane strain in 2-D);
+    /// - the artificial stress Rᵢ of Monaghan (2000) from σᵢ = −pᵢ I + Sᵢ.
+    ///
+    /// Ghosts take R C Rᵀ, R S Rᵀ and R Rᵢ Rᵀ of their source (R the reflection that made them).
+    fn gradients(&mut self) {
         let n = self.n_real;
+        let form = self.model.control.iform;
+        let renorm = form.is_renormalised();
+        if !(renorm || self.solid || self.viscous || self.artificial) {
+            return;
+        }
+        let symmetric = form.base() == Iform::Symmetric;
         let list = &self.cells.list;
         let p = &self.model.particles;
         let parts = &self.model.parts;
-        let s: Vec<Tensor<D>> = (0..n)
+        type Out<const D: usize> = (Gradients<D>, Tensor<D>, Tensor<D>, f64, bool);
+        let out: Vec<Out<D>> = (0..n)
             .into_par_iter()
             .with_min_len(256)
             .map(|i| {
-                let mu = parts[p.part[i]].material.viscosity();
-                if mu == 0.0 {
-                    return Tensor::<D>::zeros();
+                let xi = p.x[i];
+                let hi = p.h[i];
+                let grad = |j: usize| {
+                    let xij = xi - p.x[j];
+                    let h = if symmetric { 0.5 * (hi + p.h[j]) } else { hi };
+                    K::gradient(&xij, xij.norm(), h)
+                };
+                let mut corr = Tensor::<D>::identity();
+                let mut fallback = false;
+                if renorm {
+                    let mut m = Tensor::<D>::zeros();
+                    for &j in list.of(i) {
+                        let j = j as usize;
+                        m += (p.x[j] - xi) * grad(j).transpose() * (p.mass[j] / p.rho[j]);
+                    }
+                    match crate::formulation::renormalisation(&m) {
+                        Some(c) => corr = c,
+                        None => fallback = true,
+                    }
                 }
-                let mut l = Tensor::<D>::zeros();
-                for &j in list.of(i) {
-                    let j = j as usize;
-                    let xij = p.x[i] - p.x[j];
-                    let g = K::gradient(&xij, xij.norm(), p.h[i]);
-                    l += (p.v[j] - p.v[i]) * g.transpose() * (p.mass[j] / p.rho[j]);
+                let part = &parts[p.part[i]];
+                let material = &part.material;
+                let mu = material.viscosity();
+                let mut s_out = Tensor::<D>::zeros();
+                let mut dalpha = Tensor::<D>::zeros();
+                let mut eps_rate = 0.0;
+                if material.is_solid() || mu > 0.0 {
+                    let mut l = Tensor::<D>::zeros();
+                    for &j in list.of(i) {
+                        let j = j as usize;
+                        let g = corr * grad(j);
+                        l += (p.v[j] - p.v[i]) * g.transpose() * (p.mass[j] / p.rho[j]);
+                    }
+                    let d = (l + l.transpose()) * 0.5;
+                    if material.is_solid() {
+                        let w = (l - l.transpose()) * 0.5;
+                        if !p.failed[i] {
+                            s_out = crate::solid::deviator(&d) * (2.0 * material.shear_modulus())
+                                + crate::solid::jaumann(&p.s[i], &w);
+                            dalpha = crate::solid::jaumann(&p.alpha[i], &w);
+                        }
+                        eps_rate = crate::solid::effective_strain_rate(&d);
+                    } else {
+                        s_out = crate::solid::deviator(&d) * (2.0 * mu);
+                    }
                 }
-                let d = (l + l.transpose()) * 0.5;
-                let tr = d.trace();
-                (d - Tensor::<D>::identity() * (tr / 3.0)) * (2.0 * mu)
+                let eps = part.section.artificial_stress;
+                let art = if eps > 0.0 {
+                    let sigma = p.s[i] - Tensor::<D>::identity() * p.p[i];
+                    crate::solid::artificial_stress(&sigma, p.rho[i], eps)
+                } else {
+                    Tensor::<D>::zeros()
+                };
+                (Gradients { corr, art }, s_out, dalpha, eps_rate, fallback)
             })
             .collect();
+        let total = self.model.particles.len();
+        self.grads.clear();
+        self.grads.resize(total, Gradients::default());
+        self.fallbacks = 0;
         let p = &mut self.model.particles;
-        p.s[..n].copy_from_slice(&s);
+        for (i, (g, s_out, dalpha, eps_rate, fallback)) in out.into_iter().enumerate() {
+            self.grads[i] = g;
+            self.fallbacks += fallback as usize;
+            let material = &parts[p.part[i]].material;
+            if material.is_solid() {
+                let r = &mut self.rates[i];
+                r.ds = s_out;
+                r.dalpha = dalpha;
+                r.eps_rate = eps_rate;
+            } else if material.viscosity() > 0.0 {
+                p.s[i] = s_out;
+            }
+        }
         for (g, &src) in self.ghost_of.iter().enumerate() {
             let r = self.ghost_reflection[g];
-            p.s[n + g] = r * p.s[src] * r.transpose();
+            let k = n + g;
+            self.grads[k] = Gradients {
+                corr: r * self.grads[src].corr * r.transpose(),
+                art: r * self.grads[src].art * r.transpose(),
+            };
+            if parts[p.part[src]].material.viscosity() > 0.0 {
+                p.s[k] = r * p.s[src] * r.transpose();
+            }
+        }
+        if self.artificial {
+            self.spacing.clear();
+            self.spacing
+                .extend((0..total).map(|k| p.h0[k] / parts[p.part[k]].section.cslh.max(1e-300)));
         }
     }
 
@@ -714,7 +993,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p = &mut self.model.particles;
         for i in 0..n {
             p.rho[i] = rho[i];
-            let (pr, c) = parts[p.part[i]].material.pressure(p.rho[i], p.e[i]);
+            let (pr, c) = eos_of(&parts[p.part[i]].material, p.rho[i], p.e[i], p.failed[i]);
             p.p[i] = pr;
             p.c[i] = c;
         }
@@ -729,10 +1008,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn interactions(&mut self) {
         let p = &self.model.particles;
         let list = &self.cells.list;
-        let form = self.model.control.iform;
+        let renorm = self.model.control.iform.is_renormalised();
+        let form = self.model.control.iform.base();
         let visc = self.model.control.viscosity;
         let gravity = self.model.gravity_at(self.time);
         let n = self.n_real;
+        let grads = &self.grads;
+        let artificial = self.artificial;
+        let walls = self.walls;
+        let ghost_wall = &self.ghost_wall;
+        let spacing = &self.spacing;
+        let parts = &self.model.parts;
         self.rates[..n]
             .par_iter_mut()
             .with_min_len(256)
@@ -743,6 +1029,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let hi = p.h[i];
                 let rhoi = p.rho[i];
                 let sigma_i = p.s[i] - Tensor::<D>::identity() * p.p[i];
+                let ci = if renorm {
+                    grads[i].corr
+                } else {
+                    Tensor::<D>::identity()
+                };
+                let n_i = parts[p.part[i]].section.artificial_stress_n;
                 let mut a = Vector::<D>::zeros();
                 let mut drho = 0.0;
                 let mut de = 0.0;
@@ -764,22 +1056,47 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                             let g = K::gradient(&xij, r, h_bar);
                             (g, g)
                         }
-                        Iform::Standard | Iform::Fluid => {
-                            (K::gradient(&xij, r, hi), K::gradient(&xij, r, hj))
-                        }
+                        _ => (K::gradient(&xij, r, hi), K::gradient(&xij, r, hj)),
+                    };
+                    // the gradients as each particle sees them (renormalised for IFORM 1/3/6)
+                    let (ti, tj) = if renorm {
+                        (ci * gi, grads[j].corr * gj)
+                    } else {
+                        (gi, gj)
                     };
                     let (phi_i, phi_j) = match form {
-                        Iform::Standard | Iform::Symmetric => {
-                            (sigma_i * gi / (rhoi * rhoi), sigma_j * gj / (rhoj * rhoj))
-                        }
                         Iform::Fluid => {
                             let f = 1.0 / (rhoi * rhoj);
-                            (sigma_i * gi * f, sigma_j * gj * f)
+                            (sigma_i * ti * f, sigma_j * tj * f)
                         }
+                        _ => (sigma_i * ti / (rhoi * rhoi), sigma_j * tj / (rhoj * rhoj)),
                     };
-                    a += (phi_i + phi_j) * mj;
-                    de -= mj * vij.dot(&phi_i);
-                    let vg = vij.dot(&gi);
+                    let pulls_to_wall = walls
+                        && j >= n
+                        && ghost_wall[j - n].is_some_and(|w| (phi_i + phi_j).dot(&w) < 0.0);
+                    if !pulls_to_wall {
+                        a += (phi_i + phi_j) * mj;
+                        de -= mj * vij.dot(&phi_i);
+                    }
+                    let g_bar = (gi + gj) * 0.5;
+                    if artificial {
+                        // Monaghan (2000): (Rᵢ + Rⱼ) fⁿ, f = W(r)/W(Δp), with Δp the initial spacing
+                        let rsum = grads[i].art + grads[j].art;
+                        if rsum != Tensor::<D>::zeros() {
+                            let dp = 0.5 * (spacing[i] + spacing[j]);
+                            let f = K::w(r, h_bar, D) / K::w(dp, h_bar, D);
+                            let nn = 0.5 * (n_i + parts[p.part[j]].section.artificial_stress_n);
+                            let fnn = if nn == 4.0 {
+                                (f * f) * (f * f)
+                            } else {
+                                f.powf(nn)
+                            };
+                            let phi = rsum * g_bar * fnn;
+                            a += phi * mj;
+                            de -= 0.5 * mj * vij.dot(&phi);
+                        }
+                    }
+                    let vg = vij.dot(&ti);
                     drho += match form {
                         Iform::Fluid => rhoi * mj / rhoj * vg,
                         _ => mj * vg,
@@ -789,19 +1106,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     if vr < 0.0 {
                         let (pi, mu) =
                             visc.pi(vr, r2, h_bar, 0.5 * (p.c[i] + p.c[j]), 0.5 * (rhoi + rhoj));
-                        let g_bar = (gi + gj) * 0.5;
                         a -= g_bar * (mj * pi);
                         de += 0.5 * mj * pi * vij.dot(&g_bar);
                         mu_max = mu_max.max(mu.abs());
                     }
                 }
-                *out = Rate {
-                    a: a + gravity,
-                    drho,
-                    de,
-                    div_v,
-                    mu_max,
-                };
+                out.a = a + gravity;
+                out.drho = drho;
+                out.de = de;
+                out.div_v = div_v;
+                out.mu_max = mu_max;
             });
     }
 }

@@ -75,6 +75,12 @@ pub struct Rates<const D: usize> {
     pub velocity_divergence: Vec<f64>,
     /// Largest |μᵢⱼ| of the artificial viscosity (enters the time step).
     pub mu_max: Vec<f64>,
+    /// dS/dt, the Jaumann-rate update of the deviatoric stress (solids).
+    pub stress: Vec<Tensor<D>>,
+    /// dα/dt, the rotation of the back stress (kinematic hardening).
+    pub back_stress: Vec<Tensor<D>>,
+    /// The effective strain rate (rate-dependent yield).
+    pub strain_rate: Vec<f64>,
 }
 
 /// Everything needed to continue a run exactly.
@@ -136,6 +142,17 @@ impl<const D: usize> State<D> {
             f64_col("p", 1, p.p.clone()),
             f64_col("c", 1, p.c.clone()),
             f64_col("s", D * D, tensors(&p.s)),
+            f64_col("alpha", D * D, tensors(&p.alpha)),
+            f64_col("eps_p", 1, p.eps_p.clone()),
+            f64_col("temperature", 1, p.temperature.clone()),
+            Column {
+                name: "failed".into(),
+                data: ColumnData::U8(p.failed.iter().map(|&a| a as u8).collect()),
+            },
+            Column {
+                name: "constraint".into(),
+                data: ColumnData::U8(p.constraint.clone()),
+            },
             Column {
                 name: "active".into(),
                 data: ColumnData::U8(p.active.iter().map(|&a| a as u8).collect()),
@@ -149,6 +166,9 @@ impl<const D: usize> State<D> {
             f64_col("rate_e", 1, r.energy.clone()),
             f64_col("rate_div_v", 1, r.velocity_divergence.clone()),
             f64_col("rate_mu_max", 1, r.mu_max.clone()),
+            f64_col("rate_s", D * D, tensors(&r.stress)),
+            f64_col("rate_alpha", D * D, tensors(&r.back_stress)),
+            f64_col("rate_eps", 1, r.strain_rate.clone()),
             Column {
                 name: "next_order".into(),
                 data: ColumnData::U32(self.next_order.clone()),
@@ -233,22 +253,25 @@ impl<const D: usize> State<D> {
                 .map(Vector::<D>::from_column_slice)
                 .collect())
         };
-        let active = match find("active")? {
-            ColumnData::U8(v) => rows("active", v, n)?.into_iter().map(|a| a != 0).collect(),
-            other => {
-                return Err(bad(format!(
-                    "column `active` is {}, expected u8",
+        let u8s = |name: &str| -> Result<Vec<u8>> {
+            match find(name)? {
+                ColumnData::U8(v) => rows(name, v, n),
+                other => Err(bad(format!(
+                    "column `{name}` is {}, expected u8",
                     other.kind()
-                )))
+                ))),
             }
+        };
+        let active = u8s("active")?.into_iter().map(|a| a != 0).collect();
+        let tens = |name: &str| -> Result<Vec<Tensor<D>>> {
+            Ok(f64s(name, D * D)?
+                .chunks_exact(D * D)
+                .map(|c| Tensor::<D>::from_fn(|a, b| c[a * D + b]))
+                .collect())
         };
         let part = u64s("part")?
             .into_iter()
             .map(|k| usize::try_from(k).unwrap_or(usize::MAX))
-            .collect();
-        let s = f64s("s", D * D)?
-            .chunks_exact(D * D)
-            .map(|c| Tensor::<D>::from_fn(|a, b| c[a * D + b]))
             .collect();
         let particles = Particles {
             id: u64s("id")?,
@@ -262,7 +285,12 @@ impl<const D: usize> State<D> {
             h0: f64s("h0", 1)?,
             p: f64s("p", 1)?,
             c: f64s("c", 1)?,
-            s,
+            s: tens("s")?,
+            alpha: tens("alpha")?,
+            eps_p: f64s("eps_p", 1)?,
+            temperature: f64s("temperature", 1)?,
+            failed: u8s("failed")?.into_iter().map(|a| a != 0).collect(),
+            constraint: u8s("constraint")?,
             active,
             neighbours: u32s("neighbours", n)?,
         };
@@ -272,6 +300,9 @@ impl<const D: usize> State<D> {
             energy: f64s("rate_e", 1)?,
             velocity_divergence: f64s("rate_div_v", 1)?,
             mu_max: f64s("rate_mu_max", 1)?,
+            stress: tens("rate_s")?,
+            back_stress: tens("rate_alpha")?,
+            strain_rate: f64s("rate_eps", 1)?,
         };
         let next_order = match find("next_order")? {
             ColumnData::U32(v) if v.is_empty() || v.len() == n => v.clone(),
@@ -338,6 +369,9 @@ mod tests {
             energy: vec![-2.0; 5],
             velocity_divergence: vec![0.25; 5],
             mu_max: vec![0.0; 5],
+            stress: vec![Tensor::<2>::new(1.0, -2.0, -2.0, 0.5); 5],
+            back_stress: vec![Tensor::<2>::zeros(); 5],
+            strain_rate: vec![3.0; 5],
         };
         State {
             particles: p,

@@ -5,8 +5,13 @@
 //! mirror ghost: position reflected, normal velocity reversed, scalars copied, the stress reflected as
 //! R σ R with R = I − 2 n nᵀ. Planes are applied in order to the real particles *and* to the ghosts already
 //! made, so corners get ghosts of ghosts (a tank corner, a quarter model). Ghosts are rebuilt every step.
-//! A real particle that crosses a plane is reflected back (specular), which makes the plane a rigid,
-//! frictionless wall.
+//! A real particle that crosses a plane is reflected back (specular).
+//!
+//! A symmetry plane holds the body in tension as well as in compression (the mirror half pulls back). A
+//! rigid wall (`*RIGIDWALL_PLANAR`, frictionless) is the same plane with [`SymmetryPlane::wall`] set: its
+//! ghosts push but never pull — a stress term between a real particle and a wall ghost that would draw the
+//! particle toward the wall is left out, so a body in contact separates when its contact stress turns
+//! tensile (an elastic bar leaves the wall after 2L/c).
 
 use crate::error::{CoreError, Result};
 use crate::{Tensor, Vector};
@@ -18,6 +23,8 @@ pub struct SymmetryPlane<const D: usize> {
     pub point: Vector<D>,
     /// Unit normal pointing into the body.
     pub normal: Vector<D>,
+    /// A rigid wall (pushes only) rather than a symmetry plane.
+    pub wall: bool,
 }
 
 impl<const D: usize> SymmetryPlane<D> {
@@ -34,7 +41,13 @@ impl<const D: usize> SymmetryPlane<D> {
         Ok(Self {
             point: tail,
             normal: n / len,
+            wall: false,
         })
+    }
+
+    /// A rigid frictionless wall through `tail`, its normal toward `head` (into the body).
+    pub fn rigid_wall(tail: Vector<D>, head: Vector<D>) -> Result<Self> {
+        Self::from_tail_head(tail, head).map(|p| Self { wall: true, ..p })
     }
 
     /// Signed distance of `x` from the plane, positive inside the body.

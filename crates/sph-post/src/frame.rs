@@ -2,8 +2,10 @@
 //!
 //! Point data names are the contract of the project's DESIGN: `id`, `part`, `mass`, `density`, `pressure`,
 //! `velocity` (3 components, zero-padded in 1-D/2-D), `smoothing_length`, `internal_energy`, `stress`
-//! (symmetric, 6 components in VTK's order XX, YY, ZZ, XY, YZ, XZ), `neighbours`, `active`, and `ghost`
-//! when ghosts are written. Fields a model does not have are left out, not written as zeros. Writers take
+//! (the Cauchy stress −p I + S, symmetric, 6 components in VTK's order XX, YY, ZZ, XY, YZ, XZ; in 2-D and 1-D
+//! with the out-of-plane components of plane and uniaxial strain), `plastic_strain` and `temperature` (only
+//! for models with plastic / Johnson–Cook parts), `neighbours`, `active`, and `ghost` when ghosts are
+//! written. Fields a model does not have are left out, not written as zeros. Writers take
 //! the particles in the order given (the binary writes them in id order).
 
 use sph_core::{Model, Particles, Tensor};
@@ -126,9 +128,23 @@ impl Frame {
                     components: 6,
                     data: indices
                         .iter()
-                        .flat_map(|&i| voigt6(&(p.s[i] - Tensor::<D>::identity() * p.p[i])))
+                        .flat_map(|&i| {
+                            let s = sph_core::solid::stress3(&p.s[i], p.p[i]);
+                            [s[0][0], s[1][1], s[2][2], s[0][1], s[1][2], s[0][2]]
+                        })
                         .collect(),
                 },
+                "plastic_strain" if model.parts.iter().any(|q| q.material.is_plastic()) => {
+                    f64s(&|i| p.eps_p[i])
+                }
+                "temperature"
+                    if model
+                        .parts
+                        .iter()
+                        .any(|q| matches!(q.material, sph_core::Material::JohnsonCook(_))) =>
+                {
+                    f64s(&|i| p.temperature[i])
+                }
                 "neighbours" => {
                     FieldValues::I32(indices.iter().map(|&i| p.neighbours[i] as i32).collect())
                 }

@@ -7,8 +7,8 @@ use sph_core::eos::{Eos, Gruneisen, IdealGas, LinearPolynomial, Murnaghan};
 use sph_core::monaghan_viscosity::MonaghanViscosity;
 use sph_core::smoothing_length::{ConstantLaw, DensityLaw, DivergenceLaw, SmoothingLengthLaw};
 use sph_core::{
-    Control, DensityUpdate, Iform, Material, Model, NullMaterial, Part, Particles, Section,
-    SymmetryPlane, Vector,
+    Control, DensityUpdate, ElasticMaterial, Iform, JohnsonCook, Material, Model, NullMaterial,
+    Part, Particles, PlasticKinematic, Section, SymmetryPlane, Vector,
 };
 
 use super::load::LoadedCase;
@@ -349,9 +349,43 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
                     message: "a null material needs an equation of state".into(),
                 })?, rho0),
             }),
-            MaterialSpec::Elastic(_) => return Err(not_supported(path, &at, "material model elastic (*MAT_ELASTIC): solids come with the solid-mechanics work")),
-            MaterialSpec::PlasticKinematic(_) => return Err(not_supported(path, &at, "material model plastic_kinematic (*MAT_PLASTIC_KINEMATIC): solids come with the solid-mechanics work")),
-            MaterialSpec::JohnsonCook(_) => return Err(not_supported(path, &at, "material model johnson_cook (*MAT_JOHNSON_COOK): solids come with the solid-mechanics work")),
+            MaterialSpec::Elastic(m) => Material::Elastic(ElasticMaterial {
+                rho0,
+                e: m.e,
+                pr: m.pr,
+            }),
+            MaterialSpec::PlasticKinematic(m) => Material::PlasticKinematic(PlasticKinematic {
+                rho0,
+                e: m.e,
+                pr: m.pr,
+                sigy: m.sigy,
+                etan: m.etan,
+                beta: m.beta,
+                src: m.src,
+                srp: m.srp,
+                fs: m.fs,
+            }),
+            MaterialSpec::JohnsonCook(m) => Material::JohnsonCook(JohnsonCook {
+                rho0,
+                // LS-DYNA: G is the shear modulus; E and PR are only used for other element types
+                g: m.g,
+                a: m.a,
+                b: m.b,
+                n: m.n,
+                c: m.c,
+                m: m.m,
+                tm: m.tm,
+                tr: m.tr,
+                epso: m.epso,
+                cp: m.cp,
+                pc: m.pc,
+                spall: if m.spall == 0.0 { 2 } else { m.spall as u8 },
+                eos: eos_of(spec.eos.as_ref().ok_or_else(|| PrepostError::Invalid {
+                    path: path.clone(),
+                    json_path: format!("{at}.eos"),
+                    message: "a johnson_cook material needs an equation of state (gruneisen or linear_polynomial)".into(),
+                })?, rho0),
+            }),
         };
         material
             .validate(&format!("part {}", spec.id))
@@ -377,6 +411,12 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
             hmax: s.hmax,
             sphini: s.sphini,
             law,
+            artificial_stress: s.artificial_stress.unwrap_or(if material.is_solid() {
+                0.3
+            } else {
+                0.0
+            }),
+            artificial_stress_n: s.artificial_stress_n,
         };
         let part_index = parts.len();
         parts.push(Part {
@@ -396,10 +436,19 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         let first = spec.first_id.unwrap_or(next_id);
         let set = part_particles(loaded, k, first, &mut warnings)?;
         // initial energy
-        let eos = material.eos().clone();
-        let e0 = match (spec.initial_internal_energy, spec.initial_pressure) {
-            (Some(e), _) => e,
-            (None, Some(p)) => {
+        let eos = material.eos().cloned();
+        let e0 = match (spec.initial_internal_energy, spec.initial_pressure, &eos) {
+            (Some(e), _, _) => e,
+            (None, Some(_), None) => {
+                return Err(PrepostError::Invalid {
+                    path: path.clone(),
+                    json_path: format!("{at}.initial_pressure"),
+                    message:
+                        "this material has no equation of state; its pressure is set by the density"
+                            .into(),
+                })
+            }
+            (None, Some(p), Some(eos)) => {
                 let s0 = eos.evaluate(rho0, 0.0, rho0);
                 if s0.dp_de.abs() < 1e-300 {
                     return Err(PrepostError::Invalid {
@@ -410,7 +459,19 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
                 }
                 (p - s0.p) / s0.dp_de
             }
-            (None, None) => eos.initial_energy(rho0),
+            (None, None, Some(eos)) => eos.initial_energy(rho0),
+            (None, None, None) => 0.0,
+        };
+        let constraint = spec.fixed.chars().fold(0u8, |m, c| {
+            m | match c {
+                'x' => 1,
+                'y' => 2,
+                _ => 4,
+            }
+        });
+        let t0 = match &material {
+            Material::JohnsonCook(j) => j.tr,
+            _ => 0.0,
         };
         let report = crate::regularity::regularity(&set, s.cslh);
         log::info!(
@@ -449,6 +510,8 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
             let n = particles.len() - 1;
             particles.v[n] = v0;
             particles.e[n] = e0;
+            particles.constraint[n] = constraint;
+            particles.temperature[n] = t0;
             next_id = next_id.max(set.ids[i] + 1);
         }
     }
@@ -470,11 +533,16 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
     let mut planes = Vec::new();
     for (k, b) in case.boundaries.iter().enumerate() {
         match b {
-            BoundarySpec::SymmetryPlane(s) => {
+            BoundarySpec::SymmetryPlane(s) | BoundarySpec::RigidWall(s) => {
+                let wall = matches!(b, BoundarySpec::RigidWall(_));
                 let plane = SymmetryPlane::<D>::from_tail_head(vec_d(&s.tail), vec_d(&s.head))
+                    .map(|p| SymmetryPlane { wall, ..p })
                     .map_err(|e| PrepostError::Invalid {
                         path: path.clone(),
-                        json_path: format!("boundaries[{k}].symmetry_plane"),
+                        json_path: format!(
+                            "boundaries[{k}].{}",
+                            if wall { "rigid_wall" } else { "symmetry_plane" }
+                        ),
                         message: e.to_string(),
                     })?;
                 planes.push(plane);

@@ -261,6 +261,19 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
             ));
         }
         ck.non_negative(&at("section.sphini"), s.sphini)?;
+        if let Some(eps) = s.artificial_stress {
+            ck.non_negative(&at("section.artificial_stress"), eps)?;
+        }
+        ck.positive(&at("section.artificial_stress_n"), s.artificial_stress_n)?;
+        if let Some(bad) = p.fixed.chars().find(|c| !"xyz"[..idim].contains(*c)) {
+            return Err(ck.invalid(
+                at("fixed"),
+                format!(
+                    "`{bad}` is not an axis of this {idim}-D case; expected letters of `{}`",
+                    &"xyz"[..idim]
+                ),
+            ));
+        }
         if !["divergence", "constant", "density"].contains(&s.h_law.as_str()) {
             return Err(ck.invalid(
                 at("section.h_law"),
@@ -294,8 +307,12 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
     }
     for (k, b) in case.boundaries.iter().enumerate() {
         match b {
-            BoundarySpec::SymmetryPlane(s) => {
-                let at = format!("boundaries[{k}].symmetry_plane");
+            BoundarySpec::SymmetryPlane(s) | BoundarySpec::RigidWall(s) => {
+                let kind = match b {
+                    BoundarySpec::RigidWall(_) => "rigid_wall",
+                    _ => "symmetry_plane",
+                };
+                let at = format!("boundaries[{k}].{kind}");
                 ck.vector(&format!("{at}.tail"), &s.tail, idim, false)?;
                 ck.vector(&format!("{at}.head"), &s.head, idim, false)?;
                 if s.tail == s.head {
@@ -551,5 +568,11 @@ fn resolve(case: &mut Case) {
     v.beta.get_or_insert(v.q1);
     if case.output.fields.is_none() {
         case.output.fields = Some(sph_fields().iter().map(|s| s.to_string()).collect());
+    }
+    for p in case.parts.iter_mut() {
+        let solid = !matches!(p.material, MaterialSpec::Null(_));
+        p.section
+            .artificial_stress
+            .get_or_insert(if solid { 0.3 } else { 0.0 });
     }
 }

@@ -181,6 +181,10 @@ pub struct PartSpec {
     /// Initial velocity, `idim` or 3 components.
     #[serde(default)]
     pub initial_velocity: Vec<f64>,
+    /// Velocity components held at zero (LS-DYNA's translational constraints): any of `x`, `y`, `z`, e.g.
+    /// `"xyz"` for a clamped part.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub fixed: String,
     /// Initial specific internal energy (default: the EOS's E0/ρ₀).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_internal_energy: Option<f64>,
@@ -330,6 +334,17 @@ pub struct SectionSpec {
     /// Built-in smoothing-length law: `divergence` (default), `constant` or `density`.
     #[serde(default = "d_law")]
     pub h_law: String,
+    /// ε of Monaghan's artificial stress against the tensile instability (default 0.3 for solids, 0 for
+    /// fluids; 0 turns it off).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub artificial_stress: Option<f64>,
+    /// Its exponent n (default 4).
+    #[serde(default = "d_four")]
+    pub artificial_stress_n: f64,
+}
+
+fn d_four() -> f64 {
+    4.0
 }
 
 fn d_law() -> String {
@@ -344,6 +359,8 @@ impl Default for SectionSpec {
             hmax: d_hmax(),
             sphini: 0.0,
             h_law: d_law(),
+            artificial_stress: None,
+            artificial_stress_n: d_four(),
         }
     }
 }
@@ -560,6 +577,8 @@ pub struct GruneisenSpec {
 pub enum BoundarySpec {
     /// `*BOUNDARY_SPH_SYMMETRY_PLANE`.
     SymmetryPlane(SymmetryPlaneSpec),
+    /// `*RIGIDWALL_PLANAR` (frictionless): like a symmetry plane, but it pushes only.
+    RigidWall(SymmetryPlaneSpec),
 }
 
 /// A symmetry plane by LS-DYNA's tail and head vectors (normal from tail to head, into the body).
