@@ -111,7 +111,7 @@ fn dam_break_front_follows_the_references() {
 
 #[test]
 fn still_water_is_hydrostatic() {
-    // 1 m x 0.5 m tank, 40 x 20 particles (80 x 40 in `cargo xtask validate`), gravity ramped in over
+    // IFORM 1, 1 m x 0.5 m tank, 40 x 20 particles (80 x 40 in `cargo xtask validate`), gravity ramped in over
     // 0.5 s, checked at 1.5 s
     let mut sim = example("still_water.json", if full() { 0.0125 } else { 0.025 });
     run_to(&mut sim, 1.5);
@@ -137,8 +137,8 @@ fn still_water_is_hydrostatic() {
         100.0 * l2,
         100.0 * v_rel
     );
-    // The validation README asks 2 %; the standard (uncorrected) kernel gradient on this lattice gives
-    // about 3.4 % at this resolution and 3.2 % at twice it: assert what is reached.
-    assert!(l2 < 0.04, "L2 {l2}");
+    // The validation README asks 2 %. The example uses IFORM 1 (renormalised gradients): 1.7 % here; the
+    // plain IFORM 0 gives 3.4 % (3.2 % at twice the resolution), the kernel-gradient error at the bottom.
+    assert!(l2 < 0.02, "L2 {l2}");
     assert!(v_rel < 0.01, "max |v| {v_rel}");
 }

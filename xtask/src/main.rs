@@ -118,6 +118,10 @@ fn validate() -> Result<(), String> {
         "sod_shock_tube",
         "--test",
         "free_surface_flows",
+        "--test",
+        "taylor_bar",
+        "--test",
+        "oscillating_plate",
         "--",
         "--nocapture",
     ])?;
@@ -130,12 +134,15 @@ fn validate() -> Result<(), String> {
                 || l.starts_with("T =")
                 || l.starts_with("worst")
                 || l.starts_with("still")
+                || l.starts_with("Taylor bar")
+                || l.starts_with("oscillating plate")
         })
         .collect();
     let report = format!(
         "# Validation report\n\nWritten by `cargo xtask validate`. References and pass criteria: the project's \
          validation notes (Sod: Toro's exact solution; dam break: Koshizuka & Oka 1996, Martin & Moyce 1952; \
-         still water: p = ρ0 g (H − y)).\n\n```text\n{}\n```\n",
+         still water: p = ρ0 g (H − y); oscillating plate: thin-plate theory, Gray, Monaghan & Swift 2001; \
+         Taylor bar: Johnson & Cook 1983, Lf = 16.21 mm, Df = 13.56 mm).\n\n```text\n{}\n```\n",
         measured.join("\n")
     );
     std::fs::write(dir.join("REPORT.md"), report).map_err(|e| e.to_string())?;

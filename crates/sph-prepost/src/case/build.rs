@@ -509,6 +509,16 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
             );
             let n = particles.len() - 1;
             particles.v[n] = v0;
+            if let Some(curve) = &spec.initial_velocity_curve {
+                let along = axis_index(&curve.along);
+                let comp = axis_index(&curve.component);
+                if along < D && comp < D {
+                    let table: Vec<(f64, f64)> =
+                        curve.points.iter().map(|p| (p[0], p[1])).collect();
+                    particles.v[n][comp] +=
+                        sph_core::model::curve_value(&table, particles.x[n][along]);
+                }
+            }
             particles.e[n] = e0;
             particles.constraint[n] = constraint;
             particles.temperature[n] = t0;

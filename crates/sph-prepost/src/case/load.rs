@@ -265,6 +265,32 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
             ck.non_negative(&at("section.artificial_stress"), eps)?;
         }
         ck.positive(&at("section.artificial_stress_n"), s.artificial_stress_n)?;
+        if let Some(c) = &p.initial_velocity_curve {
+            let axes = &"xyz"[..idim];
+            for (name, v) in [("along", &c.along), ("component", &c.component)] {
+                if v.len() != 1 || !axes.contains(v.as_str()) {
+                    return Err(ck.invalid(
+                        at(&format!("initial_velocity_curve.{name}")),
+                        format!("expected one of the axes `{axes}`, got `{v}`"),
+                    ));
+                }
+            }
+            if c.points.is_empty() {
+                return Err(ck.invalid(
+                    at("initial_velocity_curve.points"),
+                    "expected at least one point",
+                ));
+            }
+            for (k, w) in c.points.iter().enumerate() {
+                ck.finite(&at(&format!("initial_velocity_curve.points[{k}]")), w)?;
+                if k > 0 && !(w[0] > c.points[k - 1][0]) {
+                    return Err(ck.invalid(
+                        at(&format!("initial_velocity_curve.points[{k}][0]")),
+                        "coordinates must increase",
+                    ));
+                }
+            }
+        }
         if let Some(bad) = p.fixed.chars().find(|c| !"xyz"[..idim].contains(*c)) {
             return Err(ck.invalid(
                 at("fixed"),

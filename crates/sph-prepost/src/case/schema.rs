@@ -181,6 +181,9 @@ pub struct PartSpec {
     /// Initial velocity, `idim` or 3 components.
     #[serde(default)]
     pub initial_velocity: Vec<f64>,
+    /// A velocity component that varies along an axis, added to `initial_velocity` (e.g. a bending mode).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_velocity_curve: Option<VelocityCurveSpec>,
     /// Velocity components held at zero (LS-DYNA's translational constraints): any of `x`, `y`, `z`, e.g.
     /// `"xyz"` for a clamped part.
     #[serde(default, skip_serializing_if = "String::is_empty")]
@@ -194,6 +197,18 @@ pub struct PartSpec {
     /// First node id of generated particles (default: after the previous part's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub first_id: Option<u64>,
+}
+
+/// One velocity component as a piecewise-linear function of one coordinate (constant beyond the ends).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VelocityCurveSpec {
+    /// The coordinate it varies along: `x`, `y` or `z`.
+    pub along: String,
+    /// The velocity component it gives: `x`, `y` or `z`.
+    pub component: String,
+    /// `[[coordinate, velocity], …]`, coordinates increasing.
+    pub points: Vec<[f64; 2]>,
 }
 
 /// The geometry source of a part.

@@ -1,0 +1,106 @@
+//! The Taylor bar (validation case 5): OFHC copper, Johnson–Cook with a Mie–Grüneisen EOS, 190 m/s onto a
+//! rigid wall, quarter model. The experiment (Johnson & Cook 1983) gives the final length 16.21 mm and the
+//! mushroom diameter 13.56 mm; the criteria are 5 % and 10 %. CI runs the shipped example (0.635 mm
+//! spacing, six particles across the radius); `cargo xtask validate` (SPH_VALIDATE_FULL) runs 0.254 mm.
+//!
+//! The regular-lattice question of the seed: the LS-PrePost mesh bar of `examples/taylor_bar_mesh.json`
+//! (one particle per hexahedron, irregular) against the same bar from a generated lattice.
+
+use sph::core::{Simulation, Vector};
+use sph::prepost::case::schema::{AxisSpec, GeometrySpec, RevolveSpec};
+use sph::prepost::case::{build_model, load_case, LoadedCase};
+
+fn example(name: &str) -> LoadedCase {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    load_case(&path).expect("example loads")
+}
+
+fn full() -> bool {
+    std::env::var_os("SPH_VALIDATE_FULL").is_some()
+}
+
+/// Runs to the case's end time; returns (final length, mushroom diameter) along y, with half a spacing
+/// added at each free surface (particles sit half a spacing inside the body).
+fn run(loaded: &LoadedCase, spacing: f64) -> (f64, f64, f64) {
+    let built = build_model::<3>(loaded).expect("model");
+    let mut sim = Simulation::<3>::new(built.model).expect("simulation");
+    let end = loaded.case.control.end_time;
+    while sim.time() < end * (1.0 - 1e-12) {
+        sim.limit_dt(end - sim.time());
+        sim.step().expect("step");
+    }
+    let p = sim.particles();
+    let n = sim.n_particles();
+    let ys: Vec<f64> = (0..n).map(|i| p.x[i][1]).collect();
+    let (ymin, ymax) = ys
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| {
+            (a.min(y), b.max(y))
+        });
+    let radius = |x: &Vector<3>| (x[0] * x[0] + x[2] * x[2]).sqrt();
+    let face = |near: f64| {
+        (0..n)
+            .filter(|&i| (p.x[i][1] - near).abs() < 1.5 * spacing)
+            .map(|i| radius(&p.x[i]))
+            .fold(0.0, f64::max)
+    };
+    let r = face(ymin).max(face(ymax));
+    let eps_max = p.eps_p[..n].iter().cloned().fold(0.0, f64::max);
+    (ymax - ymin + spacing, 2.0 * r + spacing, eps_max)
+}
+
+#[test]
+fn copper_taylor_bar_matches_the_experiment() {
+    let mut loaded = example("taylor_bar_copper.json");
+    let mut spacing = 0.000635;
+    if full() {
+        spacing = 0.000254;
+        if let GeometrySpec::Revolve(r) = &mut loaded.case.parts[0].geometry {
+            r.spacing = spacing;
+        }
+    }
+    let (l, d, eps) = run(&loaded, spacing);
+    let (l, d) = (l * 1e3, d * 1e3);
+    let (el, ed) = (l / 16.21 - 1.0, d / 13.56 - 1.0);
+    println!(
+        "Taylor bar Cu 190 m/s, spacing {:.3} mm: Lf = {l:.2} mm ({:+.1} %), Df = {d:.2} mm ({:+.1} %), max plastic strain {eps:.2}",
+        spacing * 1e3,
+        100.0 * el,
+        100.0 * ed
+    );
+    assert!(el.abs() < 0.05, "final length {l} mm");
+    assert!(ed.abs() < 0.10, "mushroom diameter {d} mm");
+}
+
+#[test]
+fn mesh_bar_and_lattice_bar_agree() {
+    let mesh = example("taylor_bar_mesh.json");
+    // the mesh's element size: r = 4 mm in 5 elements, 30 mm in 38
+    let (lm, dm, _) = run(&mesh, 0.79);
+    // the same bar as a revolved lattice at about the same spacing, in the +z quadrant
+    let mut lattice = mesh.clone();
+    lattice.case.parts[0].geometry = GeometrySpec::Revolve(RevolveSpec {
+        profile_file: None,
+        profile: Some(vec![[0.0, 10.0], [4.0, 10.0], [4.0, 40.0], [0.0, 40.0]]),
+        axis: AxisSpec::Named("y".into()),
+        spacing: 0.79,
+        angle: 90.0,
+    });
+    if let sph::prepost::case::schema::BoundarySpec::SymmetryPlane(s) =
+        &mut lattice.case.boundaries[1]
+    {
+        s.head = vec![0.0, 0.0, 1.0];
+    }
+    let (ll, dl, _) = run(&lattice, 0.79);
+    println!(
+        "Taylor bar (steel, 300 m/s) from the LS-PrePost mesh: Lf = {lm:.2} mm, Df = {dm:.2} mm; from a generated lattice: Lf = {ll:.2} mm, Df = {dl:.2} mm; difference {:+.1} % / {:+.1} %",
+        100.0 * (lm / ll - 1.0),
+        100.0 * (dm / dl - 1.0)
+    );
+    // both bars shorten by half and mushroom; they agree to within a few particle spacings
+    assert!(lm < 0.7 * 30.0 && ll < 0.7 * 30.0);
+    assert!((lm - ll).abs() < 3.0 * 0.79, "{lm} vs {ll}");
+    assert!((dm - dl).abs() < 4.0 * 0.79, "{dm} vs {dl}");
+}
