@@ -21,8 +21,10 @@ fn full() -> bool {
     std::env::var_os("SPH_VALIDATE_FULL").is_some()
 }
 
-/// Runs to the case's end time; returns (final length, mushroom diameter) along y, with half a spacing
-/// added at each free surface (particles sit half a spacing inside the body).
+/// Runs to the case's end time; returns (final length, mushroom diameter, largest plastic strain) along
+/// y, with half a spacing added at each free surface (particles sit half a spacing inside the body). The
+/// diameter counts only particles still embedded in the material (at least 8 neighbours), not the odd
+/// particle thrown off the rim.
 fn run(loaded: &LoadedCase, spacing: f64) -> (f64, f64, f64) {
     let built = build_model::<3>(loaded).expect("model");
     let mut sim = Simulation::<3>::new(built.model).expect("simulation");
@@ -42,7 +44,7 @@ fn run(loaded: &LoadedCase, spacing: f64) -> (f64, f64, f64) {
     let radius = |x: &Vector<3>| (x[0] * x[0] + x[2] * x[2]).sqrt();
     let face = |near: f64| {
         (0..n)
-            .filter(|&i| (p.x[i][1] - near).abs() < 1.5 * spacing)
+            .filter(|&i| (p.x[i][1] - near).abs() < 1.5 * spacing && p.neighbours[i] >= 8)
             .map(|i| radius(&p.x[i]))
             .fold(0.0, f64::max)
     };

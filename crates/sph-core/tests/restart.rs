@@ -58,6 +58,83 @@ fn model(ncbs: u32) -> Model<2> {
     }
 }
 
+/// An elastic-plastic block (kinematic hardening, IFORM 1) thrown at a rigid wall: the state must also
+/// carry the deviatoric and back stresses, their rates, plastic strain and the strain rate.
+fn solid_model(ncbs: u32) -> Model<2> {
+    let d = 0.01;
+    let mut p = Particles::<2>::new();
+    let mut id = 1;
+    for i in 0..12 {
+        for j in 0..8 {
+            let x = Vector::<2>::new(0.002 + (i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
+            p.push(id, 0, x, 7850.0 * d * d, 7850.0, 1.2 * d);
+            let k = p.len() - 1;
+            p.v[k] = Vector::<2>::new(-200.0, 30.0 * (j as f64 * 0.9).sin());
+            id += 1;
+        }
+    }
+    let n = p.len();
+    let order: Vec<usize> = (0..n).map(|k| (k * 29) % n).collect();
+    p.permute(&order);
+    let mut section = Section::default();
+    section.artificial_stress = 0.3;
+    Model {
+        particles: p,
+        parts: vec![Part {
+            id: 1,
+            name: "steel".into(),
+            material: Material::PlasticKinematic(sph_core::PlasticKinematic {
+                rho0: 7850.0,
+                e: 200e9,
+                pr: 0.3,
+                sigy: 300e6,
+                etan: 2e9,
+                beta: 0.5,
+                src: 40.0,
+                srp: 5.0,
+                fs: 1e20,
+            }),
+            section,
+        }],
+        control: Control {
+            iform: Iform::StandardRenormalised,
+            ncbs,
+            end_time: 1.0,
+            ..Control::default()
+        },
+        planes: vec![SymmetryPlane::<2>::rigid_wall(
+            Vector::<2>::zeros(),
+            Vector::<2>::new(1.0, 0.0),
+        )
+        .expect("wall")],
+        gravity: Vector::<2>::zeros(),
+        gravity_curve: vec![],
+    }
+}
+
+#[test]
+fn a_resumed_solid_run_continues_bit_for_bit() {
+    let mut whole = Simulation::<2>::new(solid_model(4)).expect("valid model");
+    let mut first = Simulation::<2>::new(solid_model(4)).expect("valid model");
+    for _ in 0..40 {
+        whole.step().expect("step");
+        first.step().expect("step");
+    }
+    let st = first.state();
+    assert!(
+        st.particles.eps_p.iter().any(|&e| e > 0.0),
+        "the block must yield before the restart"
+    );
+    let rebuilt =
+        State::<2>::from_columns(st.time, st.step, st.dt, &st.columns()).expect("columns");
+    let mut resumed = Simulation::<2>::resume(solid_model(4), rebuilt).expect("resume");
+    for _ in 0..40 {
+        whole.step().expect("step");
+        resumed.step().expect("step");
+    }
+    assert_eq!(bits(&resumed), bits(&whole), "resumed solid run differs");
+}
+
 fn bits(sim: &Simulation<2>) -> Vec<u64> {
     let st = sim.state();
     let mut out = vec![st.time.to_bits(), st.step, st.dt.to_bits()];
