@@ -76,8 +76,10 @@ fn solid_model(ncbs: u32) -> Model<2> {
     let n = p.len();
     let order: Vec<usize> = (0..n).map(|k| (k * 29) % n).collect();
     p.permute(&order);
-    let mut section = Section::default();
-    section.artificial_stress = 0.3;
+    let section = Section {
+        artificial_stress: 0.3,
+        ..Section::default()
+    };
     Model {
         particles: p,
         parts: vec![Part {

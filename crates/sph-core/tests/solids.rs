@@ -123,8 +123,10 @@ fn colliding_elastic_blocks_conserve_momentum() {
                 }
             }
         }
-        let mut section = Section::default();
-        section.artificial_stress = 0.3;
+        let section = Section {
+            artificial_stress: 0.3,
+            ..Section::default()
+        };
         let parts = (1..=2)
             .map(|id| Part {
                 section: section.clone(),
