@@ -18,6 +18,16 @@ fn root() -> PathBuf {
 }
 
 fn cargo(args: &[&str]) -> Result<String, String> {
+    let (text, ok) = cargo_output(args)?;
+    if ok {
+        Ok(text)
+    } else {
+        Err(format!("cargo {} failed", args.join(" ")))
+    }
+}
+
+/// Runs cargo; returns its output and whether it succeeded.
+fn cargo_output(args: &[&str]) -> Result<(String, bool), String> {
     eprintln!("$ cargo {}", args.join(" "));
     let out = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
         .args(args)
@@ -30,11 +40,7 @@ fn cargo(args: &[&str]) -> Result<String, String> {
         String::from_utf8_lossy(&out.stderr)
     );
     eprint!("{text}");
-    if out.status.success() {
-        Ok(text)
-    } else {
-        Err(format!("cargo {} failed", args.join(" ")))
-    }
+    Ok((text, out.status.success()))
 }
 
 fn ci() -> Result<(), String> {
@@ -111,7 +117,8 @@ fn bench() -> Result<(), String> {
 fn validate() -> Result<(), String> {
     // the free-surface cases at twice the CI resolution (Sod runs at the reference resolution in CI already)
     std::env::set_var("SPH_VALIDATE_FULL", "1");
-    let text = cargo(&[
+    // the report is written whether or not every criterion holds; the failures are listed in it
+    let (text, passed) = cargo_output(&[
         "test",
         "--release",
         "--test",
@@ -127,6 +134,10 @@ fn validate() -> Result<(), String> {
     ])?;
     let dir = root().join("validation");
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let failed: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("test ") && l.ends_with("FAILED"))
+        .collect();
     let measured: Vec<&str> = text
         .lines()
         .filter(|l| {
@@ -142,12 +153,28 @@ fn validate() -> Result<(), String> {
         "# Validation report\n\nWritten by `cargo xtask validate`. References and pass criteria: the project's \
          validation notes (Sod: Toro's exact solution; dam break: Koshizuka & Oka 1996, Martin & Moyce 1952; \
          still water: p = ρ0 g (H − y); oscillating plate: thin-plate theory, Gray, Monaghan & Swift 2001; \
-         Taylor bar: Johnson & Cook 1983, Lf = 16.21 mm, Df = 13.56 mm).\n\n```text\n{}\n```\n",
-        measured.join("\n")
+         Taylor bar: Johnson & Cook 1983, Lf = 16.21 mm, Df = 13.56 mm).\n\n```text\n{}\n```\n\n{}\n",
+        measured.join("\n"),
+        if failed.is_empty() {
+            "Every criterion asserted at this resolution holds.".to_string()
+        } else {
+            format!(
+                "Criteria not met at this resolution:\n\n{}",
+                failed
+                    .iter()
+                    .map(|l| format!("- `{l}`"))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            )
+        }
     );
     std::fs::write(dir.join("REPORT.md"), report).map_err(|e| e.to_string())?;
     println!("wrote validation/REPORT.md");
-    Ok(())
+    if passed {
+        Ok(())
+    } else {
+        Err("some validation criteria are not met (listed in validation/REPORT.md)".into())
+    }
 }
 
 fn main() -> ExitCode {
