@@ -1,13 +1,15 @@
 //! The oscillating cantilever plate (validation case 4; Gray, Monaghan & Swift 2001): an elastic plate,
 //! clamped over a quarter of its length, released with the first bending mode's velocity. Thin-plate theory:
 //! period 0.2540 s, tip amplitude 0.0231 m at V_f = 0.01. The shipped example (10 particles through the
-//! thickness, IFORM 0, artificial stress ε = 0.3) is run here for 1.3 periods.
+//! thickness, IFORM 0, artificial stress ε = 0.3) is run here for 1.3 periods; `cargo xtask validate`
+//! (SPH_VALIDATE_FULL) runs 20 particles through the thickness.
 //!
-//! Measured (stated, and asserted with a margin): the period comes out 1.21× the thin-plate value and the
-//! tip amplitude 18 % high — both the sign of a plate that is too soft in bending, which is what SPH's
-//! boundary deficiency at the free surfaces does (published SPH codes: 1.08–1.15×); the validation
-//! criteria (1.00–1.15×, 5 %) are not met yet. Total energy is conserved to 1e-4 and the particles do not
-//! clump.
+//! Measured (stated, and asserted with a margin): at 10 particles the period comes out 1.21× the
+//! thin-plate value and the tip amplitude 18 % high, at 20 particles 1.14× and 12 % high — a plate too
+//! soft in bending that stiffens with resolution (a larger h, 1.5 dx, makes it softer still: 1.24×;
+//! IFORM 1 changes nothing, so it is not the boundary deficiency of the gradient). Published SPH codes
+//! give 1.08–1.15×. The period criterion (1.00–1.15×) holds at 20 particles, the amplitude one (5 %)
+//! does not yet. Total energy is conserved to 1e-4 and the particles do not clump.
 
 use sph::core::Simulation;
 use sph::prepost::case::{build_model, load_case};
@@ -16,7 +18,14 @@ use sph::prepost::case::{build_model, load_case};
 fn oscillating_plate_period_amplitude_energy_and_no_clumping() {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/oscillating_plate.json");
-    let loaded = load_case(&path).expect("example loads");
+    let mut loaded = load_case(&path).expect("example loads");
+    let full = std::env::var_os("SPH_VALIDATE_FULL").is_some();
+    let spacing = if full { 0.001 } else { 0.002 };
+    for part in loaded.case.parts.iter_mut() {
+        if let sph::prepost::case::schema::GeometrySpec::Box(b) = &mut part.geometry {
+            b.spacing = Some(spacing);
+        }
+    }
     let built = build_model::<2>(&loaded).expect("model");
     let mut sim = Simulation::<2>::new(built.model).expect("simulation");
     // the tip particle on the mid-plane
@@ -63,9 +72,9 @@ fn oscillating_plate_period_amplitude_energy_and_no_clumping() {
             closest = closest.min((p.x[i] - p.x[j]).norm());
         }
     }
-    let spacing = 0.002;
     println!(
-        "oscillating plate: period {period:.4} s ({:.3} x 0.2540), tip amplitude {amplitude:.5} m ({:+.1} % of 0.0231), energy drift {drift:.1e}, closest pair {:.2} spacings",
+        "oscillating plate, {} particles through the thickness: period {period:.4} s ({:.3} x 0.2540), tip amplitude {amplitude:.5} m ({:+.1} % of 0.0231), energy drift {drift:.1e}, closest pair {:.2} spacings",
+        (0.02 / spacing).round(),
         period / t_theory,
         100.0 * (amplitude / 0.0231 - 1.0),
         closest / spacing
