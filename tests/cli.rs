@@ -668,12 +668,12 @@ fn h5_output_with_and_without_the_feature() {
 }
 
 #[test]
-fn one_and_two_threads_give_identical_bytes() {
+fn one_two_and_four_threads_give_identical_bytes() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = temp_dir("threads");
     let case = root.join("examples/dam_break_2d.json");
     let mut outs = Vec::new();
-    for threads in ["1", "2"] {
+    for threads in ["1", "2", "4"] {
         let out = dir.join(format!("t{threads}"));
         let o = sph(&[
             "run",
@@ -691,9 +691,34 @@ fn one_and_two_threads_give_identical_bytes() {
     }
     for f in ["particles_00000.vtu", "particles_00001.vtu", "history.csv"] {
         let a = std::fs::read(outs[0].join(f)).expect("read");
-        let b = std::fs::read(outs[1].join(f)).expect("read");
-        assert!(a == b, "{f} differs between 1 and 2 threads");
+        for (k, other) in outs.iter().enumerate().skip(1) {
+            let b = std::fs::read(other.join(f)).expect("read");
+            assert!(a == b, "{f} differs between 1 and {} threads", [1, 2, 4][k]);
+        }
     }
+    // a 3-D solid (Johnson–Cook, return maps, symmetry planes and a rigid wall) too
+    let case = root.join("examples/taylor_bar_copper.json");
+    let mut frames = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.join(format!("solid{threads}"));
+        let o = sph(&[
+            "run",
+            case.to_str().expect("utf-8"),
+            "-q",
+            "--end-time",
+            "4e-6",
+            "--threads",
+            threads,
+            "-o",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert!(o.status.success(), "{}", text(&o).1);
+        frames.push(std::fs::read(out.join("particles_00001.vtu")).expect("read"));
+    }
+    assert!(
+        frames[0] == frames[1],
+        "the solid differs between 1 and 2 threads"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
