@@ -251,7 +251,7 @@ fn run_dim<const D: usize>(
 ) -> CmdResult {
     let in_file = |e: sph_core::CoreError| bad_input(anyhow!("{}: {e}", loaded.path.display()));
     let restarting = saved.is_some();
-    let (mut sim, warnings) = match saved {
+    let (mut sim, mut warnings) = match saved {
         None => {
             let built = build_model::<D>(loaded).map_err(input_error)?;
             for w in &built.warnings {
@@ -466,6 +466,16 @@ fn run_dim<const D: usize>(
     phases.insert("interactions".to_string(), times.interactions.as_secs_f64());
     phases.insert("update".to_string(), times.update.as_secs_f64());
     let steps = sim.step_count();
+    if sim.renormalisation_fallbacks() > 0 {
+        let w = format!(
+            "IFORM {}: {} of {} particles had a near-singular renormalisation matrix in the last step and used the plain kernel gradient",
+            case.control.iform,
+            sim.renormalisation_fallbacks(),
+            n
+        );
+        log::warn!("{w}");
+        warnings.push(w);
+    }
     let summary = make_summary(SummaryInput {
         title: &case.title,
         d0: &d0,
