@@ -121,6 +121,7 @@ fn validate() -> Result<(), String> {
     let (text, passed) = cargo_output(&[
         "test",
         "--release",
+        "--no-fail-fast",
         "--test",
         "sod_shock_tube",
         "--test",
