@@ -109,6 +109,28 @@ fn eos_of(material: &crate::Material, rho: f64, e: f64, failed: bool) -> (f64, f
     }
 }
 
+/// The stress at the end of a step from its half-step value and the rates `r`, returned to the yield
+/// surface at particle `i`'s plastic strain, temperature and failure state.
+#[inline]
+fn stress_at_end<const D: usize>(
+    material: &crate::Material,
+    s_half: Tensor<D>,
+    alpha_half: Tensor<D>,
+    r: &Rate<D>,
+    p: &crate::Particles<D>,
+    i: usize,
+    dt: f64,
+) -> crate::solid::Returned<D> {
+    material.return_map(
+        s_half + r.ds * (0.5 * dt),
+        alpha_half + r.dalpha * (0.5 * dt),
+        p.eps_p[i],
+        r.eps_rate,
+        p.temperature[i],
+        p.failed[i],
+    )
+}
+
 /// Zeroes the constrained components (bit a of `mask`) of a vector.
 #[inline]
 fn constrain<const D: usize>(v: &mut Vector<D>, mask: u8) {
@@ -507,14 +529,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     self.s_half[i] = p.s[i] + r.ds * (0.5 * dt);
                     self.alpha_half[i] = p.alpha[i] + r.dalpha * (0.5 * dt);
                     // the predicted stress, returned to the yield surface without committing plastic strain
-                    let ret = material.return_map(
-                        self.s_half[i] + r.ds * (0.5 * dt),
-                        self.alpha_half[i] + r.dalpha * (0.5 * dt),
-                        p.eps_p[i],
-                        r.eps_rate,
-                        p.temperature[i],
-                        p.failed[i],
-                    );
+                    let ret =
+                        stress_at_end(material, self.s_half[i], self.alpha_half[i], r, p, i, dt);
                     p.s[i] = ret.s;
                     p.alpha[i] = ret.alpha;
                 }
@@ -550,14 +566,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
                 let material = &self.model.parts[p.part[i]].material;
                 if material.is_solid() {
-                    let ret = material.return_map(
-                        self.s_half[i] + r.ds * (0.5 * dt),
-                        self.alpha_half[i] + r.dalpha * (0.5 * dt),
-                        p.eps_p[i],
-                        r.eps_rate,
-                        p.temperature[i],
-                        p.failed[i],
-                    );
+                    let ret =
+                        stress_at_end(material, self.s_half[i], self.alpha_half[i], r, p, i, dt);
                     p.s[i] = ret.s;
                     p.alpha[i] = ret.alpha;
                     if ret.d_eps_p > 0.0 {
@@ -887,32 +897,39 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let h = if symmetric { 0.5 * (hi + p.h[j]) } else { hi };
                     K::gradient(&xij, xij.norm(), h)
                 };
+                let part = &parts[p.part[i]];
+                let material = &part.material;
+                let mu = material.viscosity();
+                let needs_l = material.is_solid() || mu > 0.0;
+                // one pass over the neighbours gathers M and the plain gradient L₀ = Σ V (vⱼ − vᵢ) ⊗ ∇W;
+                // the renormalised one is L = L₀ Cᵀ
+                let mut m = Tensor::<D>::zeros();
+                let mut l0 = Tensor::<D>::zeros();
+                if renorm || needs_l {
+                    for &j in list.of(i) {
+                        let j = j as usize;
+                        let gt = grad(j).transpose() * (p.mass[j] / p.rho[j]);
+                        if renorm {
+                            m += (p.x[j] - xi) * gt;
+                        }
+                        if needs_l {
+                            l0 += (p.v[j] - p.v[i]) * gt;
+                        }
+                    }
+                }
                 let mut corr = Tensor::<D>::identity();
                 let mut fallback = false;
                 if renorm {
-                    let mut m = Tensor::<D>::zeros();
-                    for &j in list.of(i) {
-                        let j = j as usize;
-                        m += (p.x[j] - xi) * grad(j).transpose() * (p.mass[j] / p.rho[j]);
-                    }
                     match crate::formulation::renormalisation(&m) {
                         Some(c) => corr = c,
                         None => fallback = true,
                     }
                 }
-                let part = &parts[p.part[i]];
-                let material = &part.material;
-                let mu = material.viscosity();
                 let mut s_out = Tensor::<D>::zeros();
                 let mut dalpha = Tensor::<D>::zeros();
                 let mut eps_rate = 0.0;
-                if material.is_solid() || mu > 0.0 {
-                    let mut l = Tensor::<D>::zeros();
-                    for &j in list.of(i) {
-                        let j = j as usize;
-                        let g = corr * grad(j);
-                        l += (p.v[j] - p.v[i]) * g.transpose() * (p.mass[j] / p.rho[j]);
-                    }
+                if needs_l {
+                    let l = if renorm { l0 * corr.transpose() } else { l0 };
                     let d = (l + l.transpose()) * 0.5;
                     if material.is_solid() {
                         let w = (l - l.transpose()) * 0.5;

@@ -201,9 +201,8 @@ fn dataset_2d(
     b.with_data(&arr).create(name).map(|_| ())
 }
 
-/// The `/Step#N` groups of an H5Part file, as (N, TimeValue), in order.
-pub fn steps(path: &Path) -> Result<Vec<(usize, f64)>> {
-    let file = hdf5::File::open(path).map_err(|e| h5err(path, e))?;
+/// The `/Step#N` groups of an open file with their N, in order of N.
+fn step_groups(file: &hdf5::File, path: &Path) -> Result<Vec<(usize, hdf5::Group)>> {
     let mut out = Vec::new();
     for name in file.member_names().map_err(|e| h5err(path, e))? {
         let Some(k) = name
@@ -212,15 +211,24 @@ pub fn steps(path: &Path) -> Result<Vec<(usize, f64)>> {
         else {
             continue;
         };
-        let t: f64 = file
-            .group(&name)
-            .and_then(|g| g.attr("TimeValue"))
-            .and_then(|a| a.read_scalar())
-            .map_err(|e| h5err(path, e))?;
-        out.push((k, t));
+        out.push((k, file.group(&name).map_err(|e| h5err(path, e))?));
     }
     out.sort_by_key(|s| s.0);
     Ok(out)
+}
+
+/// The `/Step#N` groups of an H5Part file, as (N, TimeValue), in order.
+pub fn steps(path: &Path) -> Result<Vec<(usize, f64)>> {
+    let file = hdf5::File::open(path).map_err(|e| h5err(path, e))?;
+    step_groups(&file, path)?
+        .into_iter()
+        .map(|(k, g)| {
+            g.attr("TimeValue")
+                .and_then(|a| a.read_scalar())
+                .map(|t: f64| (k, t))
+                .map_err(|e| h5err(path, e))
+        })
+        .collect()
 }
 
 /// Reads `/Step#N` (`step = Some(N)`, default the last) as a frame: points from `x`, `y`, `z` and every
@@ -304,14 +312,7 @@ pub fn read_frame(path: &Path, step: Option<usize>) -> Result<Frame> {
 pub fn restart_steps(path: &Path) -> Result<Vec<(usize, f64)>> {
     let file = hdf5::File::open(path).map_err(|e| h5err(path, e))?;
     let mut out = Vec::new();
-    for name in file.member_names().map_err(|e| h5err(path, e))? {
-        let Some(k) = name
-            .strip_prefix("Step#")
-            .and_then(|k| k.parse::<usize>().ok())
-        else {
-            continue;
-        };
-        let Ok(g) = file.group(&name) else { continue };
+    for (k, g) in step_groups(&file, path)? {
         if let Ok(r) = g.group("restart") {
             let t: f64 = r
                 .attr("time")
@@ -320,7 +321,6 @@ pub fn restart_steps(path: &Path) -> Result<Vec<(usize, f64)>> {
             out.push((k, t));
         }
     }
-    out.sort_by_key(|s| s.0);
     Ok(out)
 }
 
