@@ -22,13 +22,14 @@ pub struct Cli {
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a case file (.json). Writes particles.pvd + particles_NNNNN.vtu, history.csv, resolved_case.json
-    /// and summary.json into the output folder.
+    /// Run a case file (.json) or an LS-DYNA deck (.k). Writes particles.pvd + particles_NNNNN.vtu,
+    /// history.csv, resolved_case.json and summary.json into the output folder.
     Run(RunArgs),
     /// Generate a particle lattice and write it to a file.
     #[command(subcommand)]
     Generate(GenerateCommand),
-    /// Convert a mesh or particle file into particles (.k or .vtu by the output's extension).
+    /// Convert a mesh or particle file into particles (.k or .vtu by the output's extension); an LS-DYNA deck
+    /// into a case (-o CASE.json); a case into an LS-DYNA deck (CASE.json -o DECK.k).
     Convert(ConvertArgs),
     /// Describe a file: particle count, mass, bounding box and regularity; or a run folder's summary.
     Info(InfoArgs),
@@ -37,9 +38,14 @@ pub enum Command {
 /// `sph run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// The case file (JSON, schema version 1; see docs/case-file.md).
+    /// The case file (JSON, schema version 1; see docs/case-file.md), or an LS-DYNA keyword deck (.k,
+    /// .key, .dyn; see docs/lsdyna-decks.md).
     #[arg(required_unless_present = "restart", conflicts_with = "restart")]
     pub case: Option<PathBuf>,
+    /// Run a deck even though it uses keywords that would change the physics of its SPH parts and that sph
+    /// does not have; they are left out, and listed.
+    #[arg(long)]
+    pub allow_unsupported: bool,
     /// Continue from a restart state instead: a checkpoint (.sphstate) or a run's particles.h5 (needs the
     /// hdf5 feature). The case is read from the file; output goes to DIR-restart beside its run folder DIR.
     #[arg(long, value_name = "FILE")]
@@ -163,8 +169,13 @@ pub enum Axis {
 /// `sph convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
-    /// Input: a hexahedral mesh (.vtk, .vtu, .k with *ELEMENT_SOLID) or particles (.k with *ELEMENT_SPH, sph .vtu).
+    /// Input: a hexahedral mesh (.vtk, .vtu, .k with *ELEMENT_SOLID), particles (.k with *ELEMENT_SPH, sph
+    /// .vtu), an LS-DYNA deck (with -o CASE.json) or a case (.json, with -o DECK.k).
     pub input: PathBuf,
+    /// With a deck and -o CASE.json: write the case even though the deck uses keywords that would change
+    /// the physics of its SPH parts and that sph does not have (they are left out, and listed).
+    #[arg(long)]
+    pub allow_unsupported: bool,
     /// Density (mass / length^3), for meshes and for particles given by volume.
     #[arg(long, value_name = "RHO")]
     pub density: Option<f64>,

@@ -28,6 +28,23 @@ pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
             a.input.display()
         )));
     }
+    let json = |p: &std::path::Path| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+    };
+    if crate::deck::is_deck(&a.input) && json(&a.output) {
+        return crate::deck::deck_to_json(&a.input, &a.output, a.allow_unsupported, quiet);
+    }
+    if json(&a.input) {
+        if !crate::deck::is_deck(&a.output) {
+            return Err(bad_input(anyhow!(
+                "{}: a case converts to an LS-DYNA deck; give -o with a .k extension",
+                a.output.display()
+            )));
+        }
+        return crate::deck::json_to_deck(&a.input, &a.output, quiet);
+    }
     let set = if is_mesh(&a.input)? {
         if !(1..=10).contains(&a.per_element) {
             return Err(bad_input(anyhow!(

@@ -2,6 +2,7 @@
 
 mod cli;
 mod convert;
+mod deck;
 mod failure;
 mod generate;
 mod info;

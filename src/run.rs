@@ -76,13 +76,13 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
                 .unwrap_or("")
                 .to_ascii_lowercase();
             if ext == "k" || ext == "key" || ext == "dyn" {
-                return Err(bad_input(anyhow!(
-                    "{}: not supported yet: running LS-DYNA keyword decks directly; write a JSON case \
-                     (docs/case-file.md) that reads the particles with a `particles` geometry",
-                    case.display()
-                )));
+                (
+                    crate::deck::load_deck(case, args.end_time, args.allow_unsupported)?,
+                    None,
+                )
+            } else {
+                (load_case(case).map_err(input_error)?, None)
             }
-            (load_case(case).map_err(input_error)?, None)
         }
         (None, None) => return Err(bad_input(anyhow!("give a case file or --restart FILE"))),
     };
@@ -284,7 +284,11 @@ fn run_dim<const D: usize>(
         }
     });
     output_dir::prepare(&dir, args.overwrite)?;
-    let case = &loaded.case;
+    // the resolved case holds the time-step floor in effect (DTMIN × the first step of a fresh run), so that
+    // a restart from it stops where this run would
+    let mut effective = loaded.case.clone();
+    effective.control.dt_min = sim.model().control.dt_min;
+    let case = &effective;
     write_json(&dir.join("resolved_case.json"), case)?;
     let case_json = serde_json::to_string(case).unwrap_or_default();
     let case_hash = fnv1a_hex(case_json.as_bytes());

@@ -417,7 +417,20 @@ fn decks_and_missing_features_say_not_supported_yet() {
     std::fs::write(&deck, "*KEYWORD\n*END\n").expect("write");
     let o = sph(&["run", deck.to_str().expect("utf-8")]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).1.contains("not supported yet"));
+    let err = text(&o).1;
+    assert!(err.contains("deck.k") && err.contains("end time"), "{err}");
+    std::fs::write(
+        &deck,
+        "*KEYWORD\n*CONTROL_TERMINATION\n1e-3\n*CONTROL_SPH\n1,0,0,-2\n*END\n",
+    )
+    .expect("write");
+    let o = sph(&["run", deck.to_str().expect("utf-8"), "--allow-unsupported"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o).1;
+    assert!(
+        err.contains("axisymmetric SPH is not supported yet"),
+        "{err}"
+    );
     let o = sph(&[
         "generate",
         "revolve",

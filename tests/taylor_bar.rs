@@ -8,7 +8,8 @@
 
 use sph::core::{Simulation, Vector};
 use sph::prepost::case::schema::{AxisSpec, GeometrySpec, RevolveSpec};
-use sph::prepost::case::{build_model, load_case, LoadedCase};
+use sph::prepost::case::{build_model, checked_case, load_case, LoadedCase};
+use sph::prepost::keyword::{deck_to_case, NoteKind};
 
 fn example(name: &str) -> LoadedCase {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -74,6 +75,20 @@ fn copper_taylor_bar_matches_the_experiment() {
     );
     assert!(el.abs() < 0.05, "final length {l} mm");
     assert!(ed.abs() < 0.10, "mushroom diameter {d} mm");
+    if full() {
+        return;
+    }
+    // the same bar as the LS-DYNA deck of examples/ (positions and masses rounded to 9 digits, the impact
+    // velocity a *PARAMETER, *INITIAL_VELOCITY_GENERATION, *RIGIDWALL_PLANAR): the same result
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/taylor_bar_deck.k");
+    let dc = deck_to_case(&path, None).expect("deck translates");
+    assert!(dc.notes.is_empty(), "{:?}", dc.report(&[NoteKind::Ignored]));
+    let deck = checked_case(dc.case, &path).expect("deck case");
+    let (ld, dd, _) = run(&deck, spacing);
+    let (ld, dd) = (ld * 1e3, dd * 1e3);
+    println!("the same bar from examples/taylor_bar_deck.k: Lf = {ld:.2} mm, Df = {dd:.2} mm");
+    assert!((ld / l - 1.0).abs() < 0.005, "deck {ld} mm vs case {l} mm");
+    assert!((dd / d - 1.0).abs() < 0.04, "deck {dd} mm vs case {d} mm");
 }
 
 #[test]

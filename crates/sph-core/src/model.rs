@@ -81,6 +81,9 @@ pub struct Control {
     pub tssfac: f64,
     /// Smallest time step allowed before the run stops.
     pub dt_min: f64,
+    /// LS-DYNA's DTMIN: the run also stops when the time step falls below this fraction of the first one
+    /// ([`crate::Simulation::new`] turns it into `dt_min`; 0: off).
+    pub dt_min_factor: f64,
     /// Continuity or summation density.
     pub density: DensityUpdate,
     /// Artificial viscosity.
@@ -100,6 +103,7 @@ impl Default for Control {
             end_time: 0.0,
             tssfac: DEFAULT_TSSFAC,
             dt_min: 0.0,
+            dt_min_factor: 0.0,
             density: DensityUpdate::Continuity,
             viscosity: MonaghanViscosity::lsdyna_default(),
         }

@@ -205,6 +205,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         sim.check_coincident()?;
         sim.evaluate();
         sim.dt = sim.next_dt()?;
+        // LS-DYNA's DTMIN: a fraction of the first time step; from here on an absolute floor (a resumed run
+        // carries the absolute value in its control)
+        let c = &mut sim.model.control;
+        if c.dt_min_factor > 0.0 {
+            c.dt_min = c.dt_min.max(c.dt_min_factor * sim.dt);
+        }
         sim.check_finite()?;
         Ok(sim)
     }

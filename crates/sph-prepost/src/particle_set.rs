@@ -20,6 +20,10 @@ pub struct ParticleSet {
     pub spacing: Vec<f64>,
     /// Initial smoothing length if already fixed (0: CSLH × spacing decides).
     pub h: Vec<f64>,
+    /// Initial velocity the source gives each particle (zero for generated lattices).
+    pub velocity: Vec<[f64; 3]>,
+    /// Velocity components the source holds at zero: bit 0 x, bit 1 y, bit 2 z (LS-DYNA's `*NODE` TC).
+    pub constraint: Vec<u8>,
 }
 
 impl ParticleSet {
@@ -50,6 +54,24 @@ impl ParticleSet {
         self.volume.push(volume);
         self.spacing.push(spacing);
         self.h.push(0.0);
+        self.velocity.push([0.0; 3]);
+        self.constraint.push(0);
+    }
+
+    /// Copies particle `i` of `other` (every field) to the end of this set.
+    pub fn push_from(&mut self, other: &ParticleSet, i: usize) {
+        self.push(
+            other.ids[i],
+            other.parts[i],
+            other.x[i],
+            other.mass[i],
+            other.volume[i],
+            other.spacing[i],
+        );
+        let n = self.len() - 1;
+        self.h[n] = other.h[i];
+        self.velocity[n] = other.velocity[i];
+        self.constraint[n] = other.constraint[i];
     }
 
     /// Σ mass.

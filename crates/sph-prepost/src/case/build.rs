@@ -224,6 +224,17 @@ pub fn part_particles(
     }
 }
 
+/// The density that the particles' masses imply on their lattice: ρ₀ / r^D with r the median nearest-
+/// neighbour distance over the spacing the masses give ((m/ρ₀)^(1/D)). `None` without a measure.
+fn implied_density(
+    report: &crate::regularity::RegularityReport,
+    rho0: f64,
+    dim: usize,
+) -> Option<f64> {
+    let r = report.nn[1];
+    (report.count >= 2 && r.is_finite() && r > 0.0).then(|| rho0 / r.powi(dim as i32))
+}
+
 /// 0, 1, 2 for `x`, `y`, `z` (3 for anything else, which the lattice rejects).
 fn axis_index(a: &str) -> usize {
     match a {
@@ -245,14 +256,7 @@ fn unreachable_geometry(loaded: &LoadedCase, at: &str) -> Result<ParticleSet> {
 fn subset(set: &ParticleSet, keep: &[usize]) -> ParticleSet {
     let mut out = ParticleSet::new(set.dim);
     for &i in keep {
-        out.push(
-            set.ids[i],
-            set.parts[i],
-            set.x[i],
-            set.mass[i],
-            set.volume[i],
-            set.spacing[i],
-        );
+        out.push_from(set, i);
     }
     out
 }
@@ -323,6 +327,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         end_time: c.end_time,
         tssfac: c.tssfac,
         dt_min: c.dt_min,
+        dt_min_factor: c.dtmin,
         density: match c.density_update {
             DensityUpdateSpec::Continuity => DensityUpdate::Continuity,
             DensityUpdateSpec::Summation => DensityUpdate::Summation,
@@ -492,6 +497,20 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
                 spec.id
             ));
         }
+        if let (GeometrySpec::Particles(_), Some(implied)) =
+            (&spec.geometry, implied_density(&report, rho0, D))
+        {
+            if (implied / rho0 - 1.0).abs() > 0.05 {
+                warnings.push(format!(
+                    "part {}: the particle masses imply a density of about {implied:.4} (mean mass / \
+                     nearest-neighbour spacing^{D}), not the material's {rho0}: h₀ = CSLH·(m/ρ)^(1/{D}) \
+                     is {:.3} particle spacings instead of CSLH = {}",
+                    spec.id,
+                    s.cslh / report.nn[1],
+                    s.cslh,
+                ));
+            }
+        }
         let v0: Vector<D> = vec_d(&spec.initial_velocity);
         for i in 0..set.len() {
             let h = if s.sphini > 0.0 {
@@ -508,7 +527,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
                 h,
             );
             let n = particles.len() - 1;
-            particles.v[n] = v0;
+            particles.v[n] = v0 + vec_d::<D>(&set.velocity[i]);
             if let Some(curve) = &spec.initial_velocity_curve {
                 let along = axis_index(&curve.along);
                 let comp = axis_index(&curve.component);
@@ -520,7 +539,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
                 }
             }
             particles.e[n] = e0;
-            particles.constraint[n] = constraint;
+            particles.constraint[n] = constraint | set.constraint[i];
             particles.temperature[n] = t0;
             next_id = next_id.max(set.ids[i] + 1);
         }

@@ -53,6 +53,19 @@ pub fn saved_case(text: &str, path: &Path) -> Result<LoadedCase> {
     })
 }
 
+/// Checks and resolves a case made in memory (from an LS-DYNA deck at `path`) like a case file; the files it
+/// names are relative to `path`'s folder.
+pub fn checked_case(mut case: Case, path: &Path) -> Result<LoadedCase> {
+    let dir = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
+    validate(&case, path, &dir, true)?;
+    resolve(&mut case);
+    Ok(LoadedCase {
+        case,
+        path: path.to_path_buf(),
+        dir,
+    })
+}
+
 /// Parses case JSON; errors name `path`, the JSON path, line and column.
 pub fn parse_case(text: &str, path: &Path) -> Result<Case> {
     let de = &mut serde_json::Deserializer::from_str(text);
@@ -188,6 +201,16 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
     ck.positive("control.end_time", c.end_time)?;
     ck.positive("control.tssfac", c.tssfac)?;
     ck.non_negative("control.dt_min", c.dt_min)?;
+    ck.non_negative("control.dtmin", c.dtmin)?;
+    if c.dtmin >= 1.0 {
+        return Err(ck.invalid(
+            "control.dtmin",
+            format!(
+                "{}: a fraction of the first time step, expected below 1",
+                c.dtmin
+            ),
+        ));
+    }
     ck.non_negative("control.start", c.start)?;
     ck.positive("control.death_time", c.death_time)?;
     ck.positive("control.maxvel", c.maxvel)?;

@@ -6,5 +6,5 @@ pub mod load;
 pub mod schema;
 
 pub use build::{build_model, build_model_without_particles, BuiltModel};
-pub use load::{load_case, parse_case, saved_case, LoadedCase};
+pub use load::{checked_case, load_case, parse_case, saved_case, LoadedCase};
 pub use schema::{Case, SCHEMA_VERSION};

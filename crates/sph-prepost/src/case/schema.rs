@@ -101,6 +101,10 @@ pub struct ControlSpec {
     /// The run stops if the time step falls below this.
     #[serde(default)]
     pub dt_min: f64,
+    /// LS-DYNA's DTMIN: the run also stops if the time step falls below this fraction of the first one
+    /// (0: off). The run records the resulting absolute floor in `dt_min` of its resolved case.
+    #[serde(default)]
+    pub dtmin: f64,
     /// Interval between particle outputs; same as `output.interval` (LS-DYNA's d3plot DT).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub output_interval: Option<f64>,

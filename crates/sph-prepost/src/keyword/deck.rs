@@ -42,9 +42,21 @@ pub struct Keyword {
 pub struct Deck {
     /// Keywords in reading order.
     pub keywords: Vec<Keyword>,
+    /// Numeric `*PARAMETER` values by upper-case name (for `&name` fields).
+    pub params: super::fields::Params,
 }
 
 impl Deck {
+    /// The line after `*TITLE`, trimmed (empty if there is none).
+    pub fn title(&self) -> String {
+        self.keywords
+            .iter()
+            .find(|k| k.name == "TITLE")
+            .and_then(|k| k.cards.first())
+            .map(|c| c.text.trim().to_string())
+            .unwrap_or_default()
+    }
+
     /// Keywords whose name is `name` or starts with `name_` (options such as `_TITLE`).
     pub fn find<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Keyword> + 'a {
         self.keywords.iter().filter(move |k| {
@@ -66,6 +78,7 @@ pub fn read_deck_with(path: &Path, search_paths: &[PathBuf]) -> Result<Deck> {
     let mut stack = Vec::new();
     let mut long = false;
     read_into(path, &mut deck, &mut search, &mut stack, &mut long)?;
+    deck.params = super::fields::read_parameters(&deck.keywords)?;
     Ok(deck)
 }
 

@@ -2,13 +2,17 @@
 //! at the coordinates of their `*NODE` (NID I8 | X Y Z E16 | TC RC I8; 20-column fields in long format).
 //! `*NODE` may come before or after the elements. MASS < 0, or any MASS with `_VOLUME`, is a volume: the
 //! mass is then volume × the density of the part's material, which the caller supplies. NEND > NID makes
-//! the particles NID..=NEND with the same PID and MASS.
+//! the particles NID..=NEND with the same PID and MASS. The translational constraint code TC of a node
+//! (0 free, 1 x, 2 y, 3 z, 4 x+y, 5 y+z, 6 z+x, 7 all) holds those velocity components of its particle at
+//! zero; RC (rotations) means nothing to a particle. Initial velocities come from the deck's
+//! initial-velocity keywords (see [`super::sets`]).
 
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use super::deck::{Card, Deck};
-use super::fields::{parse_int, parse_real, split_fields};
+use super::deck::Deck;
+use super::fields::CardFields;
+use super::sets::{initial_velocities, DeckIndex, VelocityTarget};
 use crate::error::{PrepostError, Result};
 use crate::particle_set::ParticleSet;
 
@@ -32,6 +36,10 @@ pub struct SphParticles {
     pub x: Vec<[f64; 3]>,
     /// Mass or volume.
     pub mass: Vec<MassSpec>,
+    /// Initial velocity.
+    pub velocity: Vec<[f64; 3]>,
+    /// Constrained velocity components (bit 0 x, 1 y, 2 z), from the node's TC.
+    pub constraint: Vec<u8>,
     /// Where each particle's element card is (file, line).
     pub origin: Vec<(PathBuf, usize)>,
 }
@@ -63,29 +71,55 @@ impl SphParticles {
             };
             let spacing = if vol > 0.0 { vol.cbrt() } else { 0.0 };
             set.push(self.ids[k], pid, self.x[k], m, vol, spacing);
+            set.velocity[k] = self.velocity[k];
+            set.constraint[k] = self.constraint[k];
         }
         Ok(set)
     }
 }
 
-fn err(card: &Card, message: String) -> PrepostError {
-    PrepostError::Parse {
-        path: card.file.clone(),
-        line: card.line,
-        message,
+/// One `*NODE`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    /// Position.
+    pub x: [f64; 3],
+    /// Constrained translations as bits (x 1, y 2, z 4), from TC.
+    pub constraint: u8,
+    /// Where its card is (file, line).
+    pub origin: (PathBuf, usize),
+}
+
+/// Nodes by id.
+pub type NodeTable = HashMap<i64, Node>;
+
+/// The constraint bits (x 1, y 2, z 4) of LS-DYNA's translational constraint code TC.
+pub fn tc_bits(tc: i64) -> Option<u8> {
+    Some(match tc {
+        0 => 0,
+        1 => 1,
+        2 => 2,
+        3 => 4,
+        4 => 3,
+        5 => 6,
+        6 => 5,
+        7 => 7,
+        _ => return None,
+    })
+}
+
+/// LS-DYNA's TC for constraint bits (x 1, y 2, z 4).
+pub fn bits_tc(bits: u8) -> i64 {
+    match bits & 7 {
+        0 => 0,
+        1 => 1,
+        2 => 2,
+        4 => 3,
+        3 => 4,
+        6 => 5,
+        5 => 6,
+        _ => 7,
     }
 }
-
-fn real(card: &Card, f: &str, what: &str) -> Result<Option<f64>> {
-    parse_real(f).map_err(|m| err(card, format!("{what}: {m}")))
-}
-
-fn int(card: &Card, f: &str, what: &str) -> Result<Option<i64>> {
-    parse_int(f).map_err(|m| err(card, format!("{what}: {m}")))
-}
-
-/// Nodes by id: position and where the node card is (file, line).
-pub type NodeTable = HashMap<i64, ([f64; 3], (PathBuf, usize))>;
 
 /// All nodes of a deck by id.
 pub fn read_nodes_table(deck: &Deck) -> Result<NodeTable> {
@@ -98,27 +132,33 @@ pub fn read_nodes_table(deck: &Deck) -> Result<NodeTable> {
             if card.text.trim().is_empty() {
                 continue;
             }
-            let f = split_fields(&card.text, &[8, 16, 16, 16, 8, 8], kw.long);
-            let nid = int(card, f[0], "NID")?.ok_or_else(|| err(card, "NID is blank".into()))?;
+            let f = CardFields::new(card, "NODE", &[8, 16, 16, 16, 8, 8], kw.long, &deck.params);
+            let nid = f.id(0, "NID")?;
             let mut x = [0.0; 3];
             for a in 0..3 {
-                x[a] = real(card, f[1 + a], ["X", "Y", "Z"][a])?.unwrap_or(0.0);
+                x[a] = f.real(1 + a, ["X", "Y", "Z"][a], 0.0)?;
             }
-            if nodes
-                .insert(nid, (x, (card.file.clone(), card.line)))
-                .is_some()
-            {
-                return Err(err(card, format!("node {nid} is defined twice")));
+            let tc = f.int(4, "TC", 0)?;
+            let constraint = tc_bits(tc)
+                .ok_or_else(|| f.error(format!("TC {tc}: expected a code from 0 to 7")))?;
+            let node = Node {
+                x,
+                constraint,
+                origin: (card.file.clone(), card.line),
+            };
+            if nodes.insert(nid, node).is_some() {
+                return Err(f.error(format!("node {nid} is defined twice")));
             }
         }
     }
     Ok(nodes)
 }
 
-/// Reads every `*ELEMENT_SPH` particle of a deck.
+/// Reads every `*ELEMENT_SPH` particle of a deck, with its node's constraints and its initial velocity.
 pub fn read_sph_particles(deck: &Deck) -> Result<SphParticles> {
     let nodes = read_nodes_table(deck)?;
     let mut out = SphParticles::default();
+    let mut seen: HashMap<u64, (PathBuf, usize)> = HashMap::new();
     for kw in deck.find("ELEMENT_SPH") {
         let by_volume = kw.name.contains("_VOLUME");
         if kw.name != "ELEMENT_SPH" && !by_volume {
@@ -135,13 +175,16 @@ pub fn read_sph_particles(deck: &Deck) -> Result<SphParticles> {
             if card.text.trim().is_empty() {
                 continue;
             }
-            let f = split_fields(&card.text, &[8, 8, 16, 8], kw.long);
-            let nid = int(card, f[0], "NID")?.ok_or_else(|| err(card, "NID is blank".into()))?;
-            let pid = int(card, f[1], "PID")?.ok_or_else(|| err(card, "PID is blank".into()))?;
-            let mass = real(card, f[2], "MASS")?.unwrap_or(0.0);
-            let nend = int(card, f[3], "NEND")?.unwrap_or(0);
+            let f = CardFields::new(card, &kw.name, &[8, 8, 16, 8], kw.long, &deck.params);
+            let nid = f.id(0, "NID")?;
+            let pid = f.id(1, "PID")?;
+            let mass = f.real(2, "MASS", 0.0)?;
+            let nend = f.int(3, "NEND", 0)?;
             if pid <= 0 || pid > u32::MAX as i64 {
-                return Err(err(card, format!("PID {pid} must be a positive part id")));
+                return Err(f.error(format!("PID {pid} must be a positive part id")));
+            }
+            if nid <= 0 {
+                return Err(f.error(format!("node id {nid} must be positive")));
             }
             let spec = if by_volume || mass < 0.0 {
                 MassSpec::Volume(mass.abs())
@@ -150,25 +193,38 @@ pub fn read_sph_particles(deck: &Deck) -> Result<SphParticles> {
             };
             let last = if nend > nid { nend } else { nid };
             if last - nid > 100_000_000 {
-                return Err(err(
-                    card,
-                    format!("NEND {nend} would generate more than 1e8 particles"),
-                ));
+                return Err(f.error(format!(
+                    "NEND {nend} would generate more than 1e8 particles"
+                )));
             }
             for id in nid..=last {
-                let (x, _) = nodes.get(&id).ok_or_else(|| {
-                    err(card, format!("SPH particle {id} has no *NODE with that id"))
+                let node = nodes.get(&id).ok_or_else(|| {
+                    f.error(format!("SPH particle {id} has no *NODE with that id"))
                 })?;
-                if id <= 0 {
-                    return Err(err(card, format!("node id {id} must be positive")));
+                if let Some((file, line)) = seen.insert(id as u64, (card.file.clone(), card.line)) {
+                    return Err(f.error(format!(
+                        "SPH particle {id} is defined twice (first at {}:{line})",
+                        file.display()
+                    )));
                 }
                 out.ids.push(id as u64);
                 out.parts.push(pid as u32);
-                out.x.push(*x);
+                out.x.push(node.x);
                 out.mass.push(spec);
+                out.constraint.push(node.constraint);
                 out.origin.push((card.file.clone(), card.line));
             }
         }
     }
+    let index = DeckIndex::new(deck)?;
+    out.velocity = initial_velocities(
+        deck,
+        &index,
+        &VelocityTarget {
+            ids: &out.ids,
+            parts: &out.parts,
+            x: &out.x,
+        },
+    )?;
     Ok(out)
 }

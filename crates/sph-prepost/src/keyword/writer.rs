@@ -109,9 +109,19 @@ pub fn write_particle_deck(
         s.push('\n');
     }
     s.push_str("*END\n");
-    let tmp = path.with_extension(format!("k.tmp-{}", std::process::id()));
+    atomic_write(path, s.as_bytes())
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder, renamed when complete, so that
+/// `path` is never left half-written.
+pub(crate) fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
     let res = std::fs::File::create(&tmp)
-        .and_then(|mut f| f.write_all(s.as_bytes()).and_then(|_| f.sync_data()))
+        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_data()))
         .and_then(|_| std::fs::rename(&tmp, path));
     if let Err(err) = res {
         let _ = std::fs::remove_file(&tmp);

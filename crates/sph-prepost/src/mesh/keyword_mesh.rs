@@ -52,7 +52,7 @@ pub fn read_keyword_mesh_with(path: &Path, search: &[PathBuf]) -> Result<HexMesh
     };
     for id in ids {
         index.insert(id, mesh.nodes.len());
-        mesh.nodes.push(table[&id].0);
+        mesh.nodes.push(table[&id].x);
     }
     let mut seen_skipped: Vec<String> = Vec::new();
     for kw in &deck.keywords {

@@ -1,0 +1,205 @@
+//! LS-DYNA decks through the command line: the reference decks written by LS-PrePost (the bird of
+//! `bird.k`, the incompressible deck `isph.k`), the shipped Taylor-bar deck against its converted case
+//! (bit-identical runs), and the cases of `examples/` written as decks.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sph(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(args)
+        .output()
+        .expect("sph runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-decks-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn shared_input(name: &str) -> Option<PathBuf> {
+    let p = root().join("../shared/reference/inputs").join(name);
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!("skipping: {} is absent", p.display());
+        None
+    }
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+#[test]
+fn the_bird_deck_is_refused_with_the_list_then_runs_when_allowed() {
+    let Some(bird) = shared_input("bird.k") else {
+        return;
+    };
+    let dir = temp_dir("bird");
+    let out = dir.join("run");
+    let o = sph(&["run", s(&bird), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    for needle in [
+        "BOXID 101",
+        "*CONTACT_AUTOMATIC_NODES_TO_SURFACE_TITLE at",
+        "*ELEMENT_SHELL at",
+        "bird.k:78",
+        "--allow-unsupported",
+    ] {
+        assert!(err.contains(needle), "no `{needle}` in:\n{err}");
+    }
+    assert!(!err.contains("panicked"));
+    assert!(!out.exists(), "a refused deck must not create output");
+    let o = sph(&[
+        "run",
+        s(&bird),
+        "--allow-unsupported",
+        "--end-time",
+        "1e-4",
+        "-o",
+        s(&out),
+    ]);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("running WITHOUT"), "{err}");
+    assert!(
+        err.contains("imply a density of about 1562"),
+        "the bird's masses imply 1562 kg/m³:\n{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["particles"], 4160, "{summary}");
+    let resolved = std::fs::read_to_string(out.join("resolved_case.json")).expect("case");
+    assert!(resolved.contains("\"null\"") && resolved.contains("gruneisen"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_incompressible_deck_is_refused_clearly() {
+    let Some(isph) = shared_input("isph.k") else {
+        return;
+    };
+    for extra in [&[][..], &["--allow-unsupported"][..]] {
+        let mut args = vec!["run", s(&isph)];
+        args.extend_from_slice(extra);
+        let o = sph(&args);
+        assert_eq!(o.status.code(), Some(2));
+        let err = stderr(&o);
+        assert!(
+            err.contains("FORM 13") && err.contains("*DEFINE_SPH_MESH_BOX"),
+            "{err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+/// The particle files of two run folders are byte for byte the same.
+fn same_particle_files(a: &Path, b: &Path) -> usize {
+    let mut n = 0;
+    for e in std::fs::read_dir(a).expect("run folder") {
+        let name = e.expect("entry").file_name();
+        let name = name.to_string_lossy();
+        if name.ends_with(".vtu") || name == "history.csv" {
+            let x = std::fs::read(a.join(&*name)).expect("file");
+            let y = std::fs::read(b.join(&*name)).unwrap_or_default();
+            assert!(
+                x == y,
+                "{name} differs between {} and {}",
+                a.display(),
+                b.display()
+            );
+            n += 1;
+        }
+    }
+    n
+}
+
+#[test]
+fn the_taylor_deck_and_its_converted_case_run_bit_for_bit_alike() {
+    let dir = temp_dir("taylor");
+    let deck = root().join("examples/taylor_bar_deck.k");
+    let case = dir.join("taylor.json");
+    let o = sph(&["convert", s(&deck), "-o", s(&case)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("taylor.particles.k").exists());
+    let (a, b) = (dir.join("deck_run"), dir.join("case_run"));
+    for (input, out) in [(&deck, &a), (&case, &b)] {
+        let o = sph(&["run", s(input), "--end-time", "1e-5", "-o", s(out), "-q"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert!(same_particle_files(&a, &b) >= 3);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn shipped_cases_write_decks_that_run() {
+    let dir = temp_dir("to_deck");
+    for name in ["dam_break_2d", "oscillating_plate", "still_water"] {
+        let case = root().join(format!("examples/{name}.json"));
+        let deck = dir.join(format!("{name}.k"));
+        let o = sph(&["convert", s(&case), "-o", s(&deck)]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let text = std::fs::read_to_string(&deck).expect("deck");
+        assert!(text.starts_with("*KEYWORD") && text.trim_end().ends_with("*END"));
+        for kw in [
+            "*CONTROL_SPH",
+            "*SECTION_SPH",
+            "*PART",
+            "*NODE",
+            "*ELEMENT_SPH",
+        ] {
+            assert!(text.contains(kw), "{name}: no {kw}");
+        }
+        let o = sph(&["info", s(&case)]);
+        assert!(o.status.success());
+        // the deck runs (a few steps)
+        let out = dir.join(format!("{name}_run"));
+        let o = sph(&["run", s(&deck), "--end-time", "1e-6", "-o", s(&out), "-q"]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+    }
+    // an ideal gas has no LS-DYNA counterpart here: refused, nothing written
+    let deck = dir.join("sod.k");
+    let o = sph(&[
+        "convert",
+        s(&root().join("examples/sod_shock_tube.json")),
+        "-o",
+        s(&deck),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not supported yet"), "{}", stderr(&o));
+    assert!(!deck.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_malformed_deck_exits_2_with_file_and_line() {
+    let dir = temp_dir("malformed");
+    let deck = dir.join("bad.k");
+    std::fs::write(
+        &deck,
+        "*KEYWORD\n*CONTROL_TERMINATION\n      1e-3\n*PART\nbar\n         1         1         1\n\
+         *SECTION_SPH\n         1\n*MAT_ELASTIC\n         1    7.8e-9    2.0e+5       0.3\n\
+         *NODE\n       1             0.0             0.0             0.0\n\
+         *ELEMENT_SPH\n       1       1        1.0e-3x\n*END\n",
+    )
+    .expect("deck");
+    let o = sph(&["run", s(&deck), "-o", s(&dir.join("out"))]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("bad.k:14") && err.contains("MASS"), "{err}");
+    assert!(!err.contains("panicked"));
+    std::fs::remove_dir_all(&dir).ok();
+}
