@@ -390,7 +390,9 @@ fn run_dim<const D: usize>(
     let magnitude = |d: &Diagnostics| d.kinetic.abs() + d.internal.abs() + d.potential.abs();
     let mut energy_scale = magnitude(&d0);
     let mut caught = 0usize;
-    while sim.time() < end_time * (1.0 - 1e-12) {
+    let end_cycle = case.control.end_cycle;
+    while sim.time() < end_time * (1.0 - 1e-12) && (end_cycle == 0 || sim.step_count() < end_cycle)
+    {
         let s = signal.load(std::sync::atomic::Ordering::Relaxed);
         if s != 0 {
             caught = s;

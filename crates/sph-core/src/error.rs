@@ -40,6 +40,14 @@ pub enum CoreError {
         step: u64,
         time: f64,
     },
+    /// Every particle with a variable smoothing length sits at HMIN·h₀.
+    #[error("the smoothing length of every particle fell to HMIN = {hmin} × h0 at step {step}, time {time:e} (e.g. particle {id}): the body is compressed past what its section allows")]
+    SmoothingLengthCollapse {
+        id: u64,
+        hmin: f64,
+        step: u64,
+        time: f64,
+    },
     /// The time step collapsed.
     #[error("time step {dt:e} fell below the minimum {dt_min:e} at step {step}, time {time:e} (limited by particle {id})")]
     TimeStepTooSmall {

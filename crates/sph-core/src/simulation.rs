@@ -198,6 +198,9 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     _kernel: PhantomData<K>,
 }
 
+/// The smallest time step any run accepts, as a fraction of its end time (a run never needs 1e12 steps).
+pub const MIN_DT_FRACTION_OF_END_TIME: f64 = 1e-12;
+
 impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Validates the model, evaluates the initial rates and the first time step.
     pub fn new(model: Model<D>) -> Result<Self> {
@@ -615,7 +618,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
         }
         self.step += 1;
-        let result = self.check_finite().and_then(|_| self.next_dt());
+        let result = self
+            .check_finite()
+            .and_then(|_| self.check_h_collapse())
+            .and_then(|_| self.next_dt());
         self.times.update += t1.elapsed();
         match result {
             Ok(dt_next) => {
@@ -714,6 +720,35 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         Ok(())
     }
 
+    /// Fails when every active particle whose h may vary sits at its lower bound HMIN·h₀: the body has been
+    /// compressed (or its h law driven) past what the section allows everywhere, and h no longer follows it.
+    fn check_h_collapse(&self) -> Result<()> {
+        let p = &self.model.particles;
+        let mut first = None;
+        for i in 0..self.n_real {
+            if !p.active[i] {
+                continue;
+            }
+            let s = &self.model.parts[p.part[i]].section;
+            if s.hmin >= s.hmax {
+                continue;
+            }
+            if p.h[i] > s.hmin * p.h0[i] * (1.0 + 1e-12) {
+                return Ok(());
+            }
+            first.get_or_insert((i, s.hmin));
+        }
+        match first {
+            Some((i, hmin)) => Err(CoreError::SmoothingLengthCollapse {
+                id: p.id[i],
+                hmin,
+                step: self.step,
+                time: self.time,
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// The CFL time step of the current state.
     fn next_dt(&mut self) -> Result<f64> {
         let p = &self.model.particles;
@@ -759,10 +794,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             // nothing limits the step (no active particle, no signal): cover the remaining time at once
             return Ok((c.end_time - self.time).max(f64::MIN_POSITIVE));
         }
-        if dt < c.dt_min || dt <= 0.0 {
+        // besides the case's floor, no run may need more than 1e12 steps: a step below 1e-12 of the end
+        // time means the run has collapsed (or a particle is absurdly fast) and would never finish
+        let floor = c.dt_min.max(MIN_DT_FRACTION_OF_END_TIME * c.end_time);
+        if dt < floor || dt <= 0.0 {
             return Err(CoreError::TimeStepTooSmall {
                 dt,
-                dt_min: c.dt_min,
+                dt_min: floor,
                 step: self.step,
                 time: self.time,
                 id: self.dt_particle,

@@ -63,6 +63,25 @@ fn median(v: &mut [f64]) -> f64 {
 
 /// Computes the report with h = `cslh` × spacing.
 pub fn regularity(set: &ParticleSet, cslh: f64) -> RegularityReport {
+    let bad = set
+        .x
+        .iter()
+        .filter(|p| p.iter().any(|c| !c.is_finite()))
+        .count();
+    if bad > 0 {
+        // measure the rest; a cell list over infinite coordinates has no size
+        let mut finite = ParticleSet::new(set.dim);
+        for i in 0..set.len() {
+            if set.x[i].iter().all(|c| c.is_finite()) {
+                finite.push_from(set, i);
+            }
+        }
+        let mut r = regularity(&finite, cslh);
+        r.reasons.push(format!(
+            "{bad} particles have non-finite positions (left out of this report)"
+        ));
+        return r;
+    }
     match set.dim {
         1 => report::<1>(set, cslh),
         2 => report::<2>(set, cslh),

@@ -87,7 +87,10 @@ fn keywords() -> Vec<(&'static str, Vec<C>)> {
                 f10(&["0", "0", "0.0", "0", "0", "0"]),
             ],
         ),
-        ("CONTROL_TERMINATION", vec![f10(&["2.5e-3", "0", "0.05"])]),
+        (
+            "CONTROL_TERMINATION",
+            vec![f10(&["2.5e-3", "100000", "0.05"])],
+        ),
         ("CONTROL_TIMESTEP", vec![f10(&["0.0", "0.25"])]),
         ("CONTROL_BULK_VISCOSITY", vec![f10(&["1.0", "0.1"])]),
         ("DATABASE_BINARY_D3PLOT", vec![f10(&["1.0e-4"])]),
@@ -280,6 +283,7 @@ fn every_translated_keyword_in_fixed_free_and_long_format() {
         assert_eq!((k.ncbs, k.idim, k.nnei, k.iform, k.cont), (3, 3, 200, 1, 1));
         assert_eq!((k.death_time, k.maxvel, k.start), (1000.0, 5000.0, 0.0));
         assert_eq!((k.end_time, k.dtmin, k.tssfac), (2.5e-3, 0.05, 0.25));
+        assert_eq!(k.end_cycle, 100_000);
         assert_eq!((k.viscosity.q1, k.viscosity.q2), (1.0, 0.1));
         assert_eq!(c.output.interval, Some(1e-4));
         assert_eq!(c.output.history_interval, 1e-5);
@@ -513,7 +517,7 @@ fn what_sph_does_not_have_is_listed_by_kind() {
     let path = d.join("kinds.k");
     let deck = format!(
         "{BASE}*ELEMENT_SPH\n       1       1             1.0\n*ELEMENT_SHELL\n       1       2       1       1       1       1\n\
-         *CONTACT_AUTOMATIC_SINGLE_SURFACE\n         0\n*DATABASE_MATSUM\n   1.0e-5\n*CONTROL_SPH\n         1         0       0.0         3       150         9\n"
+         *CONTACT_AUTOMATIC_SINGLE_SURFACE\n         0\n*DATABASE_MATSUM\n   1.0e-5\n*CONTROL_SPH\n         1         0       0.0         3       150         9\n\n         0         0       0.0         0         0         1\n\n"
     );
     std::fs::write(&path, deck).expect("deck");
     let dc = deck_to_case(&path, None).expect("translates");
@@ -530,6 +534,14 @@ fn what_sph_does_not_have_is_listed_by_kind() {
     );
     assert_eq!(kind("DATABASE_MATSUM"), Some((NoteKind::Ignored, 19)));
     assert_eq!(kind("CONTROL_SPH"), Some((NoteKind::Fatal, 22)), "FORM 9");
+    // a blank card 2 still counts: ISHIFT is read from card 3
+    assert!(
+        dc.notes
+            .iter()
+            .any(|n| n.line == 24 && n.kind == NoteKind::Unsupported && n.what.contains("ISHIFT")),
+        "{:?}",
+        dc.notes
+    );
     let report = dc.report(&[NoteKind::Fatal, NoteKind::Unsupported, NoteKind::Ignored]);
     assert!(
         report[0].starts_with("[cannot run] *CONTROL_SPH at"),

@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use sph_prepost::keyword::{read_deck, read_sph_particles};
+use sph_prepost::case::{build_model, checked_case, load_case};
+use sph_prepost::keyword::{deck_to_case, read_deck, read_sph_particles};
 use sph_prepost::mesh::{hex_to_particles, read_mesh};
 
 fn dir(name: &str) -> PathBuf {
@@ -186,6 +187,22 @@ fn mutate(bytes: &[u8], seed: u64) -> Vec<u8> {
                 ][(lcg(&mut s) % 6) as usize];
                 b.splice(at..at, junk.iter().copied());
             }
+            3 if lcg(&mut s).is_multiple_of(2) => {
+                // swap two 10-column fields of a line
+                let start = b[..at]
+                    .iter()
+                    .rposition(|&c| c == b'\n')
+                    .map_or(0, |k| k + 1);
+                let end = b[at..]
+                    .iter()
+                    .position(|&c| c == b'\n')
+                    .map_or(b.len(), |k| at + k);
+                if end - start >= 20 {
+                    let k = start + 10 * ((lcg(&mut s) as usize) % ((end - start) / 10 - 1));
+                    let (a, c) = b[k..k + 20].split_at_mut(10);
+                    a.swap_with_slice(c);
+                }
+            }
             3 => {
                 // drop a line
                 let end = b[at..]
@@ -211,9 +228,18 @@ fn mutate(bytes: &[u8], seed: u64) -> Vec<u8> {
     b
 }
 
+/// Seeds of the mutation test: `SPH_FUZZ_SEED` shifts them and `SPH_FUZZ_SCALE` multiplies their number
+/// (`cargo xtask fuzz --minutes N` runs rounds with new seeds).
+fn fuzz_seeds(n: u64) -> std::ops::Range<u64> {
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
+    let first = env("SPH_FUZZ_SEED").unwrap_or(0);
+    first..first + n * env("SPH_FUZZ_SCALE").unwrap_or(1)
+}
+
 #[test]
 fn mutated_reference_files_never_panic() {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference/inputs");
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     if !base.exists() {
         eprintln!("skipping: {} is absent", base.display());
         return;
@@ -228,23 +254,27 @@ fn mutated_reference_files_never_panic() {
         ("cavity.vtk", 100),
         ("Hexahedron.vtu", 150),
         ("isph.k", 100),
+        ("bird.k", 60),
+        ("taylor_bar_deck.k", 150),
+        ("dam_break_2d.json", 150),
+        ("taylor_bar_copper.json", 150),
+        ("oscillating_plate.json", 100),
+        ("sod_shock_tube.json", 100),
     ] {
-        let bytes = std::fs::read(base.join(name)).expect("read");
+        let from = if name.contains("deck") || name.ends_with(".json") {
+            &examples
+        } else {
+            &base
+        };
+        let bytes = std::fs::read(from.join(name)).expect("read");
         let ext = Path::new(name)
             .extension()
             .and_then(|e| e.to_str())
             .unwrap_or("k");
-        for seed in 0..n {
+        for seed in fuzz_seeds(n) {
             let p = d.join(format!("m{seed}.{ext}"));
             std::fs::write(&p, mutate(&bytes, seed * 7919 + name.len() as u64)).expect("write");
-            let r = std::panic::catch_unwind(|| {
-                let mesh = read_mesh(&p)?;
-                hex_to_particles(&mesh, 1, |_| 1.0, 1, |_| true)?;
-                if ext == "k" {
-                    read_sph_particles(&read_deck(&p)?)?;
-                }
-                Ok::<(), sph_prepost::PrepostError>(())
-            });
+            let r = std::panic::catch_unwind(|| check(&p, ext));
             match r {
                 Ok(Ok(())) => {}
                 Ok(Err(e)) => {
@@ -254,11 +284,99 @@ fn mutated_reference_files_never_panic() {
                         "error without the file: {e}"
                     );
                 }
-                Err(_) => panic!("{name} mutation {seed} panicked"),
+                Err(_) => {
+                    let kept = keep_failure(&p, ext, &format!("{name}-{seed}"));
+                    panic!("{name} mutation {seed} panicked; minimised input kept as {kept}");
+                }
             }
             cases += 1;
         }
     }
     println!("{cases} mutated files, {errors} rejected with an error, none panicked");
     std::fs::remove_dir_all(&d).ok();
+}
+
+/// Every reader an input of this kind goes through; `Err` is the right answer to a bad input, a panic
+/// never is.
+fn check(p: &Path, ext: &str) -> Result<(), sph_prepost::PrepostError> {
+    if ext == "json" {
+        // the case loader: parse and check (the particles are not generated: a mutated spacing may ask
+        // for more particles than memory holds)
+        load_case(p)?;
+        return Ok(());
+    }
+    if ext == "k" {
+        // the deck as a case, down to the model (its particles are bounded by its nodes)
+        let deck = read_deck(p)?;
+        read_sph_particles(&deck)?;
+        if let Ok(dc) = deck_to_case(p, None) {
+            if let Ok(loaded) = checked_case(dc.case, p) {
+                match loaded.case.control.idim {
+                    1 => build_model::<1>(&loaded).map(|_| ())?,
+                    2 => build_model::<2>(&loaded).map(|_| ())?,
+                    _ => build_model::<3>(&loaded).map(|_| ())?,
+                }
+            }
+        }
+    }
+    let mesh = read_mesh(p)?;
+    hex_to_particles(&mesh, 1, |_| 1.0, 1, |_| true)?;
+    Ok(())
+}
+
+fn panics(p: &Path, ext: &str) -> bool {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let r = std::panic::catch_unwind(|| check(p, ext)).is_err();
+    std::panic::set_hook(hook);
+    r
+}
+
+/// Drops lines from a panicking input while it still panics, and keeps the result in
+/// `target/fuzz-failures/` (to be added to `tests/regressions/`).
+fn keep_failure(p: &Path, ext: &str, name: &str) -> String {
+    let text = std::fs::read(p).unwrap_or_default();
+    let mut lines: Vec<Vec<u8>> = text.split(|&c| c == b'\n').map(|l| l.to_vec()).collect();
+    let mut k = 0;
+    while k < lines.len() && lines.len() > 1 {
+        let mut trial = lines.clone();
+        trial.remove(k);
+        if std::fs::write(p, trial.join(&b'\n')).is_ok() && panics(p, ext) {
+            lines = trial;
+        } else {
+            k += 1;
+        }
+    }
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fuzz-failures");
+    let _ = std::fs::create_dir_all(&out);
+    let kept = out.join(format!("{name}.{ext}"));
+    let _ = std::fs::write(&kept, lines.join(&b'\n'));
+    kept.display().to_string()
+}
+
+#[test]
+fn regression_inputs_never_panic() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regressions");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return;
+    };
+    let mut n = 0;
+    for e in entries.flatten() {
+        let p = e.path();
+        let ext = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_string();
+        if ext.is_empty() || ext == "md" {
+            continue;
+        }
+        assert!(
+            std::panic::catch_unwind(|| check(&p, &ext)).is_ok(),
+            "{} panics again",
+            p.display()
+        );
+        n += 1;
+    }
+    println!("{n} regression inputs, none panicked");
 }

@@ -440,6 +440,22 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         let s = &spec.section;
         let first = spec.first_id.unwrap_or(next_id);
         let set = part_particles(loaded, k, first, &mut warnings)?;
+        // the regularity report and the neighbour search need finite positions
+        if let Some(i) = (0..set.len()).find(|&i| {
+            set.x[i]
+                .iter()
+                .chain([&set.mass[i]])
+                .any(|v| !v.is_finite())
+        }) {
+            return Err(PrepostError::Invalid {
+                path: path.clone(),
+                json_path: format!("{at}.geometry"),
+                message: format!(
+                    "particle {} has a position or mass that is not a finite number",
+                    set.ids[i]
+                ),
+            });
+        }
         // initial energy
         let eos = material.eos().cloned();
         let e0 = match (spec.initial_internal_energy, spec.initial_pressure, &eos) {

@@ -95,6 +95,9 @@ pub struct ControlSpec {
     pub cont: i32,
     /// Simulated end time (ENDTIM), required.
     pub end_time: f64,
+    /// The run also ends after this many steps (ENDCYC; 0: no limit).
+    #[serde(default)]
+    pub end_cycle: u64,
     /// Time-step scale factor (TSSFAC).
     #[serde(default = "d_tssfac")]
     pub tssfac: f64,

@@ -176,7 +176,7 @@ pub fn write_case_deck<const D: usize>(
         &[i(c.cont), i(0), i(0), i(0), i(0), i(0), i(0), i(100)],
     );
     s.push_str("*CONTROL_TERMINATION\n$#  endtim    endcyc     dtmin\n");
-    card10(&mut s, &[r(c.end_time), i(0), r(c.dtmin)]);
+    card10(&mut s, &[r(c.end_time), i(c.end_cycle as i64), r(c.dtmin)]);
     if c.dt_min > 0.0 {
         warnings.push(format!(
             "control.dt_min = {}: LS-DYNA has no absolute time-step floor (DTMIN is a factor); left out",

@@ -177,8 +177,16 @@ pub fn split_fields<'a>(text: &'a str, widths: &[usize], long: bool) -> Vec<&'a 
     out
 }
 
-/// Parses a real number, accepting Fortran exponents without `E` and `D` exponents. Blank gives `None`.
+/// Parses a real number, accepting Fortran exponents without `E` and `D` exponents. Blank gives `None`;
+/// NaN, infinities and values beyond the range of f64 (`1e400`) are errors.
 pub fn parse_real(s: &str) -> Result<Option<f64>, String> {
+    match parse_real_any(s)? {
+        Some(v) if !v.is_finite() => Err(format!("`{}` is out of the range of numbers", s.trim())),
+        v => Ok(v),
+    }
+}
+
+fn parse_real_any(s: &str) -> Result<Option<f64>, String> {
     let t = s.trim();
     if t.is_empty() {
         return Ok(None);
@@ -240,6 +248,8 @@ mod tests {
         assert!(parse_real("abc").is_err());
         assert!(parse_real("1.0x").is_err());
         assert!(parse_real("NaN").is_err());
+        assert!(parse_real("-0.0441e400").is_err());
+        assert!(parse_real("1.0+999").is_err());
         assert_eq!(parse_int("12").unwrap(), Some(12));
         assert_eq!(parse_int("1.0").unwrap(), Some(1));
         assert!(parse_int("1.5").is_err());

@@ -265,11 +265,16 @@ pub fn initial_velocities(
     ];
     for (pass, which) in order.iter().enumerate() {
         for kw in deck.keywords.iter().filter(|k| k.name == *which) {
-            let cards: Vec<_> = kw
-                .cards
-                .iter()
-                .filter(|c| !c.text.trim().is_empty())
-                .collect();
+            // card by card for *INITIAL_VELOCITY and _GENERATION (a blank card counts); a list of
+            // nodes for _NODE
+            let cards: Vec<_> = if pass == 2 {
+                kw.cards
+                    .iter()
+                    .filter(|c| !c.text.trim().is_empty())
+                    .collect()
+            } else {
+                super::translate::positional(&kw.cards)
+            };
             match pass {
                 0 => {
                     if cards.len() < 2 {

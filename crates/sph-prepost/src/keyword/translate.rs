@@ -16,7 +16,8 @@
 //!   (0 → 3; −2 fatal) → `idim`; NMNEIGH (0 → 150) → `nnei`; FORM → `iform` (other than 0, 1, 2, 3, 5, 6
 //!   fatal); START → `start`; MAXV (0 → 1e15; < 0 unsupported) → `maxvel`; CONT → `cont`; DERIV, IEROD,
 //!   IAVIS, ISTAB, QL, ISHIFT ≠ 0 unsupported; INI, ISHOW, ICONT, ISYMP, ITHK, SPHSORT ignored.
-//! - `*CONTROL_TERMINATION` ENDTIM → `end_time`, DTMIN → `dtmin`; ENDCYC, ENDENG, ENDMAS ignored.
+//! - `*CONTROL_TERMINATION` ENDTIM → `end_time`, ENDCYC → `end_cycle`, DTMIN → `dtmin`; ENDENG, ENDMAS
+//!   ignored.
 //! - `*CONTROL_TIMESTEP` TSSFAC (0 → sph's default) → `tssfac`; DT2MS, LCTM ≠ 0 unsupported; DTINIT and the
 //!   rest ignored.
 //! - `*CONTROL_BULK_VISCOSITY` Q1, Q2 (blank → 1.5, 0.06) → `viscosity`; a part's `*HOURGLASS` (HGID) Q1/Q2
@@ -156,6 +157,16 @@ fn missing(kw: &Keyword, what: &str) -> PrepostError {
         line: kw.line,
         message: format!("*{}: card {what} is missing", kw.name),
     }
+}
+
+/// The cards of a card-by-card keyword: a blank card that is present counts (its fields take their
+/// defaults); blank lines after the last card do not.
+pub(crate) fn positional(cards: &[Card]) -> Vec<&Card> {
+    let end = cards
+        .iter()
+        .rposition(|c| !c.text.trim().is_empty())
+        .map_or(0, |k| k + 1);
+    cards[..end].iter().collect()
 }
 
 /// The cards of a keyword that carry data (blank lines dropped, unless `keep_blank`).
@@ -300,6 +311,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
         maxvel: 1e15,
         cont: 0,
         end_time: 0.0,
+        end_cycle: 0,
         tssfac: sph_core::model::DEFAULT_TSSFAC,
         dt_min: 0.0,
         dtmin: 0.0,
@@ -325,7 +337,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
         let name = kw.name.as_str();
         match name {
             "CONTROL_SPH" => {
-                let cs = data_cards(&kw.cards, false);
+                let cs = positional(&kw.cards);
                 let Some(c1) = cs.first() else {
                     continue;
                 };
@@ -405,20 +417,12 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             "CONTROL_TERMINATION" => {
-                let cs = data_cards(&kw.cards, false);
+                let cs = positional(&kw.cards);
                 let Some(c1) = cs.first() else { continue };
                 let f = fields(kw, c1, deck, 6);
                 control.end_time = f.real(0, "ENDTIM", 0.0)?;
                 have_termination = true;
-                let endcyc = f.int(1, "ENDCYC", 0)?;
-                if endcyc != 0 {
-                    notes.card(
-                        NoteKind::Ignored,
-                        kw,
-                        c1,
-                        format!("ENDCYC {endcyc}: the run ends at ENDTIM"),
-                    );
-                }
+                control.end_cycle = f.int(1, "ENDCYC", 0)?.max(0) as u64;
                 control.dtmin = f.real(2, "DTMIN", 0.0)?;
                 for (k, field) in [(3, "ENDENG"), (4, "ENDMAS")] {
                     let v = f.real(k, field, 0.0)?;
@@ -433,7 +437,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             "CONTROL_TIMESTEP" => {
-                let cs = data_cards(&kw.cards, false);
+                let cs = positional(&kw.cards);
                 let Some(c1) = cs.first() else { continue };
                 let f = fields(kw, c1, deck, 8);
                 let dtinit = f.real(0, "DTINIT", 0.0)?;
@@ -462,7 +466,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             "CONTROL_BULK_VISCOSITY" => {
-                let cs = data_cards(&kw.cards, false);
+                let cs = positional(&kw.cards);
                 let Some(c1) = cs.first() else { continue };
                 let f = fields(kw, c1, deck, 4);
                 control.viscosity.q1 = f.real(0, "Q1", 1.5)?;
@@ -476,7 +480,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             "DATABASE_BINARY_D3PLOT" => {
-                if let Some(c1) = data_cards(&kw.cards, false).first() {
+                if let Some(c1) = positional(&kw.cards).first() {
                     let dt = fields(kw, c1, deck, 5).real(0, "DT", 0.0)?;
                     if dt > 0.0 {
                         output.interval = Some(dt);
@@ -484,7 +488,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             "DATABASE_GLSTAT" => {
-                if let Some(c1) = data_cards(&kw.cards, false).first() {
+                if let Some(c1) = positional(&kw.cards).first() {
                     let dt = fields(kw, c1, deck, 4).real(0, "DT", 0.0)?;
                     if dt > 0.0 {
                         output.history_interval = dt;
@@ -537,7 +541,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             "RIGIDWALL_PLANAR" | "RIGIDWALL_PLANAR_ID" => {
-                let mut cs = data_cards(&kw.cards, false);
+                let mut cs = positional(&kw.cards);
                 if name == "RIGIDWALL_PLANAR_ID" && !cs.is_empty() {
                     cs.remove(0);
                 }
@@ -601,7 +605,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                     "LOAD_BODY_Y" => 1,
                     _ => 2,
                 };
-                if let Some(c1) = data_cards(&kw.cards, false).first() {
+                if let Some(c1) = positional(&kw.cards).first() {
                     let f = fields(kw, c1, deck, 7);
                     let lcid = f.id(0, "LCID")?;
                     index.curve(lcid, &f)?;
@@ -680,7 +684,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             _ if base.starts_with("MAT_") => {
-                let cs = data_cards(cards, false);
+                let cs = positional(cards);
                 let Some(c1) = cs.first() else { continue };
                 let f = fields(kw, c1, deck, 8);
                 let mid = f.id(0, "MID")?;
@@ -690,7 +694,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 }
             }
             _ if base.starts_with("EOS_") => {
-                let cs = data_cards(cards, false);
+                let cs = positional(cards);
                 let Some(c1) = cs.first() else { continue };
                 let f = fields(kw, c1, deck, 8);
                 let id = f.id(0, "EOSID")?;
