@@ -17,8 +17,20 @@ pub struct Failure {
 }
 
 impl fmt::Display for Failure {
+    /// The error and its causes, each cause only if the text so far does not already say it (library
+    /// errors put their source into their own message).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{:#}", self.error)
+        let mut text = String::new();
+        for cause in self.error.chain() {
+            let c = cause.to_string();
+            if text.is_empty() {
+                text = c;
+            } else if !text.contains(&c) {
+                text.push_str(": ");
+                text.push_str(&c);
+            }
+        }
+        f.write_str(&text)
     }
 }
 

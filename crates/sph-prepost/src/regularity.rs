@@ -173,8 +173,13 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
         f64::INFINITY
     };
     if n >= 2 && mass_ratio > 2.0 {
+        let lightest = (0..n)
+            .min_by(|&a, &b| set.mass[a].total_cmp(&set.mass[b]))
+            .unwrap_or(0);
+        let at = set.x[lightest];
         reasons.push(format!(
-            "particle masses vary by {mass_ratio:.2}x (more than 2x)"
+            "particle masses vary by {mass_ratio:.2}x (more than 2x); the lightest is near ({:.4e}, {:.4e}, {:.4e})",
+            at[0], at[1], at[2]
         ));
     }
     // neighbours and Shepard sums with h = cslh × local spacing
@@ -200,6 +205,8 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
     let mut nb = [f64::INFINITY, 0.0, 0.0];
     let mut sh = [f64::INFINITY, 0.0, f64::NEG_INFINITY];
     let mut interior = 0;
+    // the interior particle whose Shepard sum is farthest from 1, to name where the lattice is worst
+    let mut worst_shepard = (0.0f64, 0usize);
     for i in 0..n {
         let list = cells.list.of(i);
         let c = list.len() as f64;
@@ -217,6 +224,9 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
         }
         if moment.norm() < 0.05 * h[i] {
             interior += 1;
+            if (s - 1.0).abs() > worst_shepard.0 {
+                worst_shepard = ((s - 1.0).abs(), i);
+            }
             sh[0] = sh[0].min(s);
             sh[1] += s;
             sh[2] = sh[2].max(s);
@@ -225,9 +235,10 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
     if interior > 0 {
         sh[1] /= interior as f64;
         if sh[0] < 0.95 || sh[2] > 1.05 {
+            let at = set.x[worst_shepard.1];
             reasons.push(format!(
-                "interior Shepard sum ranges over [{:.3}, {:.3}], outside [0.95, 1.05]",
-                sh[0], sh[2]
+                "interior Shepard sum ranges over [{:.3}, {:.3}], outside [0.95, 1.05]; worst near ({:.4e}, {:.4e}, {:.4e})",
+                sh[0], sh[2], at[0], at[1], at[2]
             ));
         }
     } else {

@@ -504,6 +504,21 @@ fn malformed_decks_name_file_and_line() {
         "no *NODE",
     );
     expect_error(
+        "zero_mass",
+        &format!("{BASE}*ELEMENT_SPH\n       1       1             0.0\n"),
+        14,
+        "MASS is 0",
+    );
+    expect_error(
+        "negative_density",
+        &format!(
+            "{}*ELEMENT_SPH\n       1       1             1.0\n",
+            BASE.replace("    7.8e-9", "   -7.8e-9")
+        ),
+        10,
+        "RO = -",
+    );
+    expect_error(
         "jc_short",
         &format!("{BASE}*ELEMENT_SPH\n       1       1             1.0\n*MAT_JOHNSON_COOK\n         2    8.9e-9\n"),
         15,

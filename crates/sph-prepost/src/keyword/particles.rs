@@ -179,6 +179,11 @@ pub fn read_sph_particles(deck: &Deck) -> Result<SphParticles> {
             let nid = f.id(0, "NID")?;
             let pid = f.id(1, "PID")?;
             let mass = f.real(2, "MASS", 0.0)?;
+            if mass == 0.0 {
+                return Err(f.error(
+                    "MASS is 0 or blank: give the particle's mass, or its volume as a negative number",
+                ));
+            }
             let nend = f.int(3, "NEND", 0)?;
             if pid <= 0 || pid > u32::MAX as i64 {
                 return Err(f.error(format!("PID {pid} must be a positive part id")));

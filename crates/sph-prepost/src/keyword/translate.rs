@@ -1192,6 +1192,29 @@ fn read_material(kw: &Keyword, base: &str, cs: &[&Card], deck: &Deck) -> Result<
         }
         other => return Ok(Mat::Other(other.to_string())),
     };
+    // the constants card 1 holds, checked here so that the error names the deck's line
+    let (ro, modulus, pr) = match &mat {
+        MaterialSpec::Elastic(m) => (m.ro, Some(("E", m.e)), Some(m.pr)),
+        MaterialSpec::PlasticKinematic(m) => (m.ro, Some(("E", m.e)), Some(m.pr)),
+        MaterialSpec::JohnsonCook(m) => (m.ro, Some(("G", m.g)), None),
+        MaterialSpec::Null(m) => (m.ro, None, None),
+    };
+    let positive = |name: &str, v: f64| {
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(f.error(format!("{name} = {v}: expected a positive value")))
+        }
+    };
+    positive("RO", ro)?;
+    if let Some((name, v)) = modulus {
+        positive(name, v)?;
+    }
+    if let Some(pr) = pr {
+        if !(-1.0..0.5).contains(&pr) {
+            return Err(f.error(format!("PR = {pr}: expected -1 <= PR < 0.5")));
+        }
+    }
     Ok(Mat::Ok(mat, notes))
 }
 
