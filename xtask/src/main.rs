@@ -60,16 +60,109 @@ fn ci() -> Result<(), String> {
     }
 }
 
+/// One line of the throughput example's output: the value of `key`.
+fn json_field(line: &str, key: &str) -> f64 {
+    line.split(&format!("\"{key}\":"))
+        .nth(1)
+        .and_then(|r| r.split([',', '}']).next())
+        .and_then(|v| v.trim_matches('"').parse().ok())
+        .unwrap_or(f64::NAN)
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|v| v.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mem = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemTotal"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|v| v.parse::<f64>().ok())
+        })
+        .map_or(String::new(), |kb| format!(", {:.0} GiB", kb / 1048576.0));
+    format!("{cpu}, {cores} logical cores{mem}")
+}
+
 fn bench() -> Result<(), String> {
-    cargo(&["build", "--release", "--bin", "sph"])?;
-    let sph = root().join("target/release/sph");
-    let cases = [
-        "examples/sod_shock_tube.json",
-        "examples/dam_break_2d.json",
-        "examples/still_water.json",
+    let large = std::env::args().any(|a| a == "--large");
+    cargo(&[
+        "build",
+        "--release",
+        "--bin",
+        "sph",
+        "--example",
+        "throughput",
+    ])?;
+    let exe = root().join("target/release/examples/throughput");
+    // (case, sizes, what it is compared with)
+    let mut sizes = vec![10_000usize, 100_000];
+    if large {
+        sizes.push(1_000_000);
+    }
+    let cases: Vec<(&str, Vec<usize>, &str)> = vec![
+        ("fluid3d", sizes.clone(), "target ≥ 1.5e6 (1 thread)"),
+        (
+            "dambreak2d",
+            vec![20_000],
+            "PySPH 1.0b2: 1.28e6; target ≥ 6.4e6",
+        ),
+        ("taylor3d_iform0", vec![100_000], "target ≥ 5e5"),
+        ("taylor3d_iform1", vec![100_000], "target ≥ 5e5"),
     ];
     let mut rows = Vec::new();
-    for case in cases {
+    for (case, ns, reference) in &cases {
+        for &n in ns {
+            let steps = (2_000_000 / n).clamp(5, 50);
+            for threads in ["1", "2"] {
+                eprintln!("$ RAYON_NUM_THREADS={threads} throughput {case} {n} {steps}");
+                let out = Command::new(&exe)
+                    .args([case.to_string(), n.to_string(), steps.to_string()])
+                    .env("RAYON_NUM_THREADS", threads)
+                    .current_dir(root())
+                    .output()
+                    .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+                let line = String::from_utf8_lossy(&out.stdout).trim().to_string();
+                if !out.status.success() {
+                    return Err(format!(
+                        "{case} {n}: {}",
+                        String::from_utf8_lossy(&out.stderr)
+                    ));
+                }
+                let f = |k: &str| json_field(&line, k);
+                let phases = ["neighbours", "interactions", "update", "eos_ghosts"].map(&f);
+                let total: f64 = phases.iter().sum::<f64>().max(1e-300);
+                rows.push(format!(
+                    "| {case} | {} | {threads} | {} | {:.3e} | {:.3e} | {:.0} | {:.0} / {:.0} / {:.0} / {:.0} | {reference} |",
+                    f("particles"),
+                    f("steps"),
+                    f("particle_steps_per_second"),
+                    f("pairs_per_second"),
+                    f("bytes_per_particle"),
+                    100.0 * phases[0] / total,
+                    100.0 * phases[1] / total,
+                    100.0 * phases[2] / total,
+                    100.0 * phases[3] / total,
+                ));
+                eprintln!("{line}");
+            }
+        }
+    }
+    // end-to-end runs of shipped examples, output included
+    let sph = root().join("target/release/sph");
+    let mut runs = Vec::new();
+    for case in [
+        "examples/dam_break_2d.json",
+        "examples/taylor_bar_copper.json",
+    ] {
         for threads in ["1", "2"] {
             let out = std::env::temp_dir().join(format!("sph-bench-{}", std::process::id()));
             let t0 = Instant::now();
@@ -93,7 +186,7 @@ fn bench() -> Result<(), String> {
                     .map(|v| v.trim().trim_end_matches(',').to_string())
                     .unwrap_or_default()
             };
-            rows.push(format!(
+            runs.push(format!(
                 "| {case} | {} | {threads} | {} | {} | {wall:.2} |",
                 field("particles"),
                 field("steps"),
@@ -105,14 +198,29 @@ fn bench() -> Result<(), String> {
             let _ = std::fs::remove_dir_all(&out);
         }
     }
-    let mut md = String::from(
-        "# Benchmarks\n\nWritten by `cargo xtask bench` (release build, output included).\n\n",
+    let mut md = format!(
+        "# Benchmarks\n\nWritten by `cargo xtask bench`{} on {} (release build). The two vCPUs of this \
+         machine class give only about 1.1× one core together, so compare the 1-thread lines.\n\n\
+         ## Time steps (no output)\n\nThe cases of `benches/common/mod.rs`: a 3-D water column in a tank \
+         (IFORM 0, CSLH 1.2, variable h, Monaghan viscosity, four symmetry planes with ghosts), PySPH's 2-D dam \
+         break (h = 1.3 dx), a `*MAT_PLASTIC_KINEMATIC` Taylor bar at 300 m/s on a rigid wall (IFORM 0 and 1). \
+         Counted: every phase of a step (neighbour search, ghosts, interactions, integration, checks, \
+         diagnostics) after one warm-up step. Bytes per particle: the process's peak resident memory over the \
+         particle count (at 10⁴ particles the program itself dominates).\n\n",
+        if large { " --large" } else { "" },
+        machine()
     );
-    md.push_str("| case | particles | threads | steps | particle-steps/s | wall s |\n|---|---|---|---|---|---|\n");
+    md.push_str("| case | particles | threads | steps | particle-steps/s | pairs/s | bytes/particle | % neighbours / interactions / update / EOS+ghosts | reference |\n|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         md.push_str(&r);
         md.push('\n');
     }
+    md.push_str("\n## Whole runs of shipped examples (output included)\n\n| case | particles | threads | steps | particle-steps/s | wall s |\n|---|---|---|---|---|---|\n");
+    for r in runs {
+        md.push_str(&r);
+        md.push('\n');
+    }
+    md.push_str(&std::fs::read_to_string(root().join("bench-log.md")).unwrap_or_default());
     std::fs::write(root().join("BENCH.md"), &md).map_err(|e| e.to_string())?;
     print!("{md}");
     Ok(())

@@ -228,12 +228,12 @@ fn mutate(bytes: &[u8], seed: u64) -> Vec<u8> {
     b
 }
 
-/// Seeds of the mutation test: `SPH_FUZZ_SEED` shifts them and `SPH_FUZZ_SCALE` multiplies their number
-/// (`cargo xtask fuzz --minutes N` runs rounds with new seeds).
+/// Seeds of the mutation test: `SPH_FUZZ_SEED` shifts them and `SPH_FUZZ_SCALE` (default 2: 3,020 inputs)
+/// multiplies their number (`cargo xtask fuzz --minutes N` runs rounds of 10 with new seeds).
 fn fuzz_seeds(n: u64) -> std::ops::Range<u64> {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<u64>().ok());
     let first = env("SPH_FUZZ_SEED").unwrap_or(0);
-    first..first + n * env("SPH_FUZZ_SCALE").unwrap_or(1)
+    first..first + n * env("SPH_FUZZ_SCALE").unwrap_or(2)
 }
 
 #[test]
