@@ -84,9 +84,10 @@ impl<const D: usize> CellList<D> {
         }
     }
 
-    /// Reserves room for `n` particles with about `nnei` neighbours each.
+    /// Reserves room for `n` particles with about `nnei` neighbours each (at most 1024 each: it is a hint,
+    /// the lists grow as needed, and a mistyped NNEI must not reserve all memory).
     pub fn reserve(&mut self, n: usize, nnei: usize) {
-        self.list.indices.reserve(n.saturating_mul(nnei));
+        self.list.indices.reserve(n.saturating_mul(nnei.min(1024)));
     }
 
     /// Sorts all particles `x` (positions, all finite) into cells and builds the neighbour lists of the first

@@ -30,7 +30,7 @@ pub enum LatticeError {
     #[error("spacing {0} must be positive and finite")]
     BadSpacing(f64),
     /// The lattice would be absurdly large.
-    #[error("the lattice would have {0:.3e} particles (more than 2^32)")]
+    #[error("the lattice would have {0:.3e} particles (more than the 1e8 a generator makes; about 1 kB each in a run)")]
     TooMany(f64),
     /// A count is zero.
     #[error("counts must be at least 1 along every axis")]
@@ -66,7 +66,7 @@ impl BoxLattice {
             }
             let n = (l / d).round().max(1.0);
             total *= n;
-            if total > u32::MAX as f64 {
+            if total > crate::MAX_GENERATED_PARTICLES {
                 return Err(LatticeError::TooMany(total));
             }
             counts[a] = n as usize;
@@ -100,7 +100,7 @@ impl BoxLattice {
             }
             total *= counts[a] as f64;
         }
-        if total > u32::MAX as f64 {
+        if total > crate::MAX_GENERATED_PARTICLES {
             return Err(LatticeError::TooMany(total));
         }
         Ok(Self {

@@ -14,4 +14,8 @@ pub mod regularity;
 pub mod revolve;
 
 pub use error::PrepostError;
+
+/// The most particles a lattice or revolve generator makes: 10⁸ particles take about 100 GB in a 3-D run,
+/// so a mistyped spacing is refused before it allocates anything.
+pub const MAX_GENERATED_PARTICLES: f64 = 1e8;
 pub use particle_set::ParticleSet;

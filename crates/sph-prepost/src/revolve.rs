@@ -81,7 +81,7 @@ pub enum RevolveError {
     #[error("{0}")]
     BadParameter(String),
     /// The lattice would be too large.
-    #[error("the profile would make {0:.3e} particles (more than 2^32)")]
+    #[error("the profile would make {0:.3e} particles (more than the 1e8 a generator makes; about 1 kB each in a run)")]
     TooMany(f64),
 }
 
@@ -147,7 +147,7 @@ pub fn revolve(
     let nr = (r_max / d).ceil() as usize;
     let nz = ((z_max - z_min) / d).ceil() as usize;
     let estimate = nr as f64 * nz as f64 * (theta * r_max / d + 1.0);
-    if estimate > u32::MAX as f64 {
+    if estimate > crate::MAX_GENERATED_PARTICLES {
         return Err(RevolveError::TooMany(estimate));
     }
     let (origin, [ea, eb, ec]) = axis.frame().ok_or_else(|| {
