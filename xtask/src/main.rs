@@ -220,7 +220,7 @@ fn bench() -> Result<(), String> {
         md.push_str(&r);
         md.push('\n');
     }
-    md.push_str(&std::fs::read_to_string(root().join("bench-log.md")).unwrap_or_default());
+    md.push_str(&std::fs::read_to_string(root().join("benches/log.md")).unwrap_or_default());
     std::fs::write(root().join("BENCH.md"), &md).map_err(|e| e.to_string())?;
     print!("{md}");
     Ok(())
