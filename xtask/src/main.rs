@@ -199,8 +199,9 @@ fn bench() -> Result<(), String> {
         }
     }
     let mut md = format!(
-        "# Benchmarks\n\nWritten by `cargo xtask bench`{} on {} (release build). The two vCPUs of this \
-         machine class give only about 1.1× one core together, so compare the 1-thread lines.\n\n\
+        "# Benchmarks\n\nWritten by `cargo xtask bench{}` on {} (release build). Compare the 1-thread \
+         lines: the two vCPUs of this machine class share one core's throughput unevenly, so the second \
+         thread is a bonus whose size varies from run to run.\n\n\
          ## Time steps (no output)\n\nThe cases of `benches/common/mod.rs`: a 3-D water column in a tank \
          (IFORM 0, CSLH 1.2, variable h, Monaghan viscosity, four symmetry planes with ghosts), PySPH's 2-D dam \
          break (h = 1.3 dx), a `*MAT_PLASTIC_KINEMATIC` Taylor bar at 300 m/s on a rigid wall (IFORM 0 and 1). \
