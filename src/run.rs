@@ -70,12 +70,7 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
             (loaded, Some(saved))
         }
         (Some(case), None) => {
-            let ext = case
-                .extension()
-                .and_then(|e| e.to_str())
-                .unwrap_or("")
-                .to_ascii_lowercase();
-            if ext == "k" || ext == "key" || ext == "dyn" {
+            if crate::deck::is_deck(case) {
                 (
                     crate::deck::load_deck(case, args.end_time, args.allow_unsupported)?,
                     None,

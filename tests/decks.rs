@@ -2,44 +2,11 @@
 //! `bird.k`, the incompressible deck `isph.k`), the shipped Taylor-bar deck against its converted case
 //! (bit-identical runs), and the cases of `examples/` written as decks.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn sph(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(args)
-        .output()
-        .expect("sph runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sph-decks-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
-}
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn shared_input(name: &str) -> Option<PathBuf> {
-    let p = root().join("../shared/reference/inputs").join(name);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipping: {} is absent", p.display());
-        None
-    }
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("utf-8 path")
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::*;
 
 #[test]
 fn the_bird_deck_is_refused_with_the_list_then_runs_when_allowed() {

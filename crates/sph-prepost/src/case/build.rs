@@ -14,7 +14,7 @@ use sph_core::{
 use super::load::LoadedCase;
 use super::schema::*;
 use crate::error::{PrepostError, Result};
-use crate::keyword::{read_deck, read_sph_particles};
+use crate::keyword::{read_deck, read_sph_particles, SphParticles};
 use crate::lattice::BoxLattice;
 use crate::particle_set::ParticleSet;
 
@@ -43,11 +43,16 @@ fn pad3(v: &[f64]) -> [f64; 3] {
     out
 }
 
-/// The particles a part's geometry makes (dimension `dim`), for the case builder and for `sph generate`.
+/// Particle files already read while building one model, by path: the parts of a deck all read the same
+/// file, which is parsed (and its initial velocities resolved) once.
+pub type ParticleFiles = std::collections::HashMap<std::path::PathBuf, SphParticles>;
+
+/// The particles a part's geometry makes (dimension `dim`), for the case builder.
 pub fn part_particles(
     loaded: &LoadedCase,
     k: usize,
     first_id: u64,
+    files: &mut ParticleFiles,
     warnings: &mut Vec<String>,
 ) -> Result<ParticleSet> {
     let case = &loaded.case;
@@ -112,8 +117,14 @@ pub fn part_particles(
                     "particle files of type `.{ext}` (only LS-DYNA .k so far)"
                 )));
             }
-            let deck = read_deck(&file)?;
-            let raw = read_sph_particles(&deck)?;
+            let raw = match files.get(&file) {
+                Some(raw) => raw.clone(),
+                None => {
+                    let raw = read_sph_particles(&read_deck(&file)?)?;
+                    files.insert(file.clone(), raw.clone());
+                    raw
+                }
+            };
             let mut set = raw.into_set(|_| Some(rho))?;
             if let Some(fp) = p.file_part {
                 let keep: Vec<usize> = (0..set.len()).filter(|&i| set.parts[i] == fp).collect();
@@ -340,6 +351,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
     let mut parts = Vec::new();
     let mut particles = Particles::<D>::new();
     let mut next_id = 1u64;
+    let mut files = ParticleFiles::new();
     for (k, spec) in case.parts.iter().enumerate() {
         let at = format!("parts[{k}]");
         let rho0 = material_density(&spec.material);
@@ -439,7 +451,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         }
         let s = &spec.section;
         let first = spec.first_id.unwrap_or(next_id);
-        let set = part_particles(loaded, k, first, &mut warnings)?;
+        let set = part_particles(loaded, k, first, &mut files, &mut warnings)?;
         // the regularity report and the neighbour search need finite positions
         if let Some(i) = (0..set.len()).find(|&i| {
             set.x[i]

@@ -28,36 +28,25 @@ impl LoadedCase {
 /// Reads, checks and resolves a case file.
 pub fn load_case(path: &Path) -> Result<LoadedCase> {
     let text = std::fs::read_to_string(path).map_err(|e| PrepostError::io(path, e))?;
-    let mut case = parse_case(&text, path)?;
-    let dir = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
-    validate(&case, path, &dir, true)?;
-    resolve(&mut case);
-    Ok(LoadedCase {
-        case,
-        path: path.to_path_buf(),
-        dir,
-    })
+    checked(parse_case(&text, path)?, path, true)
 }
 
 /// A resolved case stored inside a restart file at `path` (its JSON text `text`): parsed and checked like
 /// a case file, except that the files it names need not exist (the particles come from the saved state).
 pub fn saved_case(text: &str, path: &Path) -> Result<LoadedCase> {
-    let mut case = parse_case(text, path)?;
-    let dir = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
-    validate(&case, path, &dir, false)?;
-    resolve(&mut case);
-    Ok(LoadedCase {
-        case,
-        path: path.to_path_buf(),
-        dir,
-    })
+    checked(parse_case(text, path)?, path, false)
 }
 
 /// Checks and resolves a case made in memory (from an LS-DYNA deck at `path`) like a case file; the files it
 /// names are relative to `path`'s folder.
-pub fn checked_case(mut case: Case, path: &Path) -> Result<LoadedCase> {
+pub fn checked_case(case: Case, path: &Path) -> Result<LoadedCase> {
+    checked(case, path, true)
+}
+
+/// Checks (the files it names too, if `check_files`) and resolves a parsed case that belongs at `path`.
+fn checked(mut case: Case, path: &Path, check_files: bool) -> Result<LoadedCase> {
     let dir = path.parent().map(|p| p.to_path_buf()).unwrap_or_default();
-    validate(&case, path, &dir, true)?;
+    validate(&case, path, &dir, check_files)?;
     resolve(&mut case);
     Ok(LoadedCase {
         case,

@@ -149,6 +149,28 @@ impl Notes {
     fn card(&mut self, kind: NoteKind, kw: &Keyword, card: &Card, what: impl Into<String>) {
         self.at(kind, kw, card.line, what);
     }
+    /// Reads the fields `(index, NAME, why)` of a card and notes, as `kind`, each one that is not 0:
+    /// "NAME value: why" (or "NAME value" without a reason).
+    fn nonzero(
+        &mut self,
+        kind: NoteKind,
+        kw: &Keyword,
+        f: &CardFields,
+        fields: &[(usize, &str, &str)],
+    ) -> Result<()> {
+        for &(k, name, why) in fields {
+            let v = f.real(k, name, 0.0)?;
+            if v != 0.0 {
+                let what = if why.is_empty() {
+                    format!("{name} {v}")
+                } else {
+                    format!("{name} {v}: {why}")
+                };
+                self.card(kind, kw, f.card(), what);
+            }
+        }
+        Ok(())
+    }
 }
 
 fn missing(kw: &Keyword, what: &str) -> PrepostError {
@@ -384,36 +406,32 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 if let Some(c2) = cs.get(1) {
                     let g = fields(kw, c2, deck, 8);
                     control.cont = g.int(0, "CONT", 0)? as i32;
-                    for (k, field, why) in [
-                        (1, "DERIV", "another time integration of the smoothing length"),
-                        (4, "IEROD", "another treatment of failed particles (sph keeps them with no deviatoric stress and no tension)"),
-                        (6, "IAVIS", "another artificial viscosity (sph has Monaghan's)"),
-                    ] {
-                        let v = g.int(k, field, 0)?;
-                        if v != 0 {
-                            notes.card(NoteKind::Unsupported, kw, c2, format!("{field} {v}: {why}"));
-                        }
-                    }
-                    for (k, field) in [(2, "INI"), (3, "ISHOW"), (5, "ICONT")] {
-                        let v = g.int(k, field, 0)?;
-                        if v != 0 {
-                            notes.card(NoteKind::Ignored, kw, c2, format!("{field} {v}"));
-                        }
-                    }
+                    notes.nonzero(
+                        NoteKind::Unsupported,
+                        kw,
+                        &g,
+                        &[
+                            (1, "DERIV", "another time integration of the smoothing length"),
+                            (4, "IEROD", "another treatment of failed particles (sph keeps them with no deviatoric stress and no tension)"),
+                            (6, "IAVIS", "another artificial viscosity (sph has Monaghan's)"),
+                        ],
+                    )?;
+                    notes.nonzero(
+                        NoteKind::Ignored,
+                        kw,
+                        &g,
+                        &[(2, "INI", ""), (3, "ISHOW", ""), (5, "ICONT", "")],
+                    )?;
                 }
                 if let Some(c3) = cs.get(2) {
                     let g = fields(kw, c3, deck, 8);
-                    for (k, field) in [(1, "ISTAB"), (2, "QL"), (5, "ISHIFT")] {
-                        let v = g.real(k, field, 0.0)?;
-                        if v != 0.0 {
-                            notes.card(
-                                NoteKind::Unsupported,
-                                kw,
-                                c3,
-                                format!("{field} {v}: not supported yet"),
-                            );
-                        }
-                    }
+                    let why = "not supported yet";
+                    notes.nonzero(
+                        NoteKind::Unsupported,
+                        kw,
+                        &g,
+                        &[(1, "ISTAB", why), (2, "QL", why), (5, "ISHIFT", why)],
+                    )?;
                 }
             }
             "CONTROL_TERMINATION" => {
@@ -424,46 +442,38 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                 have_termination = true;
                 control.end_cycle = f.int(1, "ENDCYC", 0)?.max(0) as u64;
                 control.dtmin = f.real(2, "DTMIN", 0.0)?;
-                for (k, field) in [(3, "ENDENG"), (4, "ENDMAS")] {
-                    let v = f.real(k, field, 0.0)?;
-                    if v != 0.0 {
-                        notes.card(
-                            NoteKind::Ignored,
-                            kw,
-                            c1,
-                            format!("{field} {v}: the run ends at ENDTIM"),
-                        );
-                    }
-                }
+                let why = "the run ends at ENDTIM";
+                notes.nonzero(
+                    NoteKind::Ignored,
+                    kw,
+                    &f,
+                    &[(3, "ENDENG", why), (4, "ENDMAS", why)],
+                )?;
             }
             "CONTROL_TIMESTEP" => {
                 let cs = positional(&kw.cards);
                 let Some(c1) = cs.first() else { continue };
                 let f = fields(kw, c1, deck, 8);
-                let dtinit = f.real(0, "DTINIT", 0.0)?;
-                if dtinit != 0.0 {
-                    notes.card(
-                        NoteKind::Ignored,
-                        kw,
-                        c1,
-                        format!("DTINIT {dtinit}: sph starts with the CFL time step"),
-                    );
-                }
+                notes.nonzero(
+                    NoteKind::Ignored,
+                    kw,
+                    &f,
+                    &[(0, "DTINIT", "sph starts with the CFL time step")],
+                )?;
                 control.tssfac = f.real_nz(1, "TSSFAC", sph_core::model::DEFAULT_TSSFAC)?;
-                for (k, field, why) in [
-                    (4, "DT2MS", "mass scaling"),
-                    (5, "LCTM", "a curve limiting the time step"),
-                ] {
-                    let v = f.real(k, field, 0.0)?;
-                    if v != 0.0 {
-                        notes.card(
-                            NoteKind::Unsupported,
-                            kw,
-                            c1,
-                            format!("{field} {v}: {why} is not supported yet"),
-                        );
-                    }
-                }
+                notes.nonzero(
+                    NoteKind::Unsupported,
+                    kw,
+                    &f,
+                    &[
+                        (4, "DT2MS", "mass scaling is not supported yet"),
+                        (
+                            5,
+                            "LCTM",
+                            "a curve limiting the time step is not supported yet",
+                        ),
+                    ],
+                )?;
             }
             "CONTROL_BULK_VISCOSITY" => {
                 let cs = positional(&kw.cards);
