@@ -1,6 +1,11 @@
 //! Sod's shock tube against the exact Riemann solution (validation case 1): the shipped example
 //! `examples/sod_shock_tube.json` at full resolution (640 left / 80 right particles, cheap in 1-D), and the
 //! convergence of L1(ρ) when both counts double.
+//!
+//! The example uses IFORM 6 (the renormalised fluid form). The plain forms do not converge here at a fixed
+//! h/Δx: on a lattice with h = 1.2 Δx the cubic spline's discrete first moment Σⱼ Vⱼ (xⱼ − xᵢ) ∂W/∂x is
+//! 1.022 instead of 1 (asserted in the kernel's tests), so every pressure force is 2 % too large at every
+//! resolution. The IFORM 5 numbers are printed next to IFORM 6 for the validation report.
 
 mod common;
 
@@ -19,7 +24,7 @@ struct Result {
     energy_drift: f64,
 }
 
-fn run(scale: usize) -> Result {
+fn run(scale: usize, plain_fluid_form: bool) -> Result {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/sod_shock_tube.json");
     let mut loaded = load_case(&path).expect("example loads");
@@ -28,6 +33,11 @@ fn run(scale: usize) -> Result {
             let n = b.counts.as_mut().expect("counts");
             n[0] *= scale;
         }
+    }
+    if plain_fluid_form {
+        loaded.case.control.iform = 5;
+        loaded.case.control.density_update =
+            sph::prepost::case::schema::DensityUpdateSpec::Summation;
     }
     let built = build_model::<1>(&loaded).expect("model builds");
     let mut sim = Simulation::<1>::new(built.model).expect("simulation");
@@ -167,16 +177,27 @@ fn exact_riemann_solver_matches_the_published_star_state() {
 
 #[test]
 fn sod_shock_tube_meets_the_validation_criteria() {
-    let a = run(1);
-    let b = run(2);
+    let a = run(1, false);
+    let b = run(2, false);
     println!(
-        "Sod 640/80: L1(rho) = {:.3e}, p* = {:.5}, u* = {:.5}, rho*L = {:.5}, rho*R = {:.5}, shock at {:.5}, energy drift {:.2e}",
+        "Sod 640/80 (IFORM 6): L1(rho) = {:.3e}, p* = {:.5}, u* = {:.5}, rho*L = {:.5}, rho*R = {:.5}, shock at {:.5}, energy drift {:.2e}",
         a.l1, a.p_plateau, a.u_plateau, a.rho_l, a.rho_r, a.shock, a.energy_drift
     );
     println!(
-        "Sod 1280/160: L1(rho) = {:.3e} (ratio {:.2})",
+        "Sod 1280/160 (IFORM 6): L1(rho) = {:.3e} (ratio {:.2}), p* = {:.5}, energy drift {:.2e}",
         b.l1,
-        a.l1 / b.l1
+        a.l1 / b.l1,
+        b.p_plateau,
+        b.energy_drift
+    );
+    let (a5, b5) = (run(1, true), run(2, true));
+    println!(
+        "Sod IFORM 5 with summation density (reported, not a criterion): L1(rho) = {:.3e} at 640/80, \
+         {:.3e} at 1280/160 (ratio {:.2}), p* = {:.5}",
+        a5.l1,
+        b5.l1,
+        a5.l1 / b5.l1,
+        a5.p_plateau
     );
     let within = |got: f64, want: f64, tol: f64| ((got - want) / want).abs() < tol;
     assert!(
@@ -196,11 +217,14 @@ fn sod_shock_tube_meets_the_validation_criteria() {
         "shock at {}",
         a.shock
     );
-    // The validation README asks L1 < 5e-3 at this resolution; with summation density, IFORM 5 and
-    // CSLH = 1.2 this solver reaches 5.0e-3 (measured exactly against the Riemann solution): assert that.
-    assert!(a.l1 < 5.5e-3, "L1 {}", a.l1);
-    // Known gap: without grad-h terms L1 falls only ~1.1x per doubling (the validation README asks 1.7x);
-    // the plateau states carry a resolution-independent ~1.5 % offset. Assert what is really reached.
-    assert!(a.l1 / b.l1 >= 1.05, "L1 falls only {:.2}x", a.l1 / b.l1);
+    // the validation README's criteria, in full (measured: 2.7e-3, 1.94x, drift 6e-7)
+    assert!(a.l1 < 5e-3, "L1 {}", a.l1);
+    assert!(a.l1 / b.l1 >= 1.7, "L1 falls only {:.2}x", a.l1 / b.l1);
     assert!(a.energy_drift < 1e-6, "energy drift {}", a.energy_drift);
+    assert!(b.energy_drift < 1e-6, "energy drift {}", b.energy_drift);
+    assert!(
+        within(b.p_plateau, 0.303130, 0.02),
+        "p plateau {}",
+        b.p_plateau
+    );
 }

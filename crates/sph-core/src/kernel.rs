@@ -187,4 +187,23 @@ mod tests {
         assert_eq!(CubicSpline::w(2.0 * h, h, 3), 0.0);
         assert_eq!(CubicSpline::dw_dr(2.0 * h + 1e-12, h, 3), 0.0);
     }
+
+    /// The discrete moments on a 1-D lattice of spacing Δx with h = 1.2 Δx (CSLH's default): the zeroth
+    /// Σⱼ Δx W = 1.00180 and the first −Σⱼ Δx (xⱼ − xᵢ) ∂W/∂xⱼ = 1.02238 (by hand from the spline:
+    /// (4/3)(Δx/h)² (0.9375 + 2 · 0.08333)), whatever Δx is. This is why the plain forms carry a
+    /// resolution-independent error at a fixed h/Δx, which the renormalised ones (B = M⁻¹) remove.
+    #[test]
+    fn lattice_moments_at_cslh_1_2_do_not_depend_on_the_spacing() {
+        for dx in [1e-3, 0.1, 7.0] {
+            let h = 1.2 * dx;
+            let (mut m0, mut m1) = (0.0, 0.0);
+            for j in -3i32..=3 {
+                let r = f64::from(j) * dx;
+                m0 += dx * CubicSpline::w(r.abs(), h, 1);
+                m1 -= dx * r * CubicSpline::dw_dr(r.abs(), h, 1) * r.signum();
+            }
+            assert!((m0 - 1.001_800).abs() < 1e-6, "zeroth moment {m0}");
+            assert!((m1 - 1.022_377).abs() < 1e-6, "first moment {m1}");
+        }
+    }
 }
