@@ -1,15 +1,15 @@
 //! The oscillating cantilever plate (validation case 4; Gray, Monaghan & Swift 2001): an elastic plate,
 //! clamped over a quarter of its length, released with the first bending mode's velocity. Thin-plate theory:
 //! period 0.2540 s, tip amplitude 0.0231 m at V_f = 0.01. The shipped example (10 particles through the
-//! thickness, IFORM 0, artificial stress ε = 0.3) is run here for 1.3 periods; `cargo xtask validate`
-//! (SPH_VALIDATE_FULL) runs 20 particles through the thickness.
+//! thickness, IFORM 1, artificial stress ε = 0.3) is run here for 1.3 periods; `cargo xtask validate`
+//! (SPH_VALIDATE_FULL) runs 20 particles through the thickness and asserts the validation criteria.
 //!
-//! Measured (stated, and asserted with a margin): at 10 particles the period comes out 1.21× the
-//! thin-plate value and the tip amplitude 18 % high, at 20 particles 1.14× and 12 % high — a plate too
-//! soft in bending that stiffens with resolution (a larger h, 1.5 dx, makes it softer still: 1.24×;
-//! IFORM 1 changes nothing, so it is not the boundary deficiency of the gradient). Published SPH codes
-//! give 1.08–1.15×. The period criterion (1.00–1.15×) holds at 20 particles, the amplitude one (5 %)
-//! does not yet. Total energy is conserved to 1e-4 and the particles do not clump.
+//! Measured: with IFORM 1 the period comes out 1.10× the thin-plate value and the tip amplitude 7.7 %
+//! high at 10 particles through the thickness, 1.05× and 4.5 % high at 20. The plain gradient (IFORM 0)
+//! makes the plate too soft in bending (1.21× / +18 % at 10 particles, 1.14× / +12 % at 20): at the two
+//! free surfaces, where the bending stress is largest, the truncated kernel underestimates the strain
+//! rate, and the renormalisation repairs it. Without the artificial stress the plate is softer still
+//! (IFORM 1: 1.37×), the tensile side starting to pair up. Published SPH codes give 1.08–1.15×.
 
 use sph::core::Simulation;
 use sph::prepost::case::{build_model, load_case};
@@ -79,12 +79,14 @@ fn oscillating_plate_period_amplitude_energy_and_no_clumping() {
         100.0 * (amplitude / 0.0231 - 1.0),
         closest / spacing
     );
+    // the validation criteria at 20 particles; at the CI resolution what it reaches, with a margin
+    let (period_max, amplitude_tol) = if full { (1.15, 0.05) } else { (1.15, 0.10) };
     assert!(
-        period / t_theory > 1.0 && period / t_theory < 1.30,
+        period / t_theory > 1.0 && period / t_theory < period_max,
         "period {period}"
     );
     assert!(
-        (amplitude / 0.0231 - 1.0).abs() < 0.25,
+        (amplitude / 0.0231 - 1.0).abs() < amplitude_tol,
         "amplitude {amplitude}"
     );
     assert!(drift < 0.05, "energy drift {drift}");
