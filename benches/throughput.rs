@@ -17,7 +17,7 @@ fn main() {
         if filter.as_deref().is_some_and(|f| !case.contains(f)) {
             continue;
         }
-        match common::measure(case, 10_000, 20) {
+        match common::measure(case, 10_000, 20, &|| 0) {
             Ok(m) => {
                 println!(
                     "{case:>16}: {:>6} particles, {threads} thread(s): {:.3e} particle-steps/s",

@@ -2,9 +2,24 @@
 //! `cargo run --release --example throughput -- CASE PARTICLES STEPS` prints one JSON line (particle-steps
 //! per second, pair interactions per second, peak resident bytes per particle, seconds per phase).
 //! Cases: fluid3d, dambreak2d, taylor3d_iform0, taylor3d_iform1 (see benches/common/mod.rs).
+//! The process counts its heap allocations (`stats_alloc` as the global allocator), so the JSON line also says how
+//! many allocations the timed steps made.
 
 #[path = "../benches/common/mod.rs"]
 mod common;
+
+use std::alloc::System;
+
+use stats_alloc::{StatsAlloc, INSTRUMENTED_SYSTEM};
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+/// Allocations and reallocations so far.
+fn allocations() -> u64 {
+    let s = GLOBAL.stats();
+    (s.allocations + s.reallocations) as u64
+}
 
 fn main() -> std::process::ExitCode {
     let args: Vec<String> = std::env::args().collect();
@@ -16,7 +31,7 @@ fn main() -> std::process::ExitCode {
         eprintln!("usage: throughput CASE PARTICLES STEPS");
         return std::process::ExitCode::from(2);
     };
-    match common::measure(case, n, steps) {
+    match common::measure(case, n, steps, &allocations) {
         Ok(m) => {
             println!("{}", m.json(rayon::current_num_threads()));
             std::process::ExitCode::SUCCESS

@@ -18,6 +18,8 @@ pub struct Measured {
     pub pairs_per_step: f64,
     pub peak_rss_bytes: u64,
     pub phases: [f64; 4],
+    /// Heap allocations made by the timed steps (0 where the binary does not count them).
+    pub allocations: u64,
 }
 
 impl Measured {
@@ -29,7 +31,7 @@ impl Measured {
     /// One JSON line.
     pub fn json(&self, threads: usize) -> String {
         format!(
-            "{{\"case\":\"{}\",\"particles\":{},\"threads\":{threads},\"steps\":{},\"seconds\":{:.4},\"particle_steps_per_second\":{:.0},\"pairs_per_second\":{:.0},\"bytes_per_particle\":{:.0},\"neighbours\":{:.3},\"interactions\":{:.3},\"update\":{:.3},\"eos_ghosts\":{:.3}}}",
+            "{{\"case\":\"{}\",\"particles\":{},\"threads\":{threads},\"steps\":{},\"seconds\":{:.4},\"particle_steps_per_second\":{:.0},\"pairs_per_second\":{:.0},\"bytes_per_particle\":{:.0},\"neighbours\":{:.3},\"interactions\":{:.3},\"update\":{:.3},\"eos_ghosts\":{:.3},\"allocations_per_step\":{:.2}}}",
             self.case,
             self.particles,
             self.steps,
@@ -41,6 +43,7 @@ impl Measured {
             self.phases[1],
             self.phases[2],
             self.phases[3],
+            self.allocations as f64 / self.steps.max(1) as f64,
         )
     }
 }
@@ -112,13 +115,19 @@ pub fn case_json(name: &str, n: usize) -> Option<String> {
     })
 }
 
-/// Runs `steps` steps of case `name` at about `n` particles (after one warm-up step).
-pub fn measure(name: &str, n: usize, steps: usize) -> Result<Measured, String> {
+/// Runs `steps` steps of case `name` at about `n` particles (after two warm-up steps); `allocations` reads
+/// the process's allocation counter (or returns 0).
+pub fn measure(
+    name: &str,
+    n: usize,
+    steps: usize,
+    allocations: &dyn Fn() -> u64,
+) -> Result<Measured, String> {
     let text = case_json(name, n).ok_or_else(|| format!("no benchmark case `{name}`"))?;
     let loaded = saved_case(&text, Path::new("bench.json")).map_err(|e| e.to_string())?;
     match loaded.case.control.idim {
-        2 => run::<2>(name, &loaded, steps),
-        _ => run::<3>(name, &loaded, steps),
+        2 => run::<2>(name, &loaded, steps, allocations),
+        _ => run::<3>(name, &loaded, steps, allocations),
     }
 }
 
@@ -126,18 +135,24 @@ fn run<const D: usize>(
     name: &str,
     loaded: &sph::prepost::case::LoadedCase,
     steps: usize,
+    allocations: &dyn Fn() -> u64,
 ) -> Result<Measured, String> {
     let model = build_model::<D>(loaded).map_err(|e| e.to_string())?.model;
     let mut sim = Simulation::<D>::new(model).map_err(|e| e.to_string())?;
+    // two warm-up steps: the first sizes the neighbour lists and ghosts, the second the buffers of the
+    // cell sort (which starts at step 1)
+    sim.step().map_err(|e| e.to_string())?;
     sim.step().map_err(|e| e.to_string())?;
     let before = sim.phase_times();
     let mut pairs = 0usize;
+    let allocated = allocations();
     let t0 = Instant::now();
     for _ in 0..steps {
         sim.step().map_err(|e| e.to_string())?;
         pairs += sim.pairs();
     }
     let seconds = t0.elapsed().as_secs_f64();
+    let allocated = allocations() - allocated;
     let after = sim.phase_times();
     let d = |a: std::time::Duration, b: std::time::Duration| (a - b).as_secs_f64();
     Ok(Measured {
@@ -153,5 +168,6 @@ fn run<const D: usize>(
             d(after.update, before.update),
             d(after.eos_ghosts, before.eos_ghosts),
         ],
+        allocations: allocated,
     })
 }

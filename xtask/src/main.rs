@@ -141,12 +141,13 @@ fn bench() -> Result<(), String> {
                 let phases = ["neighbours", "interactions", "update", "eos_ghosts"].map(&f);
                 let total: f64 = phases.iter().sum::<f64>().max(1e-300);
                 rows.push(format!(
-                    "| {case} | {} | {threads} | {} | {:.3e} | {:.3e} | {:.0} | {:.0} / {:.0} / {:.0} / {:.0} | {reference} |",
+                    "| {case} | {} | {threads} | {} | {:.3e} | {:.3e} | {:.0} | {:.2} | {:.0} / {:.0} / {:.0} / {:.0} | {reference} |",
                     f("particles"),
                     f("steps"),
                     f("particle_steps_per_second"),
                     f("pairs_per_second"),
                     f("bytes_per_particle"),
+                    f("allocations_per_step"),
                     100.0 * phases[0] / total,
                     100.0 * phases[1] / total,
                     100.0 * phases[2] / total,
@@ -206,12 +207,15 @@ fn bench() -> Result<(), String> {
          (IFORM 0, CSLH 1.2, variable h, Monaghan viscosity, four symmetry planes with ghosts), PySPH's 2-D dam \
          break (h = 1.3 dx), a `*MAT_PLASTIC_KINEMATIC` Taylor bar at 300 m/s on a rigid wall (IFORM 0 and 1). \
          Counted: every phase of a step (neighbour search, ghosts, interactions, integration, checks, \
-         diagnostics) after one warm-up step. Bytes per particle: the process's peak resident memory over the \
-         particle count (at 10⁴ particles the program itself dominates).\n\n",
+         diagnostics) after two warm-up steps. Bytes per particle: the process's peak resident memory over the \
+         particle count (at 10⁴ particles the program itself dominates). Allocations per step: heap \
+         allocations and reallocations counted by the benchmark binary's global allocator (`stats_alloc`) \
+         over the timed steps; a step allocates only when a buffer must grow past every earlier step's size \
+         (more neighbours or ghosts than ever before), which a body that compresses does a few times.\n\n",
         if large { " --large" } else { "" },
         machine()
     );
-    md.push_str("| case | particles | threads | steps | particle-steps/s | pairs/s | bytes/particle | % neighbours / interactions / update / EOS+ghosts | reference |\n|---|---|---|---|---|---|---|---|---|\n");
+    md.push_str("| case | particles | threads | steps | particle-steps/s | pairs/s | bytes/particle | allocations/step | % neighbours / interactions / update / EOS+ghosts | reference |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         md.push_str(&r);
         md.push('\n');

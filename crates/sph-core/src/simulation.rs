@@ -89,6 +89,10 @@ struct Gradients<const D: usize> {
     art: Tensor<D>,
 }
 
+/// One particle's result of the gradient pass: its gradients, the stress rate (or viscous stress), the
+/// back-stress rate, the effective strain rate and whether the renormalisation fell back.
+type GradientOut<const D: usize> = (Gradients<D>, Tensor<D>, Tensor<D>, f64, bool);
+
 impl<const D: usize> Default for Gradients<D> {
     fn default() -> Self {
         Self {
@@ -195,6 +199,13 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     times: PhaseTimes,
     /// The cell order of a resumed state, applied at the first step if it sorts by cell.
     pending_order: Option<Vec<usize>>,
+    /// Reused buffers of the cell sort (so that a step allocates nothing once they have grown): the
+    /// order and the in-place permutation's scratch.
+    order: Vec<usize>,
+    permuted: Vec<bool>,
+    /// Reused output of the gradient pass and of the summation density.
+    gradient_out: Vec<GradientOut<D>>,
+    summed: Vec<f64>,
     _kernel: PhantomData<K>,
 }
 
@@ -285,13 +296,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 back_stress: r.iter().map(|r| r.dalpha).collect(),
                 strain_rate: r.iter().map(|r| r.eps_rate).collect(),
             },
-            next_order: self
-                .pending_order
-                .clone()
-                .unwrap_or_else(|| self.cell_sort_order())
-                .into_iter()
-                .map(|k| k as u32)
-                .collect(),
+            next_order: match &self.pending_order {
+                Some(order) => order.iter().map(|&k| k as u32).collect(),
+                None => self.cell_order_iter().map(|k| k as u32).collect(),
+            },
             time: self.time,
             step: self.step,
             dt: self.dt,
@@ -359,6 +367,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             pairs: 0,
             times: PhaseTimes::default(),
             pending_order: None,
+            order: Vec::new(),
+            permuted: Vec::new(),
+            gradient_out: Vec::new(),
+            summed: Vec::new(),
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
@@ -469,26 +481,33 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// evaluation are permuted with them, so the next step is the same up to round-off.
     fn reorder_by_cell(&mut self, pending: Option<Vec<usize>>) {
         let n = self.n_real;
-        let order = pending.unwrap_or_else(|| self.cell_sort_order());
-        if order.len() != n || order.iter().enumerate().all(|(k, &i)| k == i) {
-            return;
+        let mut order = std::mem::take(&mut self.order);
+        match pending {
+            Some(p) => order = p,
+            None => {
+                order.clear();
+                order.extend(self.cell_order_iter());
+            }
         }
-        self.model.particles.truncate(n);
-        self.ghost_of.clear();
-        self.model.particles.permute(&order);
-        self.rates = order.iter().map(|&k| self.rates[k]).collect();
-        self.rho0 = order.iter().map(|&k| self.rho0[k]).collect();
+        if order.len() == n && order.iter().enumerate().any(|(k, &i)| k != i) {
+            self.model.particles.truncate(n);
+            self.ghost_of.clear();
+            let done = &mut self.permuted;
+            self.model.particles.permute_with(&order, done);
+            crate::particles::permute_in_place(&mut self.rates, &order, done);
+            crate::particles::permute_in_place(&mut self.rho0, &order, done);
+        }
+        self.order = order;
     }
 
     /// The real particles in the cell order of the last neighbour build.
-    fn cell_sort_order(&self) -> Vec<usize> {
+    fn cell_order_iter(&self) -> impl Iterator<Item = usize> + '_ {
         let n = self.n_real;
         self.cells
             .cell_order()
             .iter()
             .map(|&k| k as usize)
-            .filter(|&k| k < n)
-            .collect()
+            .filter(move |&k| k < n)
     }
 
     /// Advances one time step. On error the state of the last good step is restored.
@@ -929,11 +948,22 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let list = &self.cells.list;
         let p = &self.model.particles;
         let parts = &self.model.parts;
-        type Out<const D: usize> = (Gradients<D>, Tensor<D>, Tensor<D>, f64, bool);
-        let out: Vec<Out<D>> = (0..n)
-            .into_par_iter()
+        let mut out = std::mem::take(&mut self.gradient_out);
+        out.clear();
+        out.resize(
+            n,
+            (
+                Gradients::default(),
+                Tensor::<D>::zeros(),
+                Tensor::<D>::zeros(),
+                0.0,
+                false,
+            ),
+        );
+        out.par_iter_mut()
             .with_min_len(256)
-            .map(|i| {
+            .enumerate()
+            .for_each(|(i, slot)| {
                 let xi = p.x[i];
                 let hi = p.h[i];
                 let grad = |j: usize| {
@@ -994,15 +1024,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 } else {
                     Tensor::<D>::zeros()
                 };
-                (Gradients { corr, art }, s_out, dalpha, eps_rate, fallback)
-            })
-            .collect();
+                *slot = (Gradients { corr, art }, s_out, dalpha, eps_rate, fallback);
+            });
         let total = self.model.particles.len();
         self.grads.clear();
         self.grads.resize(total, Gradients::default());
         self.fallbacks = 0;
         let p = &mut self.model.particles;
-        for (i, (g, s_out, dalpha, eps_rate, fallback)) in out.into_iter().enumerate() {
+        for (i, &(g, s_out, dalpha, eps_rate, fallback)) in out.iter().enumerate() {
             self.grads[i] = g;
             self.fallbacks += fallback as usize;
             let material = &parts[p.part[i]].material;
@@ -1015,6 +1044,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 p.s[i] = s_out;
             }
         }
+        self.gradient_out = out;
         for (g, &src) in self.ghost_of.iter().enumerate() {
             let r = self.ghost_reflection[g];
             let k = n + g;
@@ -1038,18 +1068,20 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         let list = &self.cells.list;
         let p = &self.model.particles;
-        let rho: Vec<f64> = (0..n)
-            .into_par_iter()
+        let mut rho = std::mem::take(&mut self.summed);
+        rho.clear();
+        rho.resize(n, 0.0);
+        rho.par_iter_mut()
             .with_min_len(256)
-            .map(|i| {
+            .enumerate()
+            .for_each(|(i, out)| {
                 let mut s = p.mass[i] * K::w(0.0, p.h[i], D);
                 for &j in list.of(i) {
                     let j = j as usize;
                     s += p.mass[j] * K::w((p.x[i] - p.x[j]).norm(), p.h[i], D);
                 }
-                s
-            })
-            .collect();
+                *out = s;
+            });
         let parts = &self.model.parts;
         let p = &mut self.model.particles;
         for i in 0..n {
@@ -1063,6 +1095,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             p.p[n + g] = p.p[src];
             p.c[n + g] = p.c[src];
         }
+        self.summed = rho;
     }
 
     /// The gather pass: each real particle sums the pair terms of its neighbours.
