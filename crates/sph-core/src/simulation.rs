@@ -867,7 +867,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         }
         let gravity = self.model.gravity_at(self.time);
         if interacting {
-            self.interactions();
+            // a model without deviatoric stress (inviscid fluids only) runs the loop that reads no
+            // stress tensors: σ = −p I exactly, so the results are bit for bit the same
+            if self.solid || self.viscous {
+                self.interactions::<true>();
+            } else {
+                self.interactions::<false>();
+            }
         } else {
             for r in self.rates.iter_mut() {
                 *r = Rate {
@@ -1098,8 +1104,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.summed = rho;
     }
 
-    /// The gather pass: each real particle sums the pair terms of its neighbours.
-    fn interactions(&mut self) {
+    /// The gather pass: each real particle sums the pair terms of its neighbours. `DEVIATORIC = false` is
+    /// only for models whose deviatoric stress is zero everywhere: σ·t is then −p t.
+    fn interactions<const DEVIATORIC: bool>(&mut self) {
         let p = &self.model.particles;
         let list = &self.cells.list;
         let renorm = self.model.control.iform.is_renormalised();
@@ -1122,7 +1129,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let vi = p.v[i];
                 let hi = p.h[i];
                 let rhoi = p.rho[i];
-                let sigma_i = p.s[i] - Tensor::<D>::identity() * p.p[i];
+                let sigma_i = if DEVIATORIC {
+                    p.s[i] - Tensor::<D>::identity() * p.p[i]
+                } else {
+                    Tensor::<D>::zeros()
+                };
+                let pi_ = p.p[i];
                 let ci = if renorm {
                     grads[i].corr
                 } else {
@@ -1144,7 +1156,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let h_bar = 0.5 * (hi + hj);
                     let mj = p.mass[j];
                     let rhoj = p.rho[j];
-                    let sigma_j = p.s[j] - Tensor::<D>::identity() * p.p[j];
                     let (gi, gj) = match form {
                         Iform::Symmetric => {
                             let g = K::gradient(&xij, r, h_bar);
@@ -1158,12 +1169,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     } else {
                         (gi, gj)
                     };
+                    // σᵢ·tᵢ and σⱼ·tⱼ
+                    let (st_i, st_j) = if DEVIATORIC {
+                        let sigma_j = p.s[j] - Tensor::<D>::identity() * p.p[j];
+                        (sigma_i * ti, sigma_j * tj)
+                    } else {
+                        (ti * -pi_, tj * -p.p[j])
+                    };
                     let (phi_i, phi_j) = match form {
                         Iform::Fluid => {
                             let f = 1.0 / (rhoi * rhoj);
-                            (sigma_i * ti * f, sigma_j * tj * f)
+                            (st_i * f, st_j * f)
                         }
-                        _ => (sigma_i * ti / (rhoi * rhoi), sigma_j * tj / (rhoj * rhoj)),
+                        _ => (st_i / (rhoi * rhoi), st_j / (rhoj * rhoj)),
                     };
                     let pulls_to_wall = walls
                         && j >= n
