@@ -36,6 +36,14 @@ pub trait Kernel: Send + Sync + 'static {
         }
         rij * (Self::dw_dr(r, h, D) / r)
     }
+
+    /// (∂W/∂r)/r from r, 1/r and 1/h: the factor that turns xᵢ − xⱼ into ∇ᵢW, for loops that hold the
+    /// inverses already (`inv_r = 0` gives 0, as [`Kernel::gradient`] does at r = 0). Equal to
+    /// `dw_dr(r, h) / r` up to round-off.
+    #[inline(always)]
+    fn dw_dr_over_r(r: f64, inv_r: f64, inv_h: f64, dim: usize) -> f64 {
+        Self::dw_dr(r, 1.0 / inv_h, dim) * inv_r
+    }
 }
 
 /// The cubic B-spline kernel (LS-DYNA's default, `SPHKERN = 0`).
@@ -93,6 +101,20 @@ impl Kernel for CubicSpline {
             0.0
         };
         Self::normalisation(dim) * dtheta / (powi_dim(h, dim) * h)
+    }
+
+    #[inline(always)]
+    fn dw_dr_over_r(r: f64, inv_r: f64, inv_h: f64, dim: usize) -> f64 {
+        let q = r * inv_h;
+        let dtheta = if q < 1.0 {
+            -3.0 * q + 2.25 * q * q
+        } else if q < 2.0 {
+            let t = 2.0 - q;
+            -0.75 * t * t
+        } else {
+            0.0
+        };
+        Self::normalisation(dim) * dtheta * (powi_dim(inv_h, dim) * inv_h) * inv_r
     }
 }
 
@@ -186,6 +208,25 @@ mod tests {
         }
         assert_eq!(CubicSpline::w(2.0 * h, h, 3), 0.0);
         assert_eq!(CubicSpline::dw_dr(2.0 * h + 1e-12, h, 3), 0.0);
+    }
+
+    /// The division-free gradient factor agrees with ∂W/∂r / r to round-off on both branches, in every
+    /// dimension, and is 0 at r = 0 (inv_r = 0) and beyond the support.
+    #[test]
+    fn gradient_factor_from_inverses_matches_dw_dr() {
+        let h = 0.37;
+        for dim in 1..=3 {
+            for &r in &[1e-3, 0.1, 0.36, 0.38, 0.6, 0.73, 0.75] {
+                let want = CubicSpline::dw_dr(r, h, dim) / r;
+                let got = CubicSpline::dw_dr_over_r(r, 1.0 / r, 1.0 / h, dim);
+                assert!(
+                    (got - want).abs() <= 1e-13 * want.abs().max(1e-300),
+                    "dim {dim} r {r}: {got} vs {want}"
+                );
+            }
+            assert_eq!(CubicSpline::dw_dr_over_r(0.0, 0.0, 1.0 / h, dim), 0.0);
+            assert_eq!(CubicSpline::dw_dr_over_r(0.8, 1.0 / 0.8, 1.0 / h, dim), 0.0);
+        }
     }
 
     /// The discrete moments on a 1-D lattice of spacing Δx with h = 1.2 Δx (CSLH's default): the zeroth

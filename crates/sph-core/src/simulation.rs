@@ -206,6 +206,8 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// Reused output of the gradient pass and of the summation density.
     gradient_out: Vec<GradientOut<D>>,
     summed: Vec<f64>,
+    /// 1/h of every particle and ghost, for the pair loop.
+    inv_h: Vec<f64>,
     _kernel: PhantomData<K>,
 }
 
@@ -371,6 +373,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             permuted: Vec::new(),
             gradient_out: Vec::new(),
             summed: Vec::new(),
+            inv_h: Vec::new(),
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
@@ -1108,6 +1111,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// only for models whose deviatoric stress is zero everywhere: σ·t is then −p t.
     fn interactions<const DEVIATORIC: bool>(&mut self) {
         let p = &self.model.particles;
+        self.inv_h.clear();
+        self.inv_h.extend(p.h.iter().map(|&h| 1.0 / h));
+        let inv_h = &self.inv_h;
         let list = &self.cells.list;
         let renorm = self.model.control.iform.is_renormalised();
         let form = self.model.control.iform.base();
@@ -1151,6 +1157,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let xij = xi - p.x[j];
                     let r2 = xij.norm_squared();
                     let r = r2.sqrt();
+                    let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
                     let vij = vi - p.v[j];
                     let hj = p.h[j];
                     let h_bar = 0.5 * (hi + hj);
@@ -1158,10 +1165,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let rhoj = p.rho[j];
                     let (gi, gj) = match form {
                         Iform::Symmetric => {
-                            let g = K::gradient(&xij, r, h_bar);
+                            let g = xij * K::dw_dr_over_r(r, inv_r, 1.0 / h_bar, D);
                             (g, g)
                         }
-                        _ => (K::gradient(&xij, r, hi), K::gradient(&xij, r, hj)),
+                        _ => (
+                            xij * K::dw_dr_over_r(r, inv_r, inv_h[i], D),
+                            xij * K::dw_dr_over_r(r, inv_r, inv_h[j], D),
+                        ),
                     };
                     // the gradients as each particle sees them (renormalised for IFORM 1/3/6)
                     let (ti, tj) = if renorm {
