@@ -5,7 +5,7 @@
 //! (SPH_VALIDATE_FULL) runs 20 particles through the thickness and asserts the validation criteria.
 //!
 //! Measured: with IFORM 1 the period comes out 1.10× the thin-plate value and the tip amplitude 7.7 %
-//! high at 10 particles through the thickness, 1.05× and 4.5 % high at 20. The plain gradient (IFORM 0)
+//! high at 10 particles through the thickness, 1.045× and 4.5 % high at 20. The plain gradient (IFORM 0)
 //! makes the plate too soft in bending (1.21× / +18 % at 10 particles, 1.14× / +12 % at 20): at the two
 //! free surfaces, where the bending stress is largest, the truncated kernel underestimates the strain
 //! rate, and the renormalisation repairs it. Without the artificial stress the plate is softer still

@@ -206,8 +206,9 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// Reused output of the gradient pass and of the summation density.
     gradient_out: Vec<GradientOut<D>>,
     summed: Vec<f64>,
-    /// 1/h of every particle and ghost, for the pair loop.
+    /// 1/h and 1/ρ of every particle and ghost, for the pair loop.
     inv_h: Vec<f64>,
+    inv_rho: Vec<f64>,
     _kernel: PhantomData<K>,
 }
 
@@ -374,6 +375,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             gradient_out: Vec::new(),
             summed: Vec::new(),
             inv_h: Vec::new(),
+            inv_rho: Vec::new(),
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
@@ -1113,7 +1115,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p = &self.model.particles;
         self.inv_h.clear();
         self.inv_h.extend(p.h.iter().map(|&h| 1.0 / h));
-        let inv_h = &self.inv_h;
+        self.inv_rho.clear();
+        self.inv_rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
+        let (inv_h, inv_rho) = (&self.inv_h, &self.inv_rho);
         let list = &self.cells.list;
         let renorm = self.model.control.iform.is_renormalised();
         let form = self.model.control.iform.base();
@@ -1135,6 +1139,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let vi = p.v[i];
                 let hi = p.h[i];
                 let rhoi = p.rho[i];
+                let inv_rhoi = inv_rho[i];
                 let sigma_i = if DEVIATORIC {
                     p.s[i] - Tensor::<D>::identity() * p.p[i]
                 } else {
@@ -1163,6 +1168,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let h_bar = 0.5 * (hi + hj);
                     let mj = p.mass[j];
                     let rhoj = p.rho[j];
+                    let inv_rhoj = inv_rho[j];
                     let (gi, gj) = match form {
                         Iform::Symmetric => {
                             let g = xij * K::dw_dr_over_r(r, inv_r, 1.0 / h_bar, D);
@@ -1188,10 +1194,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     };
                     let (phi_i, phi_j) = match form {
                         Iform::Fluid => {
-                            let f = 1.0 / (rhoi * rhoj);
+                            let f = inv_rhoi * inv_rhoj;
                             (st_i * f, st_j * f)
                         }
-                        _ => (st_i / (rhoi * rhoi), st_j / (rhoj * rhoj)),
+                        _ => (st_i * (inv_rhoi * inv_rhoi), st_j * (inv_rhoj * inv_rhoj)),
                     };
                     let pulls_to_wall = walls
                         && j >= n
@@ -1220,10 +1226,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     }
                     let vg = vij.dot(&ti);
                     drho += match form {
-                        Iform::Fluid => rhoi * mj / rhoj * vg,
+                        Iform::Fluid => rhoi * mj * inv_rhoj * vg,
                         _ => mj * vg,
                     };
-                    div_v -= mj / rhoj * vg;
+                    div_v -= mj * inv_rhoj * vg;
                     let vr = vij.dot(&xij);
                     if vr < 0.0 {
                         let (pi, mu) =
