@@ -79,7 +79,10 @@ fn copper_taylor_bar_matches_the_experiment() {
         return;
     }
     // the same bar as the LS-DYNA deck of examples/ (positions and masses rounded to 9 digits, the impact
-    // velocity a *PARAMETER, *INITIAL_VELOCITY_GENERATION, *RIGIDWALL_PLANAR): the same result
+    // velocity a *PARAMETER, *INITIAL_VELOCITY_GENERATION, *RIGIDWALL_PLANAR): the same result to what
+    // the 9-digit rounding can move. The bar's ends are single particles whose final place a round-off
+    // difference shifts by a fraction of a spacing (changing only the rounding of the pair loop's
+    // divisions moved the case's Lf from 16.90 to 16.97 mm): a quarter spacing on Lf, 4 % on Df.
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/taylor_bar_deck.k");
     let dc = deck_to_case(&path, None).expect("deck translates");
     assert!(dc.notes.is_empty(), "{:?}", dc.report(&[NoteKind::Ignored]));
@@ -87,7 +90,10 @@ fn copper_taylor_bar_matches_the_experiment() {
     let (ld, dd, _) = run(&deck, spacing);
     let (ld, dd) = (ld * 1e3, dd * 1e3);
     println!("the same bar from examples/taylor_bar_deck.k: Lf = {ld:.2} mm, Df = {dd:.2} mm");
-    assert!((ld / l - 1.0).abs() < 0.005, "deck {ld} mm vs case {l} mm");
+    assert!(
+        (ld - l).abs() < 0.25 * spacing * 1e3,
+        "deck {ld} mm vs case {l} mm"
+    );
     assert!((dd / d - 1.0).abs() < 0.04, "deck {dd} mm vs case {d} mm");
 }
 
