@@ -71,6 +71,19 @@ fn powi_dim(h: f64, dim: usize) -> f64 {
     }
 }
 
+/// dθ/dq of the cubic spline.
+#[inline(always)]
+fn cubic_dtheta(q: f64) -> f64 {
+    if q < 1.0 {
+        -3.0 * q + 2.25 * q * q
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        -0.75 * t * t
+    } else {
+        0.0
+    }
+}
+
 impl Kernel for CubicSpline {
     const SUPPORT: f64 = 2.0;
     const NAME: &'static str = "cubic_spline";
@@ -91,30 +104,12 @@ impl Kernel for CubicSpline {
 
     #[inline(always)]
     fn dw_dr(r: f64, h: f64, dim: usize) -> f64 {
-        let q = r / h;
-        let dtheta = if q < 1.0 {
-            -3.0 * q + 2.25 * q * q
-        } else if q < 2.0 {
-            let t = 2.0 - q;
-            -0.75 * t * t
-        } else {
-            0.0
-        };
-        Self::normalisation(dim) * dtheta / (powi_dim(h, dim) * h)
+        Self::normalisation(dim) * cubic_dtheta(r / h) / (powi_dim(h, dim) * h)
     }
 
     #[inline(always)]
     fn dw_dr_over_r(r: f64, inv_r: f64, inv_h: f64, dim: usize) -> f64 {
-        let q = r * inv_h;
-        let dtheta = if q < 1.0 {
-            -3.0 * q + 2.25 * q * q
-        } else if q < 2.0 {
-            let t = 2.0 - q;
-            -0.75 * t * t
-        } else {
-            0.0
-        };
-        Self::normalisation(dim) * dtheta * (powi_dim(inv_h, dim) * inv_h) * inv_r
+        Self::normalisation(dim) * cubic_dtheta(r * inv_h) * (powi_dim(inv_h, dim) * inv_h) * inv_r
     }
 }
 
