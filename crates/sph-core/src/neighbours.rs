@@ -1,12 +1,17 @@
 //! Neighbour search: a cell-linked list built by counting sort, and neighbour lists in CSR form.
 //!
-//! Cells are cubes of edge `SUPPORT · h_max` (2 h_max for the cubic spline), so every neighbour of a particle
-//! lies in its own cell or one of the 3^D − 1 around it. Particles j are neighbours of i when
+//! Cells are cubes of edge `SUPPORT · h_max / 2` (h_max for the cubic spline; larger for sparse clouds), so
+//! every neighbour of a particle lies in the 5^D cells around its own. Particles j are neighbours of i when
 //! `|xᵢ − xⱼ| < SUPPORT · hᵢⱼ` with `hᵢⱼ = (hᵢ + hⱼ)/2`, a symmetric relation, so pair forces can be made
 //! antisymmetric and momentum is conserved. The lists are rebuilt each step in parallel over blocks of
 //! particles; the order inside a list is the cell order, which does not depend on
 //! the number of threads. There is no fixed neighbour limit: the arrays grow as needed and are reused.
 //! Each block of 512 query particles writes into its own reused buffer; the buffers are joined in order.
+//!
+//! The binning keeps a copy of the positions and smoothing lengths in cell order, so the candidates of a row
+//! of 5 cells along the first axis (contiguous in that order) are read from contiguous memory; the distance
+//! test writes every candidate and advances the write position only for a neighbour, so it has no
+//! data-dependent branch.
 
 use rayon::prelude::*;
 
@@ -47,15 +52,23 @@ impl NeighbourList {
 
 const BLOCK: usize = 512;
 
+/// Cells per support length.
+const SUBDIVISION: usize = 2;
+
 /// Cell-linked-list search with its scratch buffers, reused from step to step.
 #[derive(Debug)]
 pub struct CellList<const D: usize> {
     origin: [f64; D],
     cell_size: f64,
+    /// How many cells along each axis a neighbour can be away.
+    reach: usize,
     dims: [usize; D],
     cell_of: Vec<usize>,
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
+    /// Positions and smoothing lengths in the order of `sorted`.
+    sorted_x: Vec<Vector<D>>,
+    sorted_h: Vec<f64>,
     counts: Vec<usize>,
     scratch: Vec<Vec<u32>>,
     /// The neighbour lists of the last build.
@@ -74,10 +87,13 @@ impl<const D: usize> CellList<D> {
         Self {
             origin: [0.0; D],
             cell_size: 1.0,
+            reach: 1,
             dims: [1; D],
             cell_of: Vec::new(),
             cell_start: Vec::new(),
             sorted: Vec::new(),
+            sorted_x: Vec::new(),
+            sorted_h: Vec::new(),
             counts: Vec::new(),
             scratch: Vec::new(),
             list: NeighbourList::default(),
@@ -94,6 +110,24 @@ impl<const D: usize> CellList<D> {
     /// `n_query` of them. `keep(i, j)` may reject a candidate pair (inactive particles, non-interacting parts).
     pub fn build<F>(&mut self, x: &[Vector<D>], h: &[f64], support: f64, n_query: usize, keep: F)
     where
+        F: Fn(usize, usize) -> bool + Sync,
+    {
+        self.build_inner(x, h, support, n_query, Some(keep));
+    }
+
+    /// [`Self::build`] keeping every pair within the support.
+    pub fn build_all(&mut self, x: &[Vector<D>], h: &[f64], support: f64, n_query: usize) {
+        self.build_inner(x, h, support, n_query, None::<fn(usize, usize) -> bool>);
+    }
+
+    fn build_inner<F>(
+        &mut self,
+        x: &[Vector<D>],
+        h: &[f64],
+        support: f64,
+        n_query: usize,
+        keep: Option<F>,
+    ) where
         F: Fn(usize, usize) -> bool + Sync,
     {
         self.bin(x, h, support);
@@ -116,11 +150,18 @@ impl<const D: usize> CellList<D> {
                     for (k, c) in cnt.iter_mut().enumerate() {
                         let i = b * BLOCK + k;
                         let before = buf.len();
-                        this.visit(x, h, support, i, |j| {
-                            if keep(i, j) {
-                                buf.push(j as u32);
+                        this.visit(x[i], h[i], support, i, buf);
+                        if let Some(keep) = &keep {
+                            let mut w = before;
+                            for r in before..buf.len() {
+                                let j = buf[r];
+                                if keep(i, j as usize) {
+                                    buf[w] = j;
+                                    w += 1;
+                                }
                             }
-                        });
+                            buf.truncate(w);
+                        }
                         *c = buf.len() - before;
                     }
                 });
@@ -158,7 +199,11 @@ impl<const D: usize> CellList<D> {
             }
         }
         let h_max = h.iter().cloned().fold(0.0_f64, f64::max);
-        let mut cell = support * h_max;
+        let range = support * h_max;
+        // cells of half the largest support (a little more, so that round-off in the cell coordinates
+        // cannot put a neighbour three cells away): the 5^D cells around a particle cover less volume than
+        // the 3^D cells of a full support, so fewer candidates are tested
+        let mut cell = range * (1.0 + 1e-9) / SUBDIVISION as f64;
         if !(cell > 0.0) || n == 0 {
             cell = 1.0;
         }
@@ -176,6 +221,12 @@ impl<const D: usize> CellList<D> {
         }
         self.origin = lo;
         self.cell_size = cell;
+        // a neighbour is closer than `range`, so at most ⌈range / cell⌉ cells away along each axis
+        self.reach = if range > 0.0 {
+            ((range / cell).ceil() as usize).clamp(1, SUBDIVISION)
+        } else {
+            1
+        };
         for a in 0..D {
             self.dims[a] = if n == 0 {
                 1
@@ -207,6 +258,12 @@ impl<const D: usize> CellList<D> {
             cursor[c] += 1;
         }
         self.counts = cursor;
+        self.sorted_x.clear();
+        self.sorted_x
+            .extend(self.sorted.iter().map(|&i| x[i as usize]));
+        self.sorted_h.clear();
+        self.sorted_h
+            .extend(self.sorted.iter().map(|&i| h[i as usize]));
     }
 
     #[inline(always)]
@@ -233,40 +290,48 @@ impl<const D: usize> CellList<D> {
         idx
     }
 
-    /// Calls `f(j)` for every j ≠ i within `support · (hᵢ + hⱼ)/2` of particle i.
+    /// Appends to `out` every j ≠ i within `support · (hᵢ + hⱼ)/2` of particle i (at `xi`, smoothing length
+    /// `hi`), in cell order.
     #[inline(always)]
-    fn visit(&self, x: &[Vector<D>], h: &[f64], support: f64, i: usize, mut f: impl FnMut(usize)) {
-        let xi = x[i];
-        let hi = h[i];
+    fn visit(&self, xi: Vector<D>, hi: f64, support: f64, i: usize, out: &mut Vec<u32>) {
         let c = self.coords(&xi);
         let mut lo = [0usize; D];
         let mut hi_c = [0usize; D];
         for a in 0..D {
-            lo[a] = c[a].saturating_sub(1);
-            hi_c[a] = (c[a] + 1).min(self.dims[a] - 1);
+            lo[a] = c[a].saturating_sub(self.reach);
+            hi_c[a] = (c[a] + self.reach).min(self.dims[a] - 1);
         }
-        // iterate over the box lo..=hi_c, last axis outermost
+        let half = 0.5 * support;
+        let i = i as u32;
+        // the rows of cells along the first axis, each one contiguous range of the cell order; the other
+        // axes iterate over the box lo..=hi_c, last axis outermost
         let mut cur = lo;
         loop {
-            let mut idx = 0;
-            for a in (0..D).rev() {
-                idx = idx * self.dims[a] + cur[a];
+            let mut row = 0;
+            for a in (1..D).rev() {
+                row = row * self.dims[a] + cur[a];
             }
-            for &j in &self.sorted[self.cell_start[idx]..self.cell_start[idx + 1]] {
-                let j = j as usize;
-                if j == i {
-                    continue;
-                }
-                let r2 = (x[j] - xi).norm_squared();
-                let rmax = support * 0.5 * (hi + h[j]);
-                if r2 < rmax * rmax {
-                    f(j);
-                }
+            let first = row * self.dims[0];
+            let range = self.cell_start[first + lo[0]]..self.cell_start[first + hi_c[0] + 1];
+            let len = out.len();
+            out.resize(len + range.len(), 0);
+            let dst = &mut out[len..];
+            let mut w = 0;
+            for ((&j, xj), &hj) in self.sorted[range.clone()]
+                .iter()
+                .zip(&self.sorted_x[range.clone()])
+                .zip(&self.sorted_h[range])
+            {
+                let r2 = (xj - xi).norm_squared();
+                let rmax = half * (hi + hj);
+                dst[w] = j;
+                w += (r2 < rmax * rmax && j != i) as usize;
             }
-            // advance the multi-index
-            let mut a = 0;
+            out.truncate(len + w);
+            // advance the multi-index over the axes after the first
+            let mut a = 1;
             loop {
-                if a == D {
+                if a >= D {
                     return;
                 }
                 if cur[a] < hi_c[a] {
@@ -305,11 +370,21 @@ mod tests {
 
     fn check<const D: usize>(x: &[Vector<D>], h: &[f64]) {
         let mut cl = CellList::<D>::new();
-        cl.build(x, h, 2.0, x.len(), |_, _| true);
+        cl.build_all(x, h, 2.0, x.len());
+        let mut filtered = CellList::<D>::new();
+        filtered.build(x, h, 2.0, x.len(), |i, j| (i + j) % 3 != 0);
         for i in 0..x.len() {
             let mut got = cl.list.of(i).to_vec();
             got.sort_unstable();
-            assert_eq!(got, brute_force(x, h, 2.0, i), "particle {i}");
+            let expected = brute_force(x, h, 2.0, i);
+            assert_eq!(got, expected, "particle {i}");
+            let mut got = filtered.list.of(i).to_vec();
+            got.sort_unstable();
+            let kept: Vec<u32> = expected
+                .into_iter()
+                .filter(|&j| (i + j as usize) % 3 != 0)
+                .collect();
+            assert_eq!(got, kept, "particle {i}, filtered");
         }
     }
 

@@ -463,8 +463,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Particles closer than 1e-6 of their smoothing length are an input error.
     fn check_coincident(&mut self) -> Result<()> {
         let p = &self.model.particles;
-        self.cells
-            .build(&p.x, &p.h, K::SUPPORT, self.n_real, |_, _| true);
+        self.cells.build_all(&p.x, &p.h, K::SUPPORT, self.n_real);
         for i in 0..self.n_real {
             for &j in self.cells.list.of(i) {
                 let j = j as usize;
@@ -857,9 +856,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let parts_interact = control.parts_interact;
             let active = &p.active;
             let part = &p.part;
-            self.cells.build(&p.x, &p.h, K::SUPPORT, n, |i, j| {
-                active[i] && active[j] && (parts_interact || part[i] == part[j])
-            });
+            // the filter costs a call per pair: skip it when it would keep every pair
+            let one_part = part
+                .first()
+                .is_none_or(|&first| part.iter().all(|&q| q == first));
+            if active.iter().all(|&a| a) && (parts_interact || one_part) {
+                self.cells.build_all(&p.x, &p.h, K::SUPPORT, n);
+            } else {
+                self.cells.build(&p.x, &p.h, K::SUPPORT, n, |i, j| {
+                    active[i] && active[j] && (parts_interact || part[i] == part[j])
+                });
+            }
             self.pairs = self.cells.list.pairs();
         }
         let t2 = Instant::now();

@@ -119,7 +119,7 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
     let mut radius = 1.5 * spacing;
     for _ in 0..8 {
         let h = vec![radius; n];
-        cells.build(&x, &h, 1.0, n, |_, _| true);
+        cells.build_all(&x, &h, 1.0, n);
         for i in 0..n {
             for &j in cells.list.of(i) {
                 let r = (x[i] - x[j as usize]).norm();
@@ -201,7 +201,7 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
             }
         })
         .collect();
-    cells.build(&x, &h, CubicSpline::SUPPORT, n, |_, _| true);
+    cells.build_all(&x, &h, CubicSpline::SUPPORT, n);
     let mut nb = [f64::INFINITY, 0.0, 0.0];
     let mut sh = [f64::INFINITY, 0.0, f64::NEG_INFINITY];
     let mut interior = 0;
