@@ -44,6 +44,13 @@ pub trait Kernel: Send + Sync + 'static {
     fn dw_dr_over_r(r: f64, inv_r: f64, inv_h: f64, dim: usize) -> f64 {
         Self::dw_dr(r, 1.0 / inv_h, dim) * inv_r
     }
+
+    /// W(r, h) / W(s, h) (the artificial stress's f), for W(s, h) > 0. Equal to the quotient up to
+    /// round-off; kernels of the form θ(r/h)/h^D need no normalisation for it.
+    #[inline(always)]
+    fn w_ratio(r: f64, s: f64, h: f64, dim: usize) -> f64 {
+        Self::w(r, h, dim) / Self::w(s, h, dim)
+    }
 }
 
 /// The cubic B-spline kernel (LS-DYNA's default, `SPHKERN = 0`).
@@ -71,6 +78,19 @@ fn powi_dim(h: f64, dim: usize) -> f64 {
     }
 }
 
+/// θ(q) of the cubic spline, without its normalisation.
+#[inline(always)]
+fn cubic_theta(q: f64) -> f64 {
+    if q < 1.0 {
+        1.0 - 1.5 * q * q + 0.75 * q * q * q
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        0.25 * t * t * t
+    } else {
+        0.0
+    }
+}
+
 /// dθ/dq of the cubic spline.
 #[inline(always)]
 fn cubic_dtheta(q: f64) -> f64 {
@@ -90,16 +110,13 @@ impl Kernel for CubicSpline {
 
     #[inline(always)]
     fn w(r: f64, h: f64, dim: usize) -> f64 {
-        let q = r / h;
-        let theta = if q < 1.0 {
-            1.0 - 1.5 * q * q + 0.75 * q * q * q
-        } else if q < 2.0 {
-            let t = 2.0 - q;
-            0.25 * t * t * t
-        } else {
-            0.0
-        };
-        Self::normalisation(dim) * theta / powi_dim(h, dim)
+        Self::normalisation(dim) * cubic_theta(r / h) / powi_dim(h, dim)
+    }
+
+    #[inline(always)]
+    fn w_ratio(r: f64, s: f64, h: f64, _dim: usize) -> f64 {
+        let inv_h = 1.0 / h;
+        cubic_theta(r * inv_h) / cubic_theta(s * inv_h)
     }
 
     #[inline(always)]
@@ -221,6 +238,25 @@ mod tests {
             }
             assert_eq!(CubicSpline::dw_dr_over_r(0.0, 0.0, 1.0 / h, dim), 0.0);
             assert_eq!(CubicSpline::dw_dr_over_r(0.8, 1.0 / 0.8, 1.0 / h, dim), 0.0);
+        }
+    }
+
+    /// The ratio W(r)/W(s) without normalisation equals the quotient of the two kernel values.
+    #[test]
+    fn kernel_ratio_matches_the_quotient() {
+        let h = 0.37;
+        for dim in 1..=3 {
+            for &s in &[0.2, 0.37 / 1.2, 0.5] {
+                for &r in &[0.0, 1e-3, 0.1, 0.36, 0.38, 0.6, 0.73, 0.75] {
+                    let want = CubicSpline::w(r, h, dim) / CubicSpline::w(s, h, dim);
+                    let got = CubicSpline::w_ratio(r, s, h, dim);
+                    // near q = 2 the rounding of q is amplified by 3/(2 − q)
+                    assert!(
+                        (got - want).abs() <= 1e-12 * want.abs().max(1e-300),
+                        "dim {dim} r {r} s {s}: {got} vs {want}"
+                    );
+                }
+            }
         }
     }
 

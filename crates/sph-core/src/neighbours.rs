@@ -372,7 +372,7 @@ mod tests {
         let mut cl = CellList::<D>::new();
         cl.build_all(x, h, 2.0, x.len());
         let mut filtered = CellList::<D>::new();
-        filtered.build(x, h, 2.0, x.len(), |i, j| (i + j) % 3 != 0);
+        filtered.build(x, h, 2.0, x.len(), |i, j| !(i + j).is_multiple_of(3));
         for i in 0..x.len() {
             let mut got = cl.list.of(i).to_vec();
             got.sort_unstable();
@@ -382,7 +382,7 @@ mod tests {
             got.sort_unstable();
             let kept: Vec<u32> = expected
                 .into_iter()
-                .filter(|&j| (i + j as usize) % 3 != 0)
+                .filter(|&j| !(i + j as usize).is_multiple_of(3))
                 .collect();
             assert_eq!(got, kept, "particle {i}, filtered");
         }

@@ -212,6 +212,16 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     _kernel: PhantomData<K>,
 }
 
+/// Which pair loop [`Simulation`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PairLoop {
+    /// The fastest loop that is exact for the model.
+    Fastest,
+    /// The general loop (every term as a vector or tensor), the reference of the others.
+    #[cfg_attr(not(test), allow(dead_code))]
+    General,
+}
+
 /// The smallest time step any run accepts, as a fraction of its end time (a run never needs 1e12 steps).
 pub const MIN_DT_FRACTION_OF_END_TIME: f64 = 1e-12;
 
@@ -875,17 +885,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             self.summation_density();
         }
         if interacting {
+            self.fill_inverses();
             self.gradients();
         }
         let gravity = self.model.gravity_at(self.time);
         if interacting {
-            // a model without deviatoric stress (inviscid fluids only) runs the loop that reads no
-            // stress tensors: σ = −p I exactly, so the results are bit for bit the same
-            if self.solid || self.viscous {
-                self.interactions::<true>();
-            } else {
-                self.interactions::<false>();
-            }
+            self.pair_loop(PairLoop::Fastest);
         } else {
             for r in self.rates.iter_mut() {
                 *r = Rate {
@@ -902,6 +907,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
         }
         self.times.interactions += t2.elapsed();
+    }
+
+    /// 1/h and 1/ρ of every particle and ghost, for the pair loops.
+    fn fill_inverses(&mut self) {
+        let p = &self.model.particles;
+        self.inv_h.clear();
+        self.inv_h.extend(p.h.iter().map(|&h| 1.0 / h));
+        self.inv_rho.clear();
+        self.inv_rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
     }
 
     /// Mirrors every particle within the support of each plane (ghosts of ghosts at corners).
@@ -966,6 +980,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let list = &self.cells.list;
         let p = &self.model.particles;
         let parts = &self.model.parts;
+        let (inv_h, inv_rho) = (&self.inv_h, &self.inv_rho);
         let mut out = std::mem::take(&mut self.gradient_out);
         out.clear();
         out.resize(
@@ -986,8 +1001,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let hi = p.h[i];
                 let grad = |j: usize| {
                     let xij = xi - p.x[j];
-                    let h = if symmetric { 0.5 * (hi + p.h[j]) } else { hi };
-                    K::gradient(&xij, xij.norm(), h)
+                    let r = xij.norm();
+                    let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
+                    let inv_h = if symmetric {
+                        1.0 / (0.5 * (hi + p.h[j]))
+                    } else {
+                        inv_h[i]
+                    };
+                    xij * K::dw_dr_over_r(r, inv_r, inv_h, D)
                 };
                 let part = &parts[p.part[i]];
                 let material = &part.material;
@@ -1000,7 +1021,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 if renorm || needs_l {
                     for &j in list.of(i) {
                         let j = j as usize;
-                        let gt = grad(j).transpose() * (p.mass[j] / p.rho[j]);
+                        let gt = grad(j).transpose() * (p.mass[j] * inv_rho[j]);
                         if renorm {
                             m += (p.x[j] - xi) * gt;
                         }
@@ -1116,14 +1137,120 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.summed = rho;
     }
 
+    /// Runs the pair loop: the fastest one that is exact for the model, or the general one.
+    fn pair_loop(&mut self, choice: PairLoop) {
+        let plain = !(self.solid || self.viscous);
+        let scalar = plain && !self.model.control.iform.is_renormalised() && !self.artificial;
+        match choice {
+            PairLoop::Fastest if scalar => self.interactions_plain_fluid(),
+            PairLoop::Fastest if plain => self.interactions::<false>(),
+            _ => self.interactions::<true>(),
+        }
+    }
+
+    /// The pair loop of [`Self::interactions`] for the commonest model: stress −p I only, the plain kernel
+    /// gradient (IFORM 0, 2, 5) and no artificial stress. Every pair vector is then xᵢⱼ times a scalar
+    /// (∇ᵢWᵢⱼ = xᵢⱼ Fᵢ with Fᵢ = W′(r, hᵢ)/r), so the loop works on scalars and multiplies by xᵢⱼ once per
+    /// sum: the same terms as the general loop, equal to round-off.
+    fn interactions_plain_fluid(&mut self) {
+        // 1/h and 1/ρ of the evaluation (filled before the gradient pass)
+        let p = &self.model.particles;
+        let (inv_h, inv_rho) = (&self.inv_h, &self.inv_rho);
+        let list = &self.cells.list;
+        let form = self.model.control.iform.base();
+        let visc = self.model.control.viscosity;
+        let gravity = self.model.gravity_at(self.time);
+        let n = self.n_real;
+        let walls = self.walls;
+        let ghost_wall = &self.ghost_wall;
+        self.rates[..n]
+            .par_iter_mut()
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(i, out)| {
+                let xi = p.x[i];
+                let vi = p.v[i];
+                let hi = p.h[i];
+                let rhoi = p.rho[i];
+                let inv_rhoi = inv_rho[i];
+                let pi_ = p.p[i];
+                let ci = p.c[i];
+                // Σ xᵢⱼ × (pressure and viscous scalar), kept apart from the wall pairs' share
+                let mut a = Vector::<D>::zeros();
+                let mut drho = 0.0;
+                let mut de = 0.0;
+                let mut div_v = 0.0;
+                let mut mu_max: f64 = 0.0;
+                for &j in list.of(i) {
+                    let j = j as usize;
+                    let xij = xi - p.x[j];
+                    let r2 = xij.norm_squared();
+                    let r = r2.sqrt();
+                    let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
+                    let vij = vi - p.v[j];
+                    let vr = vij.dot(&xij);
+                    let hj = p.h[j];
+                    let h_bar = 0.5 * (hi + hj);
+                    let mj = p.mass[j];
+                    let inv_rhoj = inv_rho[j];
+                    let (fi, fj) = match form {
+                        Iform::Symmetric => {
+                            let f = K::dw_dr_over_r(r, inv_r, 1.0 / h_bar, D);
+                            (f, f)
+                        }
+                        _ => (
+                            K::dw_dr_over_r(r, inv_r, inv_h[i], D),
+                            K::dw_dr_over_r(r, inv_r, inv_h[j], D),
+                        ),
+                    };
+                    // φᵢ = −pᵢ ∇ᵢW / ρᵢ² (or / ρᵢρⱼ for IFORM 5) = xᵢⱼ qᵢ Fᵢ, the same for j
+                    let (qi, qj) = match form {
+                        Iform::Fluid => {
+                            let f = inv_rhoi * inv_rhoj;
+                            (-pi_ * f, -p.p[j] * f)
+                        }
+                        _ => (
+                            -pi_ * (inv_rhoi * inv_rhoi),
+                            -p.p[j] * (inv_rhoj * inv_rhoj),
+                        ),
+                    };
+                    let s = qi * fi + qj * fj;
+                    let pulls_to_wall =
+                        walls && j >= n && ghost_wall[j - n].is_some_and(|w| s * xij.dot(&w) < 0.0);
+                    let mut scale = 0.0;
+                    if !pulls_to_wall {
+                        scale = s * mj;
+                        de -= mj * qi * fi * vr;
+                    }
+                    let vg = fi * vr;
+                    drho += match form {
+                        Iform::Fluid => rhoi * mj * inv_rhoj * vg,
+                        _ => mj * vg,
+                    };
+                    div_v -= mj * inv_rhoj * vg;
+                    if vr < 0.0 {
+                        let (pi, mu) =
+                            visc.pi(vr, r2, h_bar, 0.5 * (ci + p.c[j]), 0.5 * (rhoi + p.rho[j]));
+                        let f_bar = 0.5 * (fi + fj);
+                        scale -= f_bar * mj * pi;
+                        de += 0.5 * mj * pi * f_bar * vr;
+                        mu_max = mu_max.max(mu.abs());
+                    }
+                    a += xij * scale;
+                }
+                out.a = a + gravity;
+                out.drho = drho;
+                out.de = de;
+                out.div_v = div_v;
+                out.mu_max = mu_max;
+            });
+    }
+
     /// The gather pass: each real particle sums the pair terms of its neighbours. `DEVIATORIC = false` is
     /// only for models whose deviatoric stress is zero everywhere: σ·t is then −p t.
     fn interactions<const DEVIATORIC: bool>(&mut self) {
+        // 1/h and 1/ρ of the evaluation (filled before the gradient pass)
         let p = &self.model.particles;
-        self.inv_h.clear();
-        self.inv_h.extend(p.h.iter().map(|&h| 1.0 / h));
-        self.inv_rho.clear();
-        self.inv_rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
         let (inv_h, inv_rho) = (&self.inv_h, &self.inv_rho);
         let list = &self.cells.list;
         let renorm = self.model.control.iform.is_renormalised();
@@ -1219,7 +1346,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         let rsum = grads[i].art + grads[j].art;
                         if rsum != Tensor::<D>::zeros() {
                             let dp = 0.5 * (spacing[i] + spacing[j]);
-                            let f = K::w(r, h_bar, D) / K::w(dp, h_bar, D);
+                            let f = K::w_ratio(r, dp, h_bar, D);
                             let nn = 0.5 * (n_i + parts[p.part[j]].section.artificial_stress_n);
                             let fnn = if nn == 4.0 {
                                 (f * f) * (f * f)
@@ -1252,5 +1379,132 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 out.div_v = div_v;
                 out.mu_max = mu_max;
             });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eos::{Eos, IdealGas};
+    use crate::{Control, Material, NullMaterial, Part, Particles, Section, SymmetryPlane};
+
+    /// Two gas blocks of different density and smoothing length running into each other (the artificial
+    /// viscosity acts) next to a rigid wall (ghosts, the wall-pair rule), a few steps in.
+    fn colliding_blocks<const D: usize>(iform: Iform) -> Simulation<D> {
+        let d = 0.05;
+        let mut p = Particles::<D>::new();
+        let mut id = 1;
+        let layers = if D == 3 { 4 } else { 1 };
+        for (part, x0, nx, rho, vx, h) in [(0, 0.0, 8, 1.0, 1.0, 1.2), (1, 0.42, 6, 2.0, -0.6, 1.5)]
+        {
+            for i in 0..nx {
+                for j in 0..8 {
+                    for k in 0..layers {
+                        let mut x = Vector::<D>::zeros();
+                        x[0] = x0 + (i as f64 + 0.5) * d;
+                        x[1] = (j as f64 + 0.5) * d;
+                        if D == 3 {
+                            x[2] = (k as f64 + 0.5) * d;
+                        }
+                        p.push(
+                            id,
+                            part,
+                            x,
+                            rho * d.powi(D as i32),
+                            rho,
+                            h * d * (1.0 + 0.01 * (id % 7) as f64),
+                        );
+                        let q = p.len() - 1;
+                        p.v[q][0] = vx;
+                        p.v[q][1] = -0.3 + 0.05 * (id % 5) as f64;
+                        p.e[q] = (1.0 + 0.1 * (id % 3) as f64) / (0.4 * rho);
+                        id += 1;
+                    }
+                }
+            }
+        }
+        let part = |id: u32, rho0: f64| Part {
+            id,
+            name: format!("block {id}"),
+            material: Material::Null(NullMaterial {
+                rho0,
+                pc: f64::NEG_INFINITY,
+                mu: 0.0,
+                eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
+            }),
+            section: Section::default(),
+        };
+        let mut head = Vector::<D>::zeros();
+        head[1] = 1.0;
+        let model = Model {
+            particles: p,
+            parts: vec![part(1, 1.0), part(2, 2.0)],
+            control: Control {
+                iform,
+                end_time: 1.0,
+                viscosity: crate::monaghan_viscosity::MonaghanViscosity {
+                    alpha: 1.0,
+                    beta: 2.0,
+                },
+                ..Control::default()
+            },
+            planes: vec![SymmetryPlane::rigid_wall(Vector::<D>::zeros(), head).expect("plane")],
+            gravity: Vector::<D>::zeros(),
+            gravity_curve: vec![],
+        };
+        let mut sim = Simulation::<D>::new(model).expect("valid model");
+        for _ in 0..5 {
+            sim.step().expect("step");
+        }
+        sim
+    }
+
+    fn same_rates<const D: usize>(iform: Iform) {
+        let mut sim = colliding_blocks::<D>(iform);
+        assert!(sim.n_ghosts() > 0 && sim.walls);
+        sim.fill_inverses();
+        sim.pair_loop(PairLoop::General);
+        let general = sim.rates.clone();
+        sim.pair_loop(PairLoop::Fastest);
+        let fastest = sim.rates.clone();
+        let n = sim.n_real;
+        let scale = |f: &dyn Fn(&Rate<D>) -> f64| {
+            general[..n].iter().map(|r| f(r).abs()).fold(0.0, f64::max)
+        };
+        type Field<'a, const D: usize> = (&'a str, &'a dyn Fn(&Rate<D>) -> f64);
+        let fields: [Field<D>; 5] = [
+            ("|a|", &|r| r.a.norm()),
+            ("drho", &|r| r.drho),
+            ("de", &|r| r.de),
+            ("div v", &|r| r.div_v),
+            ("mu max", &|r| r.mu_max),
+        ];
+        for (name, f) in fields {
+            let s = scale(f);
+            assert!(
+                s > 0.0,
+                "{name} is zero everywhere: the test exercises nothing"
+            );
+            for i in 0..n {
+                let diff = if name == "|a|" {
+                    (general[i].a - fastest[i].a).norm()
+                } else {
+                    (f(&general[i]) - f(&fastest[i])).abs()
+                };
+                assert!(
+                    diff <= 1e-13 * s,
+                    "{iform:?} {name} of particle {i}: {diff:e} of {s:e}"
+                );
+            }
+        }
+    }
+
+    /// The scalar pair loop of the plain fluid forms gives the general loop's rates to round-off.
+    #[test]
+    fn plain_fluid_pair_loop_matches_the_general_one() {
+        for iform in [Iform::Standard, Iform::Symmetric, Iform::Fluid] {
+            same_rates::<2>(iform);
+            same_rates::<3>(iform);
+        }
     }
 }

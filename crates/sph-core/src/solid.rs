@@ -109,6 +109,20 @@ pub fn artificial_stress<const D: usize>(sigma: &Tensor<D>, rho: f64, epsilon: f
     if epsilon == 0.0 {
         return Tensor::<D>::zeros();
     }
+    // no eigen-decomposition where no principal stress can be tensile: by Gershgorin's theorem every
+    // eigenvalue is at most the largest σₐₐ + Σ_{b≠a} |σₐᵦ| (a body under compression, or at rest)
+    let bound = (0..D)
+        .map(|a| {
+            sigma[(a, a)]
+                + (0..D)
+                    .filter(|&b| b != a)
+                    .map(|b| sigma[(a, b)].abs())
+                    .sum::<f64>()
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    if bound <= 0.0 {
+        return Tensor::<D>::zeros();
+    }
     // in a zero-padded 3×3 (nalgebra's eigen solver needs a fixed size); the padding adds zero
     // eigenvalues, which are not tensile
     let m = nalgebra::Matrix3::from_fn(|a, b| if a < D && b < D { sigma[(a, b)] } else { 0.0 });
@@ -402,6 +416,29 @@ mod tests {
     }
 
     /// The returned stress lies exactly on the (moved) yield surface, along the trial direction.
+    /// Rₐ = −ε σₐ/ρ² on the tensile principal directions only: a compressed state (with shear) has none, and
+    /// a state whose diagonal is compressive but whose shear makes one principal stress tensile has it.
+    #[test]
+    fn artificial_stress_acts_on_tensile_principal_stresses_only() {
+        let (rho, eps) = (2.0, 0.3);
+        let compressed = Matrix2::new(-3.0, 1.0, 1.0, -2.0);
+        assert_eq!(artificial_stress(&compressed, rho, eps), Matrix2::zeros());
+        assert_eq!(
+            artificial_stress(&Matrix3::<f64>::zeros(), rho, eps),
+            Matrix3::zeros()
+        );
+        // eigenvalues 1 (along (1, 1)/√2) and −3
+        let sheared = Matrix2::new(-1.0, 2.0, 2.0, -1.0);
+        let r = artificial_stress(&sheared, rho, eps);
+        let want = Matrix2::new(0.5, 0.5, 0.5, 0.5) * (-eps * 1.0 / (rho * rho));
+        assert!((r - want).norm() < 1e-14, "{r} vs {want}");
+        // uniaxial tension in 3-D
+        let tension = Matrix3::new(4.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+        let r = artificial_stress(&tension, rho, eps);
+        assert!((r[(0, 0)] + eps * 4.0 / (rho * rho)).abs() < 1e-14);
+        assert!(r[(1, 1)].abs() < 1e-14 && r[(2, 2)].abs() < 1e-14);
+    }
+
     #[test]
     fn radial_return_lands_on_the_yield_surface() {
         let g = 200e9 / (2.0 * 1.3);
