@@ -20,6 +20,9 @@ pub struct Measured {
     pub phases: [f64; 4],
     /// Heap allocations made by the timed steps (0 where the binary does not count them).
     pub allocations: u64,
+    /// Neighbour-list builds in the timed steps (the lists are reused while the particles stay within the
+    /// skin; a case name ending in `+rebuild` sets the skin to 0, so every step builds).
+    pub builds: u64,
 }
 
 impl Measured {
@@ -31,7 +34,7 @@ impl Measured {
     /// One JSON line.
     pub fn json(&self, threads: usize) -> String {
         format!(
-            "{{\"case\":\"{}\",\"particles\":{},\"threads\":{threads},\"steps\":{},\"seconds\":{:.4},\"particle_steps_per_second\":{:.0},\"pairs_per_second\":{:.0},\"bytes_per_particle\":{:.0},\"neighbours\":{:.3},\"interactions\":{:.3},\"update\":{:.3},\"eos_ghosts\":{:.3},\"allocations_per_step\":{:.2}}}",
+            "{{\"case\":\"{}\",\"particles\":{},\"threads\":{threads},\"steps\":{},\"seconds\":{:.4},\"particle_steps_per_second\":{:.0},\"pairs_per_second\":{:.0},\"bytes_per_particle\":{:.0},\"neighbours\":{:.3},\"interactions\":{:.3},\"update\":{:.3},\"eos_ghosts\":{:.3},\"allocations_per_step\":{:.2},\"list_builds_per_step\":{:.2}}}",
             self.case,
             self.particles,
             self.steps,
@@ -44,6 +47,7 @@ impl Measured {
             self.phases[2],
             self.phases[3],
             self.allocations as f64 / self.steps.max(1) as f64,
+            self.builds as f64 / self.steps.max(1) as f64,
         )
     }
 }
@@ -123,7 +127,8 @@ pub fn measure(
     steps: usize,
     allocations: &dyn Fn() -> u64,
 ) -> Result<Measured, String> {
-    let text = case_json(name, n).ok_or_else(|| format!("no benchmark case `{name}`"))?;
+    let base = name.strip_suffix("+rebuild").unwrap_or(name);
+    let text = case_json(base, n).ok_or_else(|| format!("no benchmark case `{name}`"))?;
     let loaded = saved_case(&text, Path::new("bench.json")).map_err(|e| e.to_string())?;
     match loaded.case.control.idim {
         2 => run::<2>(name, &loaded, steps, allocations),
@@ -139,6 +144,9 @@ fn run<const D: usize>(
 ) -> Result<Measured, String> {
     let model = build_model::<D>(loaded).map_err(|e| e.to_string())?.model;
     let mut sim = Simulation::<D>::new(model).map_err(|e| e.to_string())?;
+    if name.ends_with("+rebuild") {
+        sim.set_neighbour_skin(0.0);
+    }
     // two warm-up steps: the first sizes the neighbour lists and ghosts, the second the buffers of the
     // cell sort (which starts at step 1)
     sim.step().map_err(|e| e.to_string())?;
@@ -146,6 +154,7 @@ fn run<const D: usize>(
     let before = sim.phase_times();
     let mut pairs = 0usize;
     let allocated = allocations();
+    let builds = sim.neighbour_builds();
     let t0 = Instant::now();
     for _ in 0..steps {
         sim.step().map_err(|e| e.to_string())?;
@@ -153,6 +162,7 @@ fn run<const D: usize>(
     }
     let seconds = t0.elapsed().as_secs_f64();
     let allocated = allocations() - allocated;
+    let builds = sim.neighbour_builds() - builds;
     let after = sim.phase_times();
     let d = |a: std::time::Duration, b: std::time::Duration| (a - b).as_secs_f64();
     Ok(Measured {
@@ -169,5 +179,6 @@ fn run<const D: usize>(
             d(after.eos_ghosts, before.eos_ghosts),
         ],
         allocations: allocated,
+        builds,
     })
 }

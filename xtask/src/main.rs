@@ -122,7 +122,11 @@ fn bench() -> Result<(), String> {
     for (case, ns, reference) in &cases {
         for &n in ns {
             let steps = (2_000_000 / n).clamp(5, 50);
-            for threads in ["1", "2"] {
+            // with the lists' skin on 1 and 2 threads, and on 1 thread with lists rebuilt every step (the
+            // timed steps start near rest, where the lists are rarely rebuilt: the second line bounds a
+            // developed flow's neighbour cost)
+            for (threads, variant) in [("1", ""), ("2", ""), ("1", "+rebuild")] {
+                let case = format!("{case}{variant}");
                 eprintln!("$ RAYON_NUM_THREADS={threads} throughput {case} {n} {steps}");
                 let out = Command::new(&exe)
                     .args([case.to_string(), n.to_string(), steps.to_string()])
@@ -141,13 +145,14 @@ fn bench() -> Result<(), String> {
                 let phases = ["neighbours", "interactions", "update", "eos_ghosts"].map(&f);
                 let total: f64 = phases.iter().sum::<f64>().max(1e-300);
                 rows.push(format!(
-                    "| {case} | {} | {threads} | {} | {:.3e} | {:.3e} | {:.0} | {:.2} | {:.0} / {:.0} / {:.0} / {:.0} | {reference} |",
+                    "| {case} | {} | {threads} | {} | {:.3e} | {:.3e} | {:.0} | {:.2} | {:.2} | {:.0} / {:.0} / {:.0} / {:.0} | {reference} |",
                     f("particles"),
                     f("steps"),
                     f("particle_steps_per_second"),
                     f("pairs_per_second"),
                     f("bytes_per_particle"),
                     f("allocations_per_step"),
+                    f("list_builds_per_step"),
                     100.0 * phases[0] / total,
                     100.0 * phases[1] / total,
                     100.0 * phases[2] / total,
@@ -211,11 +216,15 @@ fn bench() -> Result<(), String> {
          particle count (at 10⁴ particles the program itself dominates). Allocations per step: heap \
          allocations and reallocations counted by the benchmark binary's global allocator (`stats_alloc`) \
          over the timed steps; a step allocates only when a buffer must grow past every earlier step's size \
-         (more neighbours or ghosts than ever before), which a body that compresses does a few times.\n\n",
+         (more neighbours or ghosts than ever before), which a body that compresses does a few times. List \
+         builds per step: the neighbour lists carry a skin of a tenth of the support and are rebuilt only when a \
+         particle has moved (or its h grown) by more than the skin allows, and refined to the exact pairs at \
+         every step; the timed steps start near rest, so the `+rebuild` lines (skin 0, lists built at every \
+         step) bound the cost in a developed flow.\n\n",
         if large { " --large" } else { "" },
         machine()
     );
-    md.push_str("| case | particles | threads | steps | particle-steps/s | pairs/s | bytes/particle | allocations/step | % neighbours / interactions / update / EOS+ghosts | reference |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    md.push_str("| case | particles | threads | steps | particle-steps/s | pairs/s | bytes/particle | allocations/step | list builds/step | % neighbours / interactions / update / EOS+ghosts | reference |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         md.push_str(&r);
         md.push('\n');

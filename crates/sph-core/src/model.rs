@@ -63,7 +63,8 @@ pub struct Part {
 pub struct Control {
     /// IFORM: particle approximation.
     pub iform: Iform,
-    /// NCBS: number of steps between sorts of the particles by cell (memory locality).
+    /// NCBS: least number of steps between sorts of the particles by cell (memory locality); a sort waits for
+    /// the next rebuild of the neighbour lists (which it would discard).
     pub ncbs: u32,
     /// NNEI: expected neighbours per particle, sizes the first allocation only.
     pub nnei: usize,

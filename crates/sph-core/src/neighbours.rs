@@ -8,6 +8,10 @@
 //! the number of threads. There is no fixed neighbour limit: the arrays grow as needed and are reused.
 //! Each block of 512 query particles writes into its own reused buffer; the buffers are joined in order.
 //!
+//! With a skin ([`CellList::set_skin`]) a build makes Verlet lists of the pairs within the range plus the
+//! skin, and [`CellList::refine`] turns them into the exact lists of the current positions with one distance
+//! test per listed pair, at every step until the particles have moved too far for the skin.
+//!
 //! The binning keeps a copy of the positions and smoothing lengths in cell order, so the candidates of a row
 //! of 5 cells along the first axis (contiguous in that order) are read from contiguous memory; the distance
 //! test writes every candidate and advances the write position only for a neighbour, so it has no
@@ -52,6 +56,49 @@ impl NeighbourList {
 
 const BLOCK: usize = 512;
 
+/// Fills `out` with the lists of `n_query` particles, `fill(i, buf)` appending the neighbours of i: in parallel
+/// over blocks of particles, each block into its own reused buffer, then joined in block order (so the lists
+/// do not depend on the number of threads).
+fn gather<F>(
+    scratch: &mut Vec<Vec<u32>>,
+    counts: &mut Vec<usize>,
+    n_query: usize,
+    out: &mut NeighbourList,
+    fill: F,
+) where
+    F: Fn(usize, &mut Vec<u32>) + Sync,
+{
+    let n_blocks = n_query.div_ceil(BLOCK);
+    scratch.resize_with(n_blocks.max(scratch.len()), Vec::new);
+    counts.clear();
+    counts.resize(n_query, 0);
+    scratch[..n_blocks]
+        .par_iter_mut()
+        .zip(counts.par_chunks_mut(BLOCK))
+        .enumerate()
+        .for_each(|(b, (buf, cnt))| {
+            buf.clear();
+            for (k, c) in cnt.iter_mut().enumerate() {
+                let before = buf.len();
+                fill(b * BLOCK + k, buf);
+                *c = buf.len() - before;
+            }
+        });
+    out.offsets.clear();
+    out.offsets.reserve(n_query + 1);
+    out.offsets.push(0);
+    let mut total = 0;
+    for &c in counts.iter() {
+        total += c;
+        out.offsets.push(total);
+    }
+    out.indices.clear();
+    out.indices.reserve(total);
+    for buf in &scratch[..n_blocks] {
+        out.indices.extend_from_slice(buf);
+    }
+}
+
 /// Cells per support length.
 const SUBDIVISION: usize = 2;
 
@@ -62,6 +109,8 @@ pub struct CellList<const D: usize> {
     cell_size: f64,
     /// How many cells along each axis a neighbour can be away.
     reach: usize,
+    /// The margin added to every pair's range (a Verlet skin; 0 by default).
+    skin: f64,
     dims: [usize; D],
     cell_of: Vec<usize>,
     cell_start: Vec<usize>,
@@ -71,8 +120,10 @@ pub struct CellList<const D: usize> {
     sorted_h: Vec<f64>,
     counts: Vec<usize>,
     scratch: Vec<Vec<u32>>,
-    /// The neighbour lists of the last build.
+    /// The neighbour lists of the last build (or refinement).
     pub list: NeighbourList,
+    /// The Verlet lists of the last build with a skin.
+    verlet: NeighbourList,
 }
 
 impl<const D: usize> Default for CellList<D> {
@@ -88,6 +139,7 @@ impl<const D: usize> CellList<D> {
             origin: [0.0; D],
             cell_size: 1.0,
             reach: 1,
+            skin: 0.0,
             dims: [1; D],
             cell_of: Vec::new(),
             cell_start: Vec::new(),
@@ -97,7 +149,14 @@ impl<const D: usize> CellList<D> {
             counts: Vec::new(),
             scratch: Vec::new(),
             list: NeighbourList::default(),
+            verlet: NeighbourList::default(),
         }
+    }
+
+    /// Lists, from the next build on, every pair within `support · (hᵢ + hⱼ)/2 + skin` (a Verlet skin: the lists
+    /// stay complete while no particle has moved more than half the skin). `skin` must be finite and ≥ 0.
+    pub fn set_skin(&mut self, skin: f64) {
+        self.skin = if skin.is_finite() { skin.max(0.0) } else { 0.0 };
     }
 
     /// Reserves room for `n` particles with about `nnei` neighbours each (at most 1024 each: it is a hint,
@@ -131,60 +190,79 @@ impl<const D: usize> CellList<D> {
         F: Fn(usize, usize) -> bool + Sync,
     {
         self.bin(x, h, support);
-        let n_blocks = n_query.div_ceil(BLOCK);
-        // One pass: each block of query particles fills its own reused buffer, then the buffers are
-        // concatenated in block order (so the lists do not depend on the number of threads).
         let mut scratch = std::mem::take(&mut self.scratch);
-        scratch.resize_with(n_blocks.max(scratch.len()), Vec::new);
         let mut counts = std::mem::take(&mut self.counts);
-        counts.clear();
-        counts.resize(n_query, 0);
+        // without a skin the lists are the exact ones; with one they are the Verlet lists, which
+        // [`Self::refine`] turns into the exact ones
+        let mut out = if self.skin > 0.0 {
+            std::mem::take(&mut self.verlet)
+        } else {
+            std::mem::take(&mut self.list)
+        };
         {
             let this = &*self;
-            scratch[..n_blocks]
-                .par_iter_mut()
-                .zip(counts.par_chunks_mut(BLOCK))
-                .enumerate()
-                .for_each(|(b, (buf, cnt))| {
-                    buf.clear();
-                    for (k, c) in cnt.iter_mut().enumerate() {
-                        let i = b * BLOCK + k;
-                        let before = buf.len();
-                        this.visit(x[i], h[i], support, i, buf);
-                        if let Some(keep) = &keep {
-                            let mut w = before;
-                            for r in before..buf.len() {
-                                let j = buf[r];
-                                if keep(i, j as usize) {
-                                    buf[w] = j;
-                                    w += 1;
-                                }
-                            }
-                            buf.truncate(w);
+            gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
+                let before = buf.len();
+                this.visit(x[i], h[i], support, i, buf);
+                if let Some(keep) = &keep {
+                    let mut w = before;
+                    for r in before..buf.len() {
+                        let j = buf[r];
+                        if keep(i, j as usize) {
+                            buf[w] = j;
+                            w += 1;
                         }
-                        *c = buf.len() - before;
                     }
-                });
+                    buf.truncate(w);
+                }
+            });
         }
-        let mut offsets = std::mem::take(&mut self.list.offsets);
-        offsets.clear();
-        offsets.reserve(n_query + 1);
-        offsets.push(0);
-        let mut total = 0;
-        for &c in &counts {
-            total += c;
-            offsets.push(total);
+        if self.skin > 0.0 {
+            self.verlet = out;
+        } else {
+            self.list = out;
         }
-        let mut indices = std::mem::take(&mut self.list.indices);
-        indices.clear();
-        indices.reserve(total);
-        for buf in &scratch[..n_blocks] {
-            indices.extend_from_slice(buf);
-        }
-        self.counts = counts;
         self.scratch = scratch;
-        self.list.offsets = offsets;
-        self.list.indices = indices;
+        self.counts = counts;
+    }
+
+    /// The lists of pairs within `support · (hᵢ + hⱼ)/2` now, from the Verlet lists of the last build with a
+    /// skin, keeping only neighbours j with `interacts[j]`, in the Verlet lists' order. Without a skin the
+    /// last build's lists are exact already and are kept as they are.
+    pub fn refine(&mut self, x: &[Vector<D>], h: &[f64], support: f64, interacts: &[bool]) {
+        if self.skin <= 0.0 {
+            return;
+        }
+        let half = 0.5 * support;
+        let n_query = self.verlet.len();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let mut counts = std::mem::take(&mut self.counts);
+        let mut out = std::mem::take(&mut self.list);
+        let verlet = &self.verlet;
+        gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
+            let candidates = verlet.of(i);
+            let len = buf.len();
+            buf.resize(len + candidates.len(), 0);
+            let dst = &mut buf[len..];
+            let (xi, hi) = (x[i], h[i]);
+            let mut w = 0;
+            for &j in candidates {
+                let k = j as usize;
+                let r2 = (x[k] - xi).norm_squared();
+                let rmax = half * (hi + h[k]);
+                dst[w] = j;
+                w += (r2 < rmax * rmax && interacts[k]) as usize;
+            }
+            buf.truncate(len + w);
+        });
+        self.list = out;
+        self.scratch = scratch;
+        self.counts = counts;
+    }
+
+    /// The Verlet lists of the last build with a skin (pairs within the range plus the skin).
+    pub fn verlet_list(&self) -> &NeighbourList {
+        &self.verlet
     }
 
     /// Counting sort of all particles into cells.
@@ -199,7 +277,7 @@ impl<const D: usize> CellList<D> {
             }
         }
         let h_max = h.iter().cloned().fold(0.0_f64, f64::max);
-        let range = support * h_max;
+        let range = support * h_max + self.skin;
         // cells of half the largest support (a little more, so that round-off in the cell coordinates
         // cannot put a neighbour three cells away): the 5^D cells around a particle cover less volume than
         // the 3^D cells of a full support, so fewer candidates are tested
@@ -302,6 +380,7 @@ impl<const D: usize> CellList<D> {
             hi_c[a] = (c[a] + self.reach).min(self.dims[a] - 1);
         }
         let half = 0.5 * support;
+        let skin = self.skin;
         let i = i as u32;
         // the rows of cells along the first axis, each one contiguous range of the cell order; the other
         // axes iterate over the box lo..=hi_c, last axis outermost
@@ -323,7 +402,7 @@ impl<const D: usize> CellList<D> {
                 .zip(&self.sorted_h[range])
             {
                 let r2 = (xj - xi).norm_squared();
-                let rmax = half * (hi + hj);
+                let rmax = half * (hi + hj) + skin;
                 dst[w] = j;
                 w += (r2 < rmax * rmax && j != i) as usize;
             }
@@ -352,10 +431,21 @@ impl<const D: usize> CellList<D> {
 
 /// The test oracle: every j ≠ i with `|xᵢ − xⱼ| < support · (hᵢ + hⱼ)/2`, in increasing j.
 pub fn brute_force<const D: usize>(x: &[Vector<D>], h: &[f64], support: f64, i: usize) -> Vec<u32> {
+    brute_force_with_skin(x, h, support, 0.0, i)
+}
+
+/// [`brute_force`] with a skin: every j ≠ i with `|xᵢ − xⱼ| < support · (hᵢ + hⱼ)/2 + skin`.
+pub fn brute_force_with_skin<const D: usize>(
+    x: &[Vector<D>],
+    h: &[f64],
+    support: f64,
+    skin: f64,
+    i: usize,
+) -> Vec<u32> {
     (0..x.len())
         .filter(|&j| {
             j != i && {
-                let rmax = support * 0.5 * (h[i] + h[j]);
+                let rmax = support * 0.5 * (h[i] + h[j]) + skin;
                 (x[j] - x[i]).norm_squared() < rmax * rmax
             }
         })
@@ -422,6 +512,57 @@ mod tests {
         }
         let h: Vec<f64> = (0..x.len()).map(|_| 0.02 + 0.05 * lcg(&mut s)).collect();
         check(&x, &h);
+    }
+
+    #[test]
+    fn a_skin_lists_the_pairs_within_the_range_plus_the_skin() {
+        let mut s = 11;
+        let x: Vec<Vector<3>> = (0..300)
+            .map(|_| Vector::<3>::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)))
+            .collect();
+        let h: Vec<f64> = (0..x.len()).map(|_| 0.04 + 0.03 * lcg(&mut s)).collect();
+        for skin in [0.0, 0.013, 0.2] {
+            let mut cl = CellList::<3>::new();
+            cl.set_skin(skin);
+            cl.build_all(&x, &h, 2.0, x.len());
+            let verlet = if skin > 0.0 {
+                cl.verlet_list()
+            } else {
+                &cl.list
+            };
+            for i in 0..x.len() {
+                let mut got = verlet.of(i).to_vec();
+                got.sort_unstable();
+                assert_eq!(
+                    got,
+                    brute_force_with_skin(&x, &h, 2.0, skin, i),
+                    "skin {skin}, particle {i}"
+                );
+            }
+            // the particles move by less than half the skin, some are excluded: the refined lists are the
+            // exact lists of the new positions
+            let moved: Vec<Vector<3>> = x
+                .iter()
+                .map(|p| {
+                    p + Vector::<3>::new(lcg(&mut s) - 0.5, lcg(&mut s) - 0.5, lcg(&mut s) - 0.5)
+                        * skin
+                        * 0.5
+                })
+                .collect();
+            let interacts: Vec<bool> = (0..x.len()).map(|j| j % 7 != 3).collect();
+            cl.refine(&moved, &h, 2.0, &interacts);
+            if skin > 0.0 {
+                for i in 0..x.len() {
+                    let mut got = cl.list.of(i).to_vec();
+                    got.sort_unstable();
+                    let want: Vec<u32> = brute_force(&moved, &h, 2.0, i)
+                        .into_iter()
+                        .filter(|&j| interacts[j as usize])
+                        .collect();
+                    assert_eq!(got, want, "skin {skin}, particle {i}, refined");
+                }
+            }
+        }
     }
 
     #[test]

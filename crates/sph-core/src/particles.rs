@@ -129,6 +129,28 @@ impl<const D: usize> Particles<D> {
         self.neighbours.push(0);
     }
 
+    /// Overwrites particle `g` (an image made by [`Self::push_image`]) with the image of particle `k` at
+    /// `x`, `v`, `s`: the same fields as `push_image` copies, so a refreshed ghost equals a new one.
+    pub fn set_image(&mut self, g: usize, k: usize, x: Vector<D>, v: Vector<D>, s: Tensor<D>) {
+        self.x[g] = x;
+        self.v[g] = v;
+        self.mass[g] = self.mass[k];
+        self.rho[g] = self.rho[k];
+        self.e[g] = self.e[k];
+        self.h[g] = self.h[k];
+        self.h0[g] = self.h0[k];
+        self.p[g] = self.p[k];
+        self.c[g] = self.c[k];
+        self.s[g] = s;
+        self.alpha[g] = Tensor::<D>::zeros();
+        self.eps_p[g] = self.eps_p[k];
+        self.temperature[g] = self.temperature[k];
+        self.failed[g] = self.failed[k];
+        self.constraint[g] = 0;
+        self.active[g] = self.active[k];
+        self.neighbours[g] = 0;
+    }
+
     /// Truncates every field to `n` particles.
     pub fn truncate(&mut self, n: usize) {
         self.id.truncate(n);

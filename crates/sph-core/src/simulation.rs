@@ -209,8 +209,29 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// 1/h and 1/ρ of every particle and ghost, for the pair loop.
     inv_h: Vec<f64>,
     inv_rho: Vec<f64>,
+    /// Verlet lists: the skin as a fraction of the largest support radius, the skin of the current lists
+    /// (absolute), and the positions and smoothing lengths of the real particles when the lists were built
+    /// (empty: no lists to reuse). `lists_built` is false when the lists must be rebuilt from those saved
+    /// positions (a resumed run).
+    skin_fraction: f64,
+    list_skin: f64,
+    /// Neighbour-list builds so far.
+    list_builds: u64,
+    list_x: Vec<Vector<D>>,
+    list_h: Vec<f64>,
+    lists_built: bool,
+    /// For every ghost: the particle it images (real or ghost), the plane, and whether it is in the range of
+    /// the plane now (a ghost made for the skin but out of range interacts with nothing).
+    ghost_parent: Vec<usize>,
+    ghost_plane: Vec<usize>,
+    ghost_live: Vec<bool>,
+    /// Whether each particle and ghost takes part in the pairs (the reals and the ghosts in range).
+    interacts: Vec<bool>,
     _kernel: PhantomData<K>,
 }
+
+/// The default Verlet skin: a tenth of the largest support radius.
+pub const DEFAULT_SKIN_FRACTION: f64 = 0.1;
 
 /// Which pair loop [`Simulation`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -286,6 +307,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if state.next_order.len() == n {
             sim.pending_order = Some(state.next_order.iter().map(|&k| k as usize).collect());
         }
+        // the lists of the saved run are rebuilt from the positions they were built at, so the resumed run
+        // reuses the same lists for as long as the saved run would have
+        if state.list_x.len() == n && state.list_h.len() == n {
+            let h_max = state.list_h.iter().cloned().fold(0.0_f64, f64::max);
+            // the skin the saved run's lists were built with (the same arithmetic as at a build)
+            sim.list_skin = sim.skin_fraction * K::SUPPORT * h_max;
+            sim.list_x = state.list_x;
+            sim.list_h = state.list_h;
+            sim.lists_built = false;
+        }
         sim.check_finite()?;
         Ok(sim)
     }
@@ -316,6 +347,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             time: self.time,
             step: self.step,
             dt: self.dt,
+            list_x: self.list_x.clone(),
+            list_h: self.list_h.clone(),
         }
     }
 
@@ -386,6 +419,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             summed: Vec::new(),
             inv_h: Vec::new(),
             inv_rho: Vec::new(),
+            skin_fraction: DEFAULT_SKIN_FRACTION,
+            list_skin: 0.0,
+            list_builds: 0,
+            list_x: Vec::new(),
+            list_h: Vec::new(),
+            lists_built: false,
+            ghost_parent: Vec::new(),
+            ghost_plane: Vec::new(),
+            ghost_live: Vec::new(),
+            interacts: Vec::new(),
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
@@ -472,6 +515,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     /// Particles closer than 1e-6 of their smoothing length are an input error.
     fn check_coincident(&mut self) -> Result<()> {
+        self.invalidate_lists();
+        self.cells.set_skin(0.0);
         let p = &self.model.particles;
         self.cells.build_all(&p.x, &p.h, K::SUPPORT, self.n_real);
         for i in 0..self.n_real {
@@ -504,6 +549,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
         }
         if order.len() == n && order.iter().enumerate().any(|(k, &i)| k != i) {
+            self.invalidate_lists();
             self.model.particles.truncate(n);
             self.ghost_of.clear();
             let done = &mut self.permuted;
@@ -529,7 +575,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let t0 = Instant::now();
         let ncbs = self.model.control.ncbs.max(1) as u64;
         let pending = self.pending_order.take();
-        if self.step > 0 && self.step.is_multiple_of(ncbs) {
+        // sorting renumbers the particles and so discards the neighbour lists: sort only when they are about
+        // to be rebuilt anyway
+        if self.step > 0 && self.step.is_multiple_of(ncbs) && self.rebuild_due_soon() {
             self.reorder_by_cell(pending);
         }
         self.save();
@@ -592,9 +640,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.times.update += t0.elapsed();
         self.evaluate();
         let t1 = Instant::now();
-        {
+        let deactivated = {
             let p = &mut self.model.particles;
             let maxvel = self.model.control.maxvel;
+            let mut deactivated = false;
             for i in 0..n {
                 if !p.active[i] {
                     continue;
@@ -645,10 +694,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
                 p.p[i] = pr;
                 p.c[i] = c;
-                if p.v[i].norm() > maxvel {
+                if p.v[i].norm() > maxvel && p.active[i] {
                     p.active[i] = false;
+                    deactivated = true;
                 }
             }
+            deactivated
+        };
+        if deactivated {
+            // the lists were built for the active particles only
+            self.invalidate_lists();
         }
         self.step += 1;
         let result = self
@@ -702,6 +757,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     fn restore(&mut self) {
         let n = self.n_real;
+        self.invalidate_lists();
         let p = &mut self.model.particles;
         p.truncate(n);
         self.ghost_of.clear();
@@ -849,38 +905,77 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         {
             let parts = &self.model.parts;
             let p = &mut self.model.particles;
-            p.truncate(n);
             for i in 0..n {
                 let (pr, c) = eos_of(&parts[p.part[i]].material, p.rho[i], p.e[i], p.failed[i]);
                 p.p[i] = pr;
                 p.c[i] = c;
             }
         }
-        self.make_ghosts();
-        let t1 = Instant::now();
-        self.times.eos_ghosts += t1 - t0;
-        let control = &self.model.control;
-        let interacting = self.time >= control.start && self.time <= control.death;
-        {
+        let interacting =
+            self.time >= self.model.control.start && self.time <= self.model.control.death;
+        let t1;
+        if self.lists_built && !self.lists_stale() {
+            // the lists hold every pair within the support: the ghosts follow their parents
+            self.refresh_ghosts();
+            t1 = Instant::now();
+            self.times.eos_ghosts += t1 - t0;
+        } else if !self.lists_built && !self.list_x.is_empty() && !self.lists_stale() {
+            // a resumed run: the saved run's lists, rebuilt from the positions they were built at
+            let n = self.n_real;
+            let p = &mut self.model.particles;
+            p.truncate(n);
+            std::mem::swap(&mut p.x, &mut self.list_x);
+            std::mem::swap(&mut p.h, &mut self.list_h);
+            let skin = self.list_skin;
+            self.make_ghosts(skin);
+            self.build_lists(skin);
+            let p = &mut self.model.particles;
+            std::mem::swap(&mut p.x, &mut self.list_x);
+            std::mem::swap(&mut p.h, &mut self.list_h);
+            self.list_x.truncate(n);
+            self.list_h.truncate(n);
+            let ghosts = self.ghost_of.len();
+            // the ghosts' own slots, refreshed below from their parents' current values
+            p.x.resize(n + ghosts, Vector::<D>::zeros());
+            p.h.resize(n + ghosts, 1.0);
+            self.lists_built = true;
+            self.refresh_ghosts();
+            t1 = Instant::now();
+            self.times.neighbours += t1 - t0;
+        } else {
+            let n = self.n_real;
+            self.model.particles.truncate(n);
+            let h_max = self.model.particles.h[..n]
+                .iter()
+                .cloned()
+                .fold(0.0_f64, f64::max);
+            let skin = self.skin_fraction * K::SUPPORT * h_max;
+            self.make_ghosts(skin);
+            let tg = Instant::now();
+            self.times.eos_ghosts += tg - t0;
+            self.build_lists(skin);
             let p = &self.model.particles;
-            let parts_interact = control.parts_interact;
-            let active = &p.active;
-            let part = &p.part;
-            // the filter costs a call per pair: skip it when it would keep every pair
-            let one_part = part
-                .first()
-                .is_none_or(|&first| part.iter().all(|&q| q == first));
-            if active.iter().all(|&a| a) && (parts_interact || one_part) {
-                self.cells.build_all(&p.x, &p.h, K::SUPPORT, n);
-            } else {
-                self.cells.build(&p.x, &p.h, K::SUPPORT, n, |i, j| {
-                    active[i] && active[j] && (parts_interact || part[i] == part[j])
-                });
-            }
-            self.pairs = self.cells.list.pairs();
+            self.list_x.clear();
+            self.list_x.extend_from_slice(&p.x[..n]);
+            self.list_h.clear();
+            self.list_h.extend_from_slice(&p.h[..n]);
+            self.list_skin = skin;
+            self.lists_built = true;
+            t1 = Instant::now();
+            self.times.neighbours += t1 - tg;
+        }
+        // the exact lists of the current positions, from the Verlet lists
+        {
+            let n = self.n_real;
+            self.interacts.clear();
+            self.interacts.resize(n, true);
+            self.interacts.extend_from_slice(&self.ghost_live);
+            let p = &self.model.particles;
+            self.cells.refine(&p.x, &p.h, K::SUPPORT, &self.interacts);
         }
         let t2 = Instant::now();
         self.times.neighbours += t2 - t1;
+        let control = &self.model.control;
         if interacting && control.density == DensityUpdate::Summation {
             self.summation_density();
         }
@@ -900,6 +995,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
         }
         let p = &mut self.model.particles;
+        self.pairs = self.cells.list.pairs();
         for i in 0..n {
             p.neighbours[i] = (self.cells.list.offsets[i + 1] - self.cells.list.offsets[i]) as u32;
             if !p.active[i] {
@@ -918,21 +1014,139 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.inv_rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
     }
 
-    /// Mirrors every particle within the support of each plane (ghosts of ghosts at corners).
-    fn make_ghosts(&mut self) {
+    /// Sets the Verlet skin of the neighbour lists as a fraction of the largest support radius (default
+    /// [`DEFAULT_SKIN_FRACTION`]; 0 rebuilds the lists at every evaluation). The lists then hold every pair
+    /// within the support plus the skin and are rebuilt once the particles have moved (or their smoothing
+    /// lengths grown) by more than the skin allows; the pair loops skip the pairs beyond the support, so the
+    /// results are those of lists rebuilt at every step up to round-off (the summation order differs).
+    pub fn set_neighbour_skin(&mut self, fraction: f64) {
+        self.skin_fraction = if fraction.is_finite() {
+            fraction.max(0.0)
+        } else {
+            0.0
+        };
+        self.invalidate_lists();
+    }
+
+    /// The lists must be rebuilt at the next evaluation (particles renumbered, deactivated or restored).
+    fn invalidate_lists(&mut self) {
+        self.lists_built = false;
+        self.list_x.clear();
+        self.list_h.clear();
+    }
+
+    /// The largest displacement of an active real particle since the lists were built, and the largest
+    /// growth of a smoothing length.
+    fn list_drift(&self) -> (f64, f64) {
+        let p = &self.model.particles;
+        let mut d2: f64 = 0.0;
+        let mut dh: f64 = 0.0;
+        for i in 0..self.n_real.min(self.list_x.len()) {
+            if p.active[i] {
+                d2 = d2.max((p.x[i] - self.list_x[i]).norm_squared());
+                dh = dh.max(p.h[i] - self.list_h[i]);
+            }
+        }
+        (d2.sqrt(), dh)
+    }
+
+    /// Whether the lists may miss a pair now: a pair within the support now was within the support plus the
+    /// skin when the lists were built as long as 2 · (largest displacement) + SUPPORT · (largest growth of h)
+    /// stays below the skin.
+    fn lists_stale(&self) -> bool {
+        if self.list_x.len() != self.n_real || self.list_skin <= 0.0 {
+            return true;
+        }
+        let (d, dh) = self.list_drift();
+        2.0 * d + K::SUPPORT * dh >= self.list_skin
+    }
+
+    /// Whether the lists will (probably) be rebuilt in the coming step: stale already, or within twice the
+    /// coming step's largest displacement of it. Sorting by cell waits for this, since it discards the lists.
+    fn rebuild_due_soon(&self) -> bool {
+        if self.lists_stale() {
+            return true;
+        }
+        let p = &self.model.particles;
+        let v_max = (0..self.n_real)
+            .filter(|&i| p.active[i])
+            .map(|i| p.v[i].norm())
+            .fold(0.0_f64, f64::max);
+        let (d, dh) = self.list_drift();
+        2.0 * (d + 2.0 * v_max * self.dt) + K::SUPPORT * dh >= self.list_skin
+    }
+
+    /// How many times the neighbour lists have been built (the lists are reused between builds).
+    pub fn neighbour_builds(&self) -> u64 {
+        self.list_builds
+    }
+
+    /// Builds the neighbour lists of the real particles among all particles and ghosts, with `skin`.
+    fn build_lists(&mut self, skin: f64) {
+        self.list_builds += 1;
+        let n = self.n_real;
+        let control = &self.model.control;
+        let p = &self.model.particles;
+        let parts_interact = control.parts_interact;
+        let active = &p.active;
+        let part = &p.part;
+        self.cells.set_skin(skin);
+        // the filter costs a call per pair: skip it when it would keep every pair
+        let one_part = part
+            .first()
+            .is_none_or(|&first| part.iter().all(|&q| q == first));
+        if active.iter().all(|&a| a) && (parts_interact || one_part) {
+            self.cells.build_all(&p.x, &p.h, K::SUPPORT, n);
+        } else {
+            self.cells.build(&p.x, &p.h, K::SUPPORT, n, |i, j| {
+                active[i] && active[j] && (parts_interact || part[i] == part[j])
+            });
+        }
+    }
+
+    /// Moves every ghost to the image of its parent's current state (lists reused), and marks the ghosts
+    /// whose parents are out of the plane's range (made for the skin) as not interacting.
+    fn refresh_ghosts(&mut self) {
+        let n = self.n_real;
+        let p = &mut self.model.particles;
+        for g in 0..self.ghost_parent.len() {
+            let k = self.ghost_parent[g];
+            let plane = &self.model.planes[self.ghost_plane[g]];
+            let d = plane.distance(&p.x[k]);
+            let x = plane.reflect_point(&p.x[k]);
+            let v = plane.reflect_vector(&p.v[k]);
+            let s = plane.reflect_tensor(&p.s[k]);
+            p.set_image(n + g, k, x, v, s);
+            self.ghost_live[g] = p.active[k]
+                && d >= 0.0
+                && d < K::SUPPORT * p.h[k]
+                && (k < n || self.ghost_live[k - n]);
+        }
+    }
+
+    /// Mirrors every particle within the support (plus `margin`) of each plane (ghosts of ghosts at
+    /// corners).
+    fn make_ghosts(&mut self, margin: f64) {
         self.ghost_of.clear();
         self.ghost_reflection.clear();
         self.ghost_wall.clear();
+        self.ghost_parent.clear();
+        self.ghost_plane.clear();
+        self.ghost_live.clear();
         let n = self.n_real;
         let p = &mut self.model.particles;
-        for plane in &self.model.planes {
+        for (plane_index, plane) in self.model.planes.iter().enumerate() {
             let m = p.len();
             for k in 0..m {
                 if !p.active[k] {
                     continue;
                 }
                 let d = plane.distance(&p.x[k]);
-                if d >= 0.0 && d < K::SUPPORT * p.h[k] {
+                if d >= 0.0 && d < K::SUPPORT * p.h[k] + margin {
+                    self.ghost_parent.push(k);
+                    self.ghost_plane.push(plane_index);
+                    self.ghost_live
+                        .push(d < K::SUPPORT * p.h[k] && (k < n || self.ghost_live[k - n]));
                     let src = if k < n { k } else { self.ghost_of[k - n] };
                     let parent = if k < n {
                         Tensor::<D>::identity()
@@ -1391,6 +1605,16 @@ mod tests {
     /// Two gas blocks of different density and smoothing length running into each other (the artificial
     /// viscosity acts) next to a rigid wall (ghosts, the wall-pair rule), a few steps in.
     fn colliding_blocks<const D: usize>(iform: Iform) -> Simulation<D> {
+        colliding_blocks_at::<D>(iform, 1.0, None)
+    }
+
+    /// [`colliding_blocks`] with the velocities scaled by `speed`, and optionally of a liquid (`*EOS_LINEAR_POLYNOMIAL`
+    /// p = C1 μ, no pressure at rest) instead of the gas.
+    fn colliding_blocks_at<const D: usize>(
+        iform: Iform,
+        speed: f64,
+        liquid: Option<f64>,
+    ) -> Simulation<D> {
         let d = 0.05;
         let mut p = Particles::<D>::new();
         let mut id = 1;
@@ -1415,8 +1639,8 @@ mod tests {
                             h * d * (1.0 + 0.01 * (id % 7) as f64),
                         );
                         let q = p.len() - 1;
-                        p.v[q][0] = vx;
-                        p.v[q][1] = -0.3 + 0.05 * (id % 5) as f64;
+                        p.v[q][0] = vx * speed;
+                        p.v[q][1] = (-0.3 + 0.05 * (id % 5) as f64) * speed;
                         p.e[q] = (1.0 + 0.1 * (id % 3) as f64) / (0.4 * rho);
                         id += 1;
                     }
@@ -1430,7 +1654,14 @@ mod tests {
                 rho0,
                 pc: f64::NEG_INFINITY,
                 mu: 0.0,
-                eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
+                eos: match liquid {
+                    None => Eos::IdealGas(IdealGas { gamma: 1.4 }),
+                    Some(k) => Eos::LinearPolynomial(crate::eos::LinearPolynomial {
+                        c: [0.0, k, 0.0, 0.0, 0.0, 0.0, 0.0],
+                        e0: 0.0,
+                        v0: 1.0,
+                    }),
+                },
             }),
             section: Section::default(),
         };
@@ -1496,6 +1727,71 @@ mod tests {
                     "{iform:?} {name} of particle {i}: {diff:e} of {s:e}"
                 );
             }
+        }
+    }
+
+    /// Runs `steps` steps of the colliding blocks with the default skin and with lists rebuilt at every step:
+    /// the same particles (by id) to round-off, and the skin's run built its lists fewer times.
+    fn skin_changes_nothing_but_round_off<const D: usize>(iform: Iform, steps: usize) {
+        // liquid blocks meeting at about Mach 0.1 (a weakly compressible flow): the skin lasts some steps
+        let mut reused = colliding_blocks_at::<D>(iform, 0.1, Some(1.0));
+        let mut rebuilt = colliding_blocks_at::<D>(iform, 0.1, Some(1.0));
+        rebuilt.set_neighbour_skin(0.0);
+        reused.set_neighbour_skin(DEFAULT_SKIN_FRACTION);
+        let (b0, r0) = (reused.neighbour_builds(), rebuilt.neighbour_builds());
+        for _ in 0..steps {
+            reused.step().expect("step");
+            rebuilt.step().expect("step");
+        }
+        let builds = reused.neighbour_builds() - b0;
+        assert_eq!(rebuilt.neighbour_builds() - r0, steps as u64);
+        assert!(
+            builds < steps as u64 / 2,
+            "{iform:?}: {builds} builds in {steps} steps"
+        );
+        assert_eq!(reused.time(), rebuilt.time());
+        let (a, b) = (reused.particles(), rebuilt.particles());
+        let n = reused.n_particles();
+        let by_id = |p: &crate::Particles<D>, id: u64| (0..n).find(|&k| p.id[k] == id).expect("id");
+        let scale_v = (0..n).map(|k| b.v[k].norm()).fold(0.0, f64::max);
+        let scale_e = (0..n).map(|k| b.e[k].abs()).fold(0.0, f64::max);
+        for i in 0..n {
+            let j = by_id(a, b.id[i]);
+            assert!(
+                (a.x[j] - b.x[i]).norm() < 1e-12,
+                "{iform:?} x of id {}",
+                b.id[i]
+            );
+            assert!(
+                (a.v[j] - b.v[i]).norm() < 1e-10 * scale_v,
+                "{iform:?} v of id {}",
+                b.id[i]
+            );
+            assert!(
+                (a.rho[j] - b.rho[i]).abs() < 1e-10 * b.rho[i],
+                "{iform:?} rho of id {}",
+                b.id[i]
+            );
+            assert!(
+                (a.e[j] - b.e[i]).abs() < 1e-10 * scale_e,
+                "{iform:?} e of id {}",
+                b.id[i]
+            );
+            assert_eq!(
+                a.neighbours[j], b.neighbours[i],
+                "{iform:?} neighbours of id {}",
+                b.id[i]
+            );
+        }
+    }
+
+    /// Verlet lists (reused while the particles stay within the skin, refined to the exact pairs at every
+    /// step, ghosts moved with their parents) give the run of lists rebuilt at every step, to round-off.
+    #[test]
+    fn verlet_lists_give_the_run_of_lists_rebuilt_every_step() {
+        for iform in [Iform::Standard, Iform::FluidRenormalised] {
+            skin_changes_nothing_but_round_off::<2>(iform, 40);
+            skin_changes_nothing_but_round_off::<3>(iform, 20);
         }
     }
 

@@ -98,6 +98,11 @@ pub struct State<const D: usize> {
     pub step: u64,
     /// The time step of the next step.
     pub dt: f64,
+    /// The positions and smoothing lengths of `particles` when the solver's neighbour lists (with their
+    /// Verlet skin) were last built; empty for none. A resumed run rebuilds the same lists from them.
+    pub list_x: Vec<Vector<D>>,
+    /// See `list_x`.
+    pub list_h: Vec<f64>,
 }
 
 fn f64_col(name: &str, components: usize, data: Vec<f64>) -> Column {
@@ -173,11 +178,14 @@ impl<const D: usize> State<D> {
                 name: "next_order".into(),
                 data: ColumnData::U32(self.next_order.clone()),
             },
+            f64_col("list_x", D, vectors(&self.list_x)),
+            f64_col("list_h", 1, self.list_h.clone()),
         ]
     }
 
     /// Rebuilds a state from columns; every column of [`State::columns`] must be present with its type,
-    /// component count and the particle count of `id` (`next_order` may be empty).
+    /// component count and the particle count of `id` (`next_order` may be empty; `list_x` and `list_h` may be
+    /// empty or missing, as in states written before the solver kept them).
     pub fn from_columns(time: f64, step: u64, dt: f64, columns: &[Column]) -> Result<Self> {
         let find = |name: &str| -> Result<&ColumnData> {
             columns
@@ -329,6 +337,26 @@ impl<const D: usize> State<D> {
                 seen[k] = true;
             }
         }
+        // the positions the neighbour lists were built at: both with n rows, or none
+        let optional = |name: &str, components: usize| -> Result<Vec<f64>> {
+            match columns.iter().find(|c| c.name == name).map(|c| &c.data) {
+                None => Ok(Vec::new()),
+                Some(ColumnData::F64 { data, .. }) if data.is_empty() => Ok(Vec::new()),
+                Some(_) => f64s(name, components),
+            }
+        };
+        let list_x: Vec<Vector<D>> = optional("list_x", D)?
+            .chunks_exact(D)
+            .map(Vector::<D>::from_column_slice)
+            .collect();
+        let list_h = optional("list_h", 1)?;
+        if list_x.len() != list_h.len() {
+            return Err(bad(format!(
+                "columns `list_x` and `list_h` have {} and {} rows, expected the same",
+                list_x.len(),
+                list_h.len()
+            )));
+        }
         if !(time.is_finite() && dt.is_finite() && dt > 0.0) {
             return Err(bad(format!(
                 "time {time} and time step {dt} must be finite, the step positive"
@@ -341,6 +369,8 @@ impl<const D: usize> State<D> {
             time,
             step,
             dt,
+            list_x,
+            list_h,
         })
     }
 }
@@ -380,6 +410,10 @@ mod tests {
             time: 0.125,
             step: 9,
             dt: 1e-4,
+            list_x: (0..5)
+                .map(|i| Vector::<2>::new(i as f64 - 0.01, 0.5))
+                .collect(),
+            list_h: vec![0.3; 5],
         }
     }
 
@@ -410,5 +444,15 @@ mod tests {
         assert!(e.to_string().contains("permutation"), "{e}");
         let e = State::<2>::from_columns(0.0, 0, 0.0, &s.columns()).unwrap_err();
         assert!(e.to_string().contains("positive"), "{e}");
+        // a state written before the lists were kept has no list columns: it reads, with no lists
+        let mut cols = s.columns();
+        cols.retain(|c| c.name != "list_x" && c.name != "list_h");
+        let old = State::<2>::from_columns(s.time, s.step, s.dt, &cols).unwrap();
+        assert!(old.list_x.is_empty() && old.list_h.is_empty());
+        // one list column without the other
+        let mut cols = s.columns();
+        cols.retain(|c| c.name != "list_h");
+        let e = State::<2>::from_columns(s.time, s.step, s.dt, &cols).unwrap_err();
+        assert!(e.to_string().contains("list_h"), "{e}");
     }
 }

@@ -211,3 +211,77 @@ fn a_state_of_the_wrong_size_is_an_error() {
     let e = Simulation::<2>::resume(model(3), st).unwrap_err();
     assert!(e.to_string().contains("rate_e"), "{e}");
 }
+
+/// The model above as a slow liquid (`*EOS_LINEAR_POLYNOMIAL`, Mach ≈ 0.05): the neighbour lists outlive
+/// several steps, so the state is saved while they are being reused.
+fn slow_liquid(ncbs: u32) -> Model<2> {
+    let mut m = model(ncbs);
+    for v in m.particles.v.iter_mut() {
+        *v *= 0.05;
+    }
+    m.gravity *= 0.01;
+    m.parts[0].material = Material::Null(NullMaterial {
+        rho0: 1.0,
+        pc: f64::NEG_INFINITY,
+        mu: 0.0,
+        eos: Eos::LinearPolynomial(sph_core::eos::LinearPolynomial {
+            c: [0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            e0: 0.0,
+            v0: 1.0,
+        }),
+    });
+    m
+}
+
+#[test]
+fn a_run_resumed_while_its_lists_are_reused_continues_bit_for_bit() {
+    for (ncbs, n_steps) in [(1u32, 13usize), (3, 17)] {
+        let mut whole = Simulation::<2>::new(slow_liquid(ncbs)).expect("valid model");
+        let mut first = Simulation::<2>::new(slow_liquid(ncbs)).expect("valid model");
+        for _ in 0..n_steps {
+            whole.step().expect("step");
+            first.step().expect("step");
+        }
+        assert!(
+            first.neighbour_builds() < n_steps as u64 / 2,
+            "the lists must be reused: {} builds in {n_steps} steps",
+            first.neighbour_builds()
+        );
+        let st = first.state();
+        assert_eq!(
+            st.list_x.len(),
+            st.particles.len(),
+            "the state carries the lists' positions"
+        );
+        let rebuilt =
+            State::<2>::from_columns(st.time, st.step, st.dt, &st.columns()).expect("columns");
+        let mut resumed = Simulation::<2>::resume(slow_liquid(ncbs), rebuilt).expect("resume");
+        for _ in 0..n_steps {
+            whole.step().expect("step");
+            resumed.step().expect("step");
+        }
+        assert_eq!(
+            bits(&resumed),
+            bits(&whole),
+            "NCBS {ncbs}: resumed run differs"
+        );
+        // the state without the lists' positions (an older restart file) resumes too, to round-off
+        let mut st = first.state();
+        st.list_x.clear();
+        st.list_h.clear();
+        let mut fresh = Simulation::<2>::resume(slow_liquid(ncbs), st).expect("resume");
+        for _ in 0..n_steps {
+            fresh.step().expect("step");
+        }
+        // (the particles may be in another order: compare by id)
+        let (a, b) = (fresh.state().particles, whole.state().particles);
+        for (k, id) in b.id.iter().enumerate() {
+            let j = a.id.iter().position(|i| i == id).expect("id");
+            let (pa, pb) = (a.x[j], b.x[k]);
+            assert!(
+                (pa - pb).norm() < 1e-12,
+                "NCBS {ncbs}, id {id}: {pa} vs {pb}"
+            );
+        }
+    }
+}
