@@ -1017,8 +1017,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Sets the Verlet skin of the neighbour lists as a fraction of the largest support radius (default
     /// [`DEFAULT_SKIN_FRACTION`]; 0 rebuilds the lists at every evaluation). The lists then hold every pair
     /// within the support plus the skin and are rebuilt once the particles have moved (or their smoothing
-    /// lengths grown) by more than the skin allows; the pair loops skip the pairs beyond the support, so the
-    /// results are those of lists rebuilt at every step up to round-off (the summation order differs).
+    /// lengths grown) by more than the skin allows; at every evaluation they are refined to the pairs within
+    /// the support, so the results are those of lists rebuilt at every step up to round-off (the summation
+    /// order differs).
     pub fn set_neighbour_skin(&mut self, fraction: f64) {
         self.skin_fraction = if fraction.is_finite() {
             fraction.max(0.0)
@@ -1142,11 +1143,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     continue;
                 }
                 let d = plane.distance(&p.x[k]);
-                if d >= 0.0 && d < K::SUPPORT * p.h[k] + margin {
+                // with a margin, also the particles just behind the plane (one may come back in front before
+                // the lists are rebuilt); a ghost interacts only while its parent is in front and in range
+                if d >= -margin && d < K::SUPPORT * p.h[k] + margin {
                     self.ghost_parent.push(k);
                     self.ghost_plane.push(plane_index);
-                    self.ghost_live
-                        .push(d < K::SUPPORT * p.h[k] && (k < n || self.ghost_live[k - n]));
+                    self.ghost_live.push(
+                        d >= 0.0 && d < K::SUPPORT * p.h[k] && (k < n || self.ghost_live[k - n]),
+                    );
                     let src = if k < n { k } else { self.ghost_of[k - n] };
                     let parent = if k < n {
                         Tensor::<D>::identity()
@@ -1389,7 +1393,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let inv_rhoi = inv_rho[i];
                 let pi_ = p.p[i];
                 let ci = p.c[i];
-                // Σ xᵢⱼ × (pressure and viscous scalar), kept apart from the wall pairs' share
+                // a = Σ xᵢⱼ × (the pair's pressure and viscous scalar)
                 let mut a = Vector::<D>::zeros();
                 let mut drho = 0.0;
                 let mut de = 0.0;
