@@ -233,6 +233,29 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
 /// The default Verlet skin: a tenth of the largest support radius.
 pub const DEFAULT_SKIN_FRACTION: f64 = 0.1;
 
+/// The factors Fᵢ, Fⱼ that turn xᵢⱼ into the kernel gradients ∇ᵢW as particles i and j see them: W′(r, hᵢ)/r
+/// and W′(r, hⱼ)/r, or both with h̄ᵢⱼ for the symmetric form (IFORM 2/3).
+#[inline(always)]
+fn gradient_factors<K: Kernel, const D: usize>(
+    form: Iform,
+    r: f64,
+    inv_r: f64,
+    inv_hi: f64,
+    inv_hj: f64,
+    h_bar: f64,
+) -> (f64, f64) {
+    match form {
+        Iform::Symmetric => {
+            let f = K::dw_dr_over_r(r, inv_r, 1.0 / h_bar, D);
+            (f, f)
+        }
+        _ => (
+            K::dw_dr_over_r(r, inv_r, inv_hi, D),
+            K::dw_dr_over_r(r, inv_r, inv_hj, D),
+        ),
+    }
+}
+
 /// Which pair loop [`Simulation`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum PairLoop {
@@ -914,12 +937,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let interacting =
             self.time >= self.model.control.start && self.time <= self.model.control.death;
         let t1;
-        if self.lists_built && !self.lists_stale() {
+        let stale = self.lists_stale();
+        if self.lists_built && !stale {
             // the lists hold every pair within the support: the ghosts follow their parents
             self.refresh_ghosts();
             t1 = Instant::now();
             self.times.eos_ghosts += t1 - t0;
-        } else if !self.lists_built && !self.list_x.is_empty() && !self.lists_stale() {
+        } else if !self.lists_built && !self.list_x.is_empty() && !stale {
             // a resumed run: the saved run's lists, rebuilt from the positions they were built at
             let n = self.n_real;
             let p = &mut self.model.particles;
@@ -1055,26 +1079,29 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// skin when the lists were built as long as 2 · (largest displacement) + SUPPORT · (largest growth of h)
     /// stays below the skin.
     fn lists_stale(&self) -> bool {
+        self.skin_used_up(0.0)
+    }
+
+    /// Whether 2 · (largest displacement + `lookahead`) + SUPPORT · (largest growth of h) reaches the skin (or
+    /// there are no lists to reuse).
+    fn skin_used_up(&self, lookahead: f64) -> bool {
         if self.list_x.len() != self.n_real || self.list_skin <= 0.0 {
             return true;
         }
         let (d, dh) = self.list_drift();
-        2.0 * d + K::SUPPORT * dh >= self.list_skin
+        2.0 * (d + lookahead) + K::SUPPORT * dh >= self.list_skin
     }
 
     /// Whether the lists will (probably) be rebuilt in the coming step: stale already, or within twice the
     /// coming step's largest displacement of it. Sorting by cell waits for this, since it discards the lists.
     fn rebuild_due_soon(&self) -> bool {
-        if self.lists_stale() {
-            return true;
-        }
         let p = &self.model.particles;
         let v_max = (0..self.n_real)
             .filter(|&i| p.active[i])
             .map(|i| p.v[i].norm())
             .fold(0.0_f64, f64::max);
-        let (d, dh) = self.list_drift();
-        2.0 * (d + 2.0 * v_max * self.dt) + K::SUPPORT * dh >= self.list_skin
+        // (stale already implies this: the lookahead only adds)
+        self.skin_used_up(2.0 * v_max * self.dt)
     }
 
     /// How many times the neighbour lists have been built (the lists are reused between builds).
@@ -1411,16 +1438,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let h_bar = 0.5 * (hi + hj);
                     let mj = p.mass[j];
                     let inv_rhoj = inv_rho[j];
-                    let (fi, fj) = match form {
-                        Iform::Symmetric => {
-                            let f = K::dw_dr_over_r(r, inv_r, 1.0 / h_bar, D);
-                            (f, f)
-                        }
-                        _ => (
-                            K::dw_dr_over_r(r, inv_r, inv_h[i], D),
-                            K::dw_dr_over_r(r, inv_r, inv_h[j], D),
-                        ),
-                    };
+                    let (fi, fj) =
+                        gradient_factors::<K, D>(form, r, inv_r, inv_h[i], inv_h[j], h_bar);
                     // φᵢ = −pᵢ ∇ᵢW / ρᵢ² (or / ρᵢρⱼ for IFORM 5) = xᵢⱼ qᵢ Fᵢ, the same for j
                     let (qi, qj) = match form {
                         Iform::Fluid => {
@@ -1521,16 +1540,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let mj = p.mass[j];
                     let rhoj = p.rho[j];
                     let inv_rhoj = inv_rho[j];
-                    let (gi, gj) = match form {
-                        Iform::Symmetric => {
-                            let g = xij * K::dw_dr_over_r(r, inv_r, 1.0 / h_bar, D);
-                            (g, g)
-                        }
-                        _ => (
-                            xij * K::dw_dr_over_r(r, inv_r, inv_h[i], D),
-                            xij * K::dw_dr_over_r(r, inv_r, inv_h[j], D),
-                        ),
-                    };
+                    let (fi, fj) =
+                        gradient_factors::<K, D>(form, r, inv_r, inv_h[i], inv_h[j], h_bar);
+                    let (gi, gj) = (xij * fi, xij * fj);
                     // the gradients as each particle sees them (renormalised for IFORM 1/3/6)
                     let (ti, tj) = if renorm {
                         (ci * gi, grads[j].corr * gj)
