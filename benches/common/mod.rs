@@ -23,6 +23,8 @@ pub struct Measured {
     /// Neighbour-list builds in the timed steps (the lists are reused while the particles stay within the
     /// skin; a case name ending in `+rebuild` sets the skin to 0, so every step builds).
     pub builds: u64,
+    /// The heap bytes the simulation's buffers use after the timed steps, by group ([`Simulation::memory`]).
+    pub used: Vec<(&'static str, usize)>,
 }
 
 impl Measured {
@@ -31,10 +33,17 @@ impl Measured {
         self.particles as f64 * self.steps as f64 / self.seconds
     }
 
-    /// One JSON line.
+    /// One JSON line; `used` holds the bytes per particle of each group of buffers.
     pub fn json(&self, threads: usize) -> String {
+        let per = |b: usize| b as f64 / self.particles.max(1) as f64;
+        let used: Vec<String> = self
+            .used
+            .iter()
+            .map(|(g, b)| format!("\"{g}\":{:.1}", per(*b)))
+            .collect();
+        let total: usize = self.used.iter().map(|(_, b)| b).sum();
         format!(
-            "{{\"case\":\"{}\",\"particles\":{},\"threads\":{threads},\"steps\":{},\"seconds\":{:.4},\"particle_steps_per_second\":{:.0},\"pairs_per_second\":{:.0},\"bytes_per_particle\":{:.0},\"neighbours\":{:.3},\"interactions\":{:.3},\"update\":{:.3},\"eos_ghosts\":{:.3},\"allocations_per_step\":{:.2},\"list_builds_per_step\":{:.2}}}",
+            "{{\"case\":\"{}\",\"particles\":{},\"threads\":{threads},\"steps\":{},\"seconds\":{:.4},\"particle_steps_per_second\":{:.0},\"pairs_per_second\":{:.0},\"bytes_per_particle\":{:.0},\"neighbours\":{:.3},\"interactions\":{:.3},\"update\":{:.3},\"eos_ghosts\":{:.3},\"allocations_per_step\":{:.2},\"list_builds_per_step\":{:.2},\"used_total\":{:.1},\"used\":{{{}}}}}",
             self.case,
             self.particles,
             self.steps,
@@ -48,6 +57,8 @@ impl Measured {
             self.phases[3],
             self.allocations as f64 / self.steps.max(1) as f64,
             self.builds as f64 / self.steps.max(1) as f64,
+            per(total),
+            used.join(","),
         )
     }
 }
@@ -180,5 +191,6 @@ fn run<const D: usize>(
         ],
         allocations: allocated,
         builds,
+        used: sim.memory().groups,
     })
 }

@@ -69,6 +69,37 @@ fn json_field(line: &str, key: &str) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
+/// The groups of `Simulation::memory`, in its order.
+const MEMORY_GROUPS: [&str; 11] = [
+    "particles",
+    "neighbour lists",
+    "neighbour search",
+    "rates",
+    "stress rates",
+    "gradients",
+    "pair inputs",
+    "half step",
+    "saved step",
+    "list positions",
+    "ghosts and order",
+];
+
+/// A row of the memory table from a `throughput` JSON line.
+fn memory_row(case: &str, line: &str) -> String {
+    let f = |k: &str| json_field(line, k);
+    let groups: Vec<String> = MEMORY_GROUPS
+        .iter()
+        .map(|g| format!("{:.0}", f(g)))
+        .collect();
+    format!(
+        "| {case} | {} | {:.0} | {:.0} | {} |",
+        f("particles"),
+        f("bytes_per_particle"),
+        f("used_total"),
+        groups.join(" | ")
+    )
+}
+
 fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -119,6 +150,8 @@ fn bench() -> Result<(), String> {
         ("taylor3d_iform1", vec![100_000], "target ≥ 5e5"),
     ];
     let mut rows = Vec::new();
+    // where each case's memory goes: the 1-thread line at its largest size
+    let mut memory = Vec::new();
     for (case, ns, reference) in &cases {
         for &n in ns {
             let steps = (2_000_000 / n).clamp(5, 50);
@@ -158,6 +191,9 @@ fn bench() -> Result<(), String> {
                     100.0 * phases[2] / total,
                     100.0 * phases[3] / total,
                 ));
+                if threads == "1" && variant.is_empty() && Some(&n) == ns.last() {
+                    memory.push(memory_row(case, &line));
+                }
                 eprintln!("{line}");
             }
         }
@@ -226,6 +262,18 @@ fn bench() -> Result<(), String> {
     );
     md.push_str("| case | particles | threads | steps | particle-steps/s | pairs/s | bytes/particle | allocations/step | list builds/step | % neighbours / interactions / update / EOS+ghosts | reference |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
+        md.push_str(&r);
+        md.push('\n');
+    }
+    md.push_str(&format!(
+        "\n## Where the memory goes (1 thread, bytes per particle)\n\nHeap bytes each group of buffers \
+         uses after the timed steps (`Simulation::memory`: lengths, ghosts included), against the peak \
+         resident memory (which also counts the set-up, the program and the allocator's slack).\n\n\
+         | case | particles | peak RSS | in use | {} |\n|---|---|---|---|{}\n",
+        MEMORY_GROUPS.join(" | "),
+        "---|".repeat(MEMORY_GROUPS.len())
+    ));
+    for r in memory {
         md.push_str(&r);
         md.push('\n');
     }

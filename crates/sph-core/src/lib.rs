@@ -13,6 +13,7 @@ pub mod error;
 pub mod formulation;
 pub mod kernel;
 pub mod material;
+pub mod memory;
 pub mod model;
 pub mod monaghan_viscosity;
 pub mod neighbours;

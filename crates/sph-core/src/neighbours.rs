@@ -236,6 +236,23 @@ impl<const D: usize> CellList<D> {
         self.list.indices.reserve(n.saturating_mul(nnei.min(1024)));
     }
 
+    /// Heap bytes used: by the neighbour lists (the exact and the Verlet ones), and by the search (cells,
+    /// the cell order, its copies of positions and smoothing lengths, per-block scratch).
+    pub fn heap_bytes(&self) -> (usize, usize) {
+        use crate::memory::used;
+        let list = |l: &NeighbourList| used(&l.offsets) + used(&l.indices);
+        let lists = list(&self.list) + list(&self.verlet);
+        let search = used(&self.cell_of)
+            + used(&self.cell_start)
+            + used(&self.sorted)
+            + used(&self.sorted_x)
+            + used(&self.sorted_h)
+            + used(&self.counts)
+            + used(&self.scratch)
+            + self.scratch.iter().map(used).sum::<usize>();
+        (lists, search)
+    }
+
     /// Sorts all particles `x` (positions, all finite) into cells and builds the neighbour lists of the first
     /// `n_query` of them. `keep(i, j)` may reject a candidate pair (inactive particles, non-interacting parts).
     pub fn build<F>(&mut self, x: &[Vector<D>], h: &[f64], support: f64, n_query: usize, keep: F)

@@ -86,6 +86,31 @@ impl<const D: usize> Particles<D> {
         self.x.is_empty()
     }
 
+    /// Heap bytes the fields use.
+    pub fn heap_bytes(&self) -> usize {
+        use crate::memory::used;
+        used(&self.id)
+            + used(&self.part)
+            + used(&self.x)
+            + used(&self.v)
+            + used(&self.mass)
+            + used(&self.rho)
+            + used(&self.e)
+            + used(&self.h)
+            + used(&self.h0)
+            + used(&self.p)
+            + used(&self.c)
+            + used(&self.s)
+            + used(&self.alpha)
+            + used(&self.eps_p)
+            + used(&self.temperature)
+            + used(&self.damage)
+            + used(&self.failed)
+            + used(&self.constraint)
+            + used(&self.active)
+            + used(&self.neighbours)
+    }
+
     /// Appends one particle at rest with zero energy; `h` is also its initial smoothing length.
     pub fn push(&mut self, id: u64, part: usize, x: Vector<D>, mass: f64, rho: f64, h: f64) {
         self.id.push(id);

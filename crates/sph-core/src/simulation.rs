@@ -108,22 +108,45 @@ impl<const D: usize> Default for StressRate<D> {
     }
 }
 
-/// What the gradient pass gives each particle (ghosts take their source's, reflected).
-#[derive(Debug, Clone, Copy)]
-struct Gradients<const D: usize> {
-    /// Cᵢ: the renormalisation of the kernel gradient (identity for the plain forms).
-    corr: Tensor<D>,
-    /// Monaghan's artificial stress Rᵢ.
-    art: Tensor<D>,
-}
-
-impl<const D: usize> Default for Gradients<D> {
-    fn default() -> Self {
-        Self {
-            corr: Tensor::<D>::identity(),
-            art: Tensor::<D>::zeros(),
+/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel, each output slice either
+/// of length `len` or empty (then its slot is `None`), and returns the sum of what `f` returns.
+fn for_each_slot<const D: usize, F>(
+    base: usize,
+    len: usize,
+    (corr, art, rates): (&mut [Tensor<D>], &mut [Tensor<D>], &mut [StressRate<D>]),
+    f: &F,
+) -> usize
+where
+    F: Fn(
+            usize,
+            Option<&mut Tensor<D>>,
+            Option<&mut Tensor<D>>,
+            Option<&mut StressRate<D>>,
+        ) -> usize
+        + Sync,
+{
+    if len <= 512 {
+        let (mut corr, mut art, mut rates) = (corr.iter_mut(), art.iter_mut(), rates.iter_mut());
+        return (base..base + len)
+            .map(|i| f(i, corr.next(), art.next(), rates.next()))
+            .sum();
+    }
+    fn split<T>(s: &mut [T], at: usize) -> (&mut [T], &mut [T]) {
+        if s.is_empty() {
+            (&mut [], &mut [])
+        } else {
+            s.split_at_mut(at)
         }
     }
+    let mid = len / 2;
+    let (c0, c1) = split(corr, mid);
+    let (a0, a1) = split(art, mid);
+    let (r0, r1) = split(rates, mid);
+    let (s0, s1) = rayon::join(
+        || for_each_slot(base, mid, (c0, a0, r0), f),
+        || for_each_slot(base + mid, len - mid, (c1, a1, r1), f),
+    );
+    s0 + s1
 }
 
 /// Pressure and sound speed of a particle; failed material carries no tension.
@@ -173,14 +196,14 @@ fn constrain<const D: usize>(v: &mut Vector<D>, mask: u8) {
 
 #[derive(Debug, Clone)]
 struct Saved<const D: usize> {
+    /// The time at the step's start (t + Δt − Δt need not give t back).
+    time: f64,
     x: Vec<Vector<D>>,
     v: Vec<Vector<D>>,
     rho: Vec<f64>,
     e: Vec<f64>,
     h: Vec<f64>,
     active: Vec<bool>,
-    p: Vec<f64>,
-    c: Vec<f64>,
     s: Vec<Tensor<D>>,
     alpha: Vec<Tensor<D>>,
     eps_p: Vec<f64>,
@@ -204,7 +227,11 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     rates: Vec<Rate<D>>,
     /// The gradient pass's rates (empty unless a part is solid or viscous).
     stress_rates: Vec<StressRate<D>>,
-    grads: Vec<Gradients<D>>,
+    /// The gradient pass's Cᵢ, the renormalisation of the kernel gradient (empty for the plain forms, unless
+    /// the half lists' pass sums M in it), and Monaghan's artificial stress Rᵢ (empty without one, unless
+    /// that pass sums L₀ in it), for every particle and ghost (ghosts take their source's, reflected).
+    corr: Vec<Tensor<D>>,
+    art: Vec<Tensor<D>>,
     /// Initial particle spacing Δp = h₀ / CSLH of every particle (ghosts included), for the artificial stress.
     spacing: Vec<f64>,
     /// Whether any part is a solid / has artificial stress / the form is renormalised.
@@ -566,7 +593,8 @@ struct GeneralPairs<'a, const D: usize, K: Kernel> {
     inv_h: &'a [f64],
     inv_rho: &'a [f64],
     list: &'a crate::neighbours::NeighbourList,
-    grads: &'a [Gradients<D>],
+    corr: &'a [Tensor<D>],
+    art: &'a [Tensor<D>],
     spacing: &'a [f64],
     parts: &'a [crate::Part],
     form: Iform,
@@ -639,7 +667,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
                 Tensor::<D>::zeros()
             },
             corr: if self.renorm {
-                self.grads[i].corr
+                self.corr[i]
             } else {
                 Tensor::<D>::identity()
             },
@@ -668,7 +696,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let (gi, gj) = (xij * fi, xij * fj);
         // the gradients as each particle sees them (renormalised for IFORM 1/3/6)
         let (ti, tj) = if self.renorm {
-            (me.corr * gi, self.grads[j].corr * gj)
+            (me.corr * gi, self.corr[j] * gj)
         } else {
             (gi, gj)
         };
@@ -712,7 +740,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let g_bar = (gi + gj) * 0.5;
         if self.artificial {
             // Monaghan (2000): (Rᵢ + Rⱼ) fⁿ, f = W(r)/W(Δp), with Δp the initial spacing
-            let rsum = self.grads[i].art + self.grads[j].art;
+            let rsum = self.art[i] + self.art[j];
             if rsum != Tensor::<D>::zeros() {
                 let dp = 0.5 * (self.spacing[i] + self.spacing[j]);
                 let f = K::w_ratio(r, dp, h_bar, D);
@@ -991,7 +1019,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             cells,
             rates: vec![Rate::default(); n],
             stress_rates: Vec::new(),
-            grads: Vec::new(),
+            corr: Vec::new(),
+            art: Vec::new(),
             spacing: Vec::new(),
             solid: false,
             artificial: false,
@@ -1003,14 +1032,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             e_half: vec![0.0; n],
             rho0,
             saved: Saved {
+                time: 0.0,
                 x: Vec::new(),
                 v: Vec::new(),
                 rho: Vec::new(),
                 e: Vec::new(),
                 h: Vec::new(),
                 active: Vec::new(),
-                p: Vec::new(),
-                c: Vec::new(),
                 s: Vec::new(),
                 alpha: Vec::new(),
                 eps_p: Vec::new(),
@@ -1115,6 +1143,70 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// kernel gradient; see [`crate::formulation`]).
     pub fn renormalisation_fallbacks(&self) -> usize {
         self.fallbacks
+    }
+
+    /// The heap bytes the simulation's buffers use (their lengths), by group: the particles (reals and
+    /// ghosts), the neighbour lists, the neighbour search, the pair loops' rates and per-particle inputs, the
+    /// leapfrog's half-step state, the copy of the step's start state that a failed step is rolled back to,
+    /// the Verlet lists' reference positions, and the ghosts' bookkeeping.
+    pub fn memory(&self) -> crate::memory::MemoryUse {
+        use crate::memory::used;
+        let (lists, search) = self.cells.heap_bytes();
+        let s = &self.saved;
+        let saved = used(&s.x)
+            + used(&s.v)
+            + used(&s.rho)
+            + used(&s.e)
+            + used(&s.h)
+            + used(&s.active)
+            + used(&s.s)
+            + used(&s.alpha)
+            + used(&s.eps_p)
+            + used(&s.temperature)
+            + used(&s.damage)
+            + used(&s.failed);
+        let groups = vec![
+            ("particles", self.model.particles.heap_bytes()),
+            ("neighbour lists", lists),
+            ("neighbour search", search),
+            ("rates", used(&self.rates) + used(&self.half_counts)),
+            ("stress rates", used(&self.stress_rates)),
+            (
+                "gradients",
+                used(&self.corr) + used(&self.art) + used(&self.spacing),
+            ),
+            (
+                "pair inputs",
+                used(&self.inv_h)
+                    + used(&self.inv_rho)
+                    + used(&self.interacts)
+                    + used(&self.summed),
+            ),
+            (
+                "half step",
+                used(&self.s_half)
+                    + used(&self.alpha_half)
+                    + used(&self.v_half)
+                    + used(&self.rho_half)
+                    + used(&self.e_half)
+                    + used(&self.rho0),
+            ),
+            ("saved step", saved),
+            ("list positions", used(&self.list_x) + used(&self.list_h)),
+            (
+                "ghosts and order",
+                used(&self.ghost_of)
+                    + used(&self.ghost_reflection)
+                    + used(&self.ghost_wall)
+                    + used(&self.ghost_parent)
+                    + used(&self.ghost_plane)
+                    + used(&self.ghost_live)
+                    + used(&self.order)
+                    + used(&self.permuted)
+                    + used(&self.slabs),
+            ),
+        ];
+        crate::memory::MemoryUse { groups }
     }
 
     /// Time per phase so far.
@@ -1371,9 +1463,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     }
 
     fn save(&mut self) {
+        let (heats, damages) = self.heating_and_damage();
         let p = &self.model.particles;
         let n = self.n_real;
         let s = &mut self.saved;
+        s.time = self.time;
         s.x.clear();
         s.x.extend_from_slice(&p.x[..n]);
         s.v.clear();
@@ -1386,11 +1480,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         s.h.extend_from_slice(&p.h[..n]);
         s.active.clear();
         s.active.extend_from_slice(&p.active[..n]);
-        s.p.clear();
-        s.p.extend_from_slice(&p.p[..n]);
-        s.c.clear();
-        s.c.extend_from_slice(&p.c[..n]);
-        // inviscid fluids carry no deviatoric stress, and only solids a back stress
+        // (pressure and sound speed are the equation of state's at the saved density, energy and failure
+        // state: [`Self::restore`] evaluates it again)
+        // inviscid fluids carry no deviatoric stress, only solids a back stress and plastic strain, only
+        // Johnson–Cook heats, and only its damage constants damage
+        let copy = |to: &mut Vec<f64>, from: &[f64], when: bool| {
+            to.clear();
+            if when {
+                to.extend_from_slice(&from[..n]);
+            }
+        };
         s.s.clear();
         if self.solid || self.viscous {
             s.s.extend_from_slice(&p.s[..n]);
@@ -1399,14 +1498,23 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if self.solid {
             s.alpha.extend_from_slice(&p.alpha[..n]);
         }
-        s.eps_p.clear();
-        s.eps_p.extend_from_slice(&p.eps_p[..n]);
-        s.temperature.clear();
-        s.temperature.extend_from_slice(&p.temperature[..n]);
-        s.damage.clear();
-        s.damage.extend_from_slice(&p.damage[..n]);
+        copy(&mut s.eps_p, &p.eps_p, self.solid);
+        copy(&mut s.temperature, &p.temperature, heats);
+        copy(&mut s.damage, &p.damage, damages);
         s.failed.clear();
         s.failed.extend_from_slice(&p.failed[..n]);
+    }
+
+    /// Whether a part's material heats with plastic work (Johnson–Cook) and whether one accumulates damage.
+    fn heating_and_damage(&self) -> (bool, bool) {
+        let mut out = (false, false);
+        for part in &self.model.parts {
+            if let crate::Material::JohnsonCook(m) = &part.material {
+                out.0 = true;
+                out.1 |= m.has_damage();
+            }
+        }
+        out
     }
 
     fn restore(&mut self) {
@@ -1422,19 +1530,27 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         p.e.copy_from_slice(&s.e);
         p.h.copy_from_slice(&s.h);
         p.active.copy_from_slice(&s.active);
-        p.p.copy_from_slice(&s.p);
-        p.c.copy_from_slice(&s.c);
         if self.solid || self.viscous {
             p.s.copy_from_slice(&s.s);
         }
         if self.solid {
             p.alpha.copy_from_slice(&s.alpha);
         }
-        p.eps_p.copy_from_slice(&s.eps_p);
-        p.temperature.copy_from_slice(&s.temperature);
-        p.damage.copy_from_slice(&s.damage);
+        for (to, from) in [
+            (&mut p.eps_p, &s.eps_p),
+            (&mut p.temperature, &s.temperature),
+            (&mut p.damage, &s.damage),
+        ] {
+            if !from.is_empty() {
+                to.copy_from_slice(from);
+            }
+        }
         p.failed.copy_from_slice(&s.failed);
-        self.time -= self.dt;
+        let parts = &self.model.parts;
+        for i in 0..n {
+            (p.p[i], p.c[i]) = eos_of(&parts[p.part[i]].material, p.rho[i], p.e[i], p.failed[i]);
+        }
+        self.time = self.saved.time;
         self.step -= 1;
     }
 
@@ -1510,8 +1626,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
             let r = &self.rates[i];
             // a renormalised gradient stiffens the particle by up to the size of its correction Cᵢ
-            let stiffening = if renorm && i < self.grads.len() {
-                (self.grads[i].corr.norm() / (D as f64).sqrt()).max(1.0)
+            let stiffening = if renorm && i < self.corr.len() {
+                (self.corr[i].norm() / (D as f64).sqrt()).max(1.0)
             } else {
                 1.0
             };
@@ -1923,8 +2039,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let parts = &self.model.parts;
         let (inv_h, inv_rho) = (&self.inv_h, &self.inv_rho);
         let total = p.len();
-        self.grads.clear();
-        self.grads.resize(total, Gradients::default());
+        // the half lists' pass below sums M into `corr` and L₀ into `art`
+        let accumulate = half && (renorm || self.viscous);
+        self.corr.clear();
+        if renorm || accumulate {
+            self.corr.resize(total, Tensor::<D>::identity());
+        }
+        self.art.clear();
+        if self.artificial || accumulate {
+            self.art.resize(total, Tensor::<D>::zeros());
+        }
         // 1/h of the kernel gradient of pair i, j as i sees it
         let inv_h_of = |i: usize, j: usize| {
             if symmetric {
@@ -1968,128 +2092,131 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
             (m, l0)
         };
-        if half && (renorm || self.viscous) {
+        if accumulate {
             // half lists: each pair once, added to both, M into `corr` and L₀ into `art` until the
             // per-particle pass below turns them into Cᵢ and Rᵢ (j sees xⱼᵢ = −xᵢⱼ, vⱼᵢ = −vᵢⱼ and its
             // own gradient, ∇ⱼW = −xᵢⱼ W′(r, hⱼ)/r)
             // (both sums for every pair: a branch per sum in this loop costs more than the sum)
             let n_sums = |i: usize| renorm || needs_l_of(i);
-            let slab = |s: usize, base: usize, (out, _, _): SlabOut<Gradients<D>, (), ()>| {
-                for i in self.slabs[s]..self.slabs[s + 1] {
-                    let (xi, vi) = (p.x[i], p.v[i]);
-                    let vol_i = p.mass[i] * inv_rho[i];
-                    let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
-                    for &j in list.of(i) {
-                        let j = j as usize;
-                        let xij = xi - p.x[j];
-                        let vij = vi - p.v[j];
-                        let r = xij.norm();
-                        let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
-                        let fi = K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
-                        let gt = (xij * fi).transpose() * (p.mass[j] * inv_rho[j]);
-                        m -= xij * gt;
-                        l0 -= vij * gt;
-                        if j < n && n_sums(j) {
-                            let fj = if symmetric {
-                                fi
-                            } else {
-                                K::dw_dr_over_r(r, inv_r, inv_h[j], D)
-                            };
-                            let gt_j = (xij * fj).transpose() * vol_i;
-                            let g = &mut out[j - base];
-                            g.corr -= xij * gt_j;
-                            g.art -= vij * gt_j;
+            let slab =
+                |s: usize, base: usize, (out_m, out_l, _): SlabOut<Tensor<D>, Tensor<D>, ()>| {
+                    for i in self.slabs[s]..self.slabs[s + 1] {
+                        let (xi, vi) = (p.x[i], p.v[i]);
+                        let vol_i = p.mass[i] * inv_rho[i];
+                        let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
+                        for &j in list.of(i) {
+                            let j = j as usize;
+                            let xij = xi - p.x[j];
+                            let vij = vi - p.v[j];
+                            let r = xij.norm();
+                            let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
+                            let fi = K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
+                            let gt = (xij * fi).transpose() * (p.mass[j] * inv_rho[j]);
+                            m -= xij * gt;
+                            l0 -= vij * gt;
+                            if j < n && n_sums(j) {
+                                let fj = if symmetric {
+                                    fi
+                                } else {
+                                    K::dw_dr_over_r(r, inv_r, inv_h[j], D)
+                                };
+                                let gt_j = (xij * fj).transpose() * vol_i;
+                                out_m[j - base] -= xij * gt_j;
+                                out_l[j - base] -= vij * gt_j;
+                            }
                         }
+                        out_m[i - base] += m;
+                        out_l[i - base] += l0;
                     }
-                    let g = &mut out[i - base];
-                    g.corr += m;
-                    g.art += l0;
-                }
-            };
-            for g in self.grads[..n].iter_mut() {
-                *g = Gradients {
-                    corr: Tensor::<D>::zeros(),
-                    art: Tensor::<D>::zeros(),
                 };
-            }
-            let (mut none, mut none_too) = (vec![(); n], vec![(); n]);
+            self.corr[..n].fill(Tensor::<D>::zeros());
+            self.art[..n].fill(Tensor::<D>::zeros());
+            let mut none = vec![(); n];
             slab_waves(
                 &self.slabs,
                 n,
-                (&mut self.grads, &mut none, &mut none_too),
+                (&mut self.corr, &mut self.art, &mut none),
                 &slab,
             );
         }
-        // particle i's gradients, stress rates (the viscous stress for `*MAT_NULL` MU, moved to the particles
+        // particle i's Cᵢ, Rᵢ, stress rates (the viscous stress for `*MAT_NULL` MU, moved to the particles
         // below; L₀ of solids with the renormalised forms; zero otherwise: the solids' rates come after the
         // pair loop) and whether its renormalisation fell back, from its sums
-        let eval =
-            |i: usize, (m, l0): (Tensor<D>, Tensor<D>)| -> (Gradients<D>, StressRate<D>, bool) {
-                let part = &parts[p.part[i]];
-                let material = &part.material;
-                let mu = material.viscosity();
-                let needs_l = needs_l_of(i);
-                let mut corr = Tensor::<D>::identity();
-                let mut fallback = false;
-                if renorm {
-                    match crate::formulation::renormalisation(&m) {
-                        Some(c) => corr = c,
-                        None => fallback = true,
-                    }
+        let eval = |i: usize,
+                    (m, l0): (Tensor<D>, Tensor<D>)|
+         -> (Tensor<D>, Tensor<D>, StressRate<D>, bool) {
+            let part = &parts[p.part[i]];
+            let material = &part.material;
+            let mu = material.viscosity();
+            let needs_l = needs_l_of(i);
+            let mut corr = Tensor::<D>::identity();
+            let mut fallback = false;
+            if renorm {
+                match crate::formulation::renormalisation(&m) {
+                    Some(c) => corr = c,
+                    None => fallback = true,
                 }
-                let mut s_out = Tensor::<D>::zeros();
-                if needs_l && material.is_solid() {
-                    // L₀, for the stress rates after the pair loop
-                    s_out = l0;
-                } else if needs_l {
-                    let l = if renorm { l0 * corr.transpose() } else { l0 };
-                    let d = (l + l.transpose()) * 0.5;
-                    s_out = crate::solid::deviator(&d) * (2.0 * mu);
-                }
-                let eps = part.section.artificial_stress;
-                let art = if eps > 0.0 {
-                    let sigma = p.s[i] - Tensor::<D>::identity() * p.p[i];
-                    crate::solid::artificial_stress(&sigma, p.rho[i], eps)
-                } else {
-                    Tensor::<D>::zeros()
-                };
-                (
-                    Gradients { corr, art },
-                    StressRate {
-                        ds: s_out,
-                        ..StressRate::default()
-                    },
-                    fallback,
-                )
+            }
+            let mut s_out = Tensor::<D>::zeros();
+            if needs_l && material.is_solid() {
+                // L₀, for the stress rates after the pair loop
+                s_out = l0;
+            } else if needs_l {
+                let l = if renorm { l0 * corr.transpose() } else { l0 };
+                let d = (l + l.transpose()) * 0.5;
+                s_out = crate::solid::deviator(&d) * (2.0 * mu);
+            }
+            let eps = part.section.artificial_stress;
+            let art = if eps > 0.0 {
+                let sigma = p.s[i] - Tensor::<D>::identity() * p.p[i];
+                crate::solid::artificial_stress(&sigma, p.rho[i], eps)
+            } else {
+                Tensor::<D>::zeros()
             };
-        // written in place: the corrections and artificial stresses into `grads`, the stress rates into
-        // `stress_rates` where the model has them
-        self.fallbacks = if self.stress_rates.len() == n {
-            self.grads[..n]
-                .par_iter_mut()
-                .zip(self.stress_rates[..n].par_iter_mut())
-                .with_min_len(256)
-                .enumerate()
-                .map(|(i, (slot, rate))| {
-                    let fallback;
-                    let sums = if half { (slot.corr, slot.art) } else { sums(i) };
-                    (*slot, *rate, fallback) = eval(i, sums);
-                    fallback as usize
-                })
-                .sum()
-        } else {
-            self.grads[..n]
-                .par_iter_mut()
-                .with_min_len(256)
-                .enumerate()
-                .map(|(i, slot)| {
-                    let fallback;
-                    let sums = if half { (slot.corr, slot.art) } else { sums(i) };
-                    (*slot, _, fallback) = eval(i, sums);
-                    fallback as usize
-                })
-                .sum()
+            (
+                corr,
+                art,
+                StressRate {
+                    ds: s_out,
+                    ..StressRate::default()
+                },
+                fallback,
+            )
         };
+        // written in place, into the outputs the model has (the half lists' sums are read from them first)
+        let write = |i: usize,
+                     c: Option<&mut Tensor<D>>,
+                     a: Option<&mut Tensor<D>>,
+                     r: Option<&mut StressRate<D>>| {
+            let summed = match (accumulate, c.as_deref(), a.as_deref()) {
+                (true, Some(&m), Some(&l0)) => (m, l0),
+                _ => sums(i),
+            };
+            let (corr, art, rate, fallback) = eval(i, summed);
+            if let Some(c) = c {
+                *c = corr;
+            }
+            if let Some(a) = a {
+                *a = art;
+            }
+            if let Some(r) = r {
+                *r = rate;
+            }
+            fallback as usize
+        };
+        let rates_len = self.stress_rates.len().min(n);
+        let corr_len = self.corr.len().min(n);
+        let art_len = self.art.len().min(n);
+        self.fallbacks = for_each_slot(
+            0,
+            n,
+            (
+                &mut self.corr[..corr_len],
+                &mut self.art[..art_len],
+                &mut self.stress_rates[..rates_len],
+            ),
+            &write,
+        );
         let p = &mut self.model.particles;
         if self.viscous {
             for (i, rate) in self.stress_rates[..n].iter_mut().enumerate() {
@@ -2102,10 +2229,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         for (g, &src) in self.ghost_of.iter().enumerate() {
             let r = self.ghost_reflection[g];
             let k = n + g;
-            self.grads[k] = Gradients {
-                corr: r * self.grads[src].corr * r.transpose(),
-                art: r * self.grads[src].art * r.transpose(),
-            };
+            if !self.corr.is_empty() {
+                self.corr[k] = r * self.corr[src] * r.transpose();
+            }
+            if !self.art.is_empty() {
+                self.art[k] = r * self.art[src] * r.transpose();
+            }
             if parts[p.part[src]].material.viscosity() > 0.0 {
                 p.s[k] = r * p.s[src] * r.transpose();
             }
@@ -2187,7 +2316,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn finish_stress_rates(&mut self) {
         let n = self.n_real;
         let renorm = self.model.control.iform.is_renormalised();
-        let (p, parts, grads) = (&self.model.particles, &self.model.parts, &self.grads);
+        let (p, parts, corr) = (&self.model.particles, &self.model.parts, &self.corr);
         self.stress_rates[..n]
             .par_iter_mut()
             .with_min_len(256)
@@ -2199,11 +2328,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     return;
                 }
                 let l0 = rate.ds;
-                let l = if renorm {
-                    l0 * grads[i].corr.transpose()
-                } else {
-                    l0
-                };
+                let l = if renorm { l0 * corr[i].transpose() } else { l0 };
                 let d = (l + l.transpose()) * 0.5;
                 let w = (l - l.transpose()) * 0.5;
                 *rate = StressRate {
@@ -2405,7 +2530,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             inv_h: &self.inv_h,
             inv_rho: &self.inv_rho,
             list: &self.cells.list,
-            grads: &self.grads,
+            corr: &self.corr,
+            art: &self.art,
             spacing: &self.spacing,
             parts: &self.model.parts,
             form: self.model.control.iform.base(),
@@ -2570,6 +2696,77 @@ mod tests {
         assert!(p.failed.iter().all(|&f| !f) && p.damage.iter().all(|&d| d == 0.0));
     }
 
+    /// A step that fails (here: below DTMIN) leaves the real particles as they were before it, bit for bit
+    /// (pressure and sound speed, which the rollback evaluates again, included): a plastically sheared,
+    /// damaging Johnson–Cook block, and solid and gas blocks hitting a rigid wall (ghosts).
+    #[test]
+    fn a_failed_step_leaves_the_state_it_started_from() {
+        let sims = [
+            sheared_johnson_cook_block([0.5, 0.0, 0.0, 0.0, 0.0], 60),
+            colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Solid),
+            colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Gas),
+        ];
+        for (k, mut sim) in sims.into_iter().enumerate() {
+            let n = sim.n_particles();
+            let mut before = sim.particles().clone();
+            before.truncate(n);
+            if k < 2 {
+                assert!(before.eps_p.iter().any(|&e| e > 0.0), "sim {k}: yields");
+            }
+            if k == 0 {
+                assert!(before.damage.iter().any(|&d| d > 0.0), "damages");
+            }
+            let (time, step) = (sim.time(), sim.step_count());
+            sim.model.control.dt_min = 1e30;
+            assert!(matches!(
+                sim.step(),
+                Err(CoreError::TimeStepTooSmall { .. })
+            ));
+            let mut after = sim.particles().clone();
+            after.truncate(n);
+            // (the step may have sorted the particles by cell before it failed)
+            for p in [&mut before, &mut after] {
+                let mut order: Vec<usize> = (0..n).collect();
+                order.sort_by_key(|&i| p.id[i]);
+                p.permute(&order);
+            }
+            // (the neighbour counts are the failed step's)
+            after.neighbours.clone_from(&before.neighbours);
+            assert!(after == before, "sim {k}: the state moved");
+            assert_eq!((sim.time(), sim.step_count()), (time, step));
+        }
+    }
+
+    /// The memory report counts every particle field of the reals and ghosts, and only the buffers the
+    /// model needs: no stress rates or gradient-pass outputs for an inviscid fluid, no renormalisation for
+    /// IFORM 0, and both for a renormalised solid.
+    #[test]
+    fn memory_report_counts_what_the_model_holds() {
+        // in 2-D: id, part, mass, ρ, e, h, h₀, p, c, ε̄, T, D (8 bytes each), x and v (16), S and α (32),
+        // failed, constraint, active (1), the neighbour count (4)
+        let per_particle = 12 * 8 + 2 * 16 + 2 * 32 + 3 + 4;
+        let tensor = 4 * 8;
+        let all = |s: &Simulation<2>| s.n_particles() + s.n_ghosts();
+        let gas = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Gas);
+        let m = gas.memory();
+        assert!(gas.n_ghosts() > 0);
+        assert_eq!(m.of("particles"), all(&gas) * per_particle);
+        // (the lists hold each pair once or twice, besides the Verlet lists)
+        assert!(m.of("neighbour lists") >= 4 * gas.pairs() / 2);
+        assert_eq!(m.of("stress rates") + m.of("gradients"), 0);
+        assert!(m.total() > m.of("particles") + m.of("neighbour lists"));
+        // the artificial stress Rᵢ and the initial spacings, no Cᵢ
+        let solid = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Solid);
+        assert_eq!(solid.memory().of("gradients"), all(&solid) * (tensor + 8));
+        // Cᵢ too
+        let mut renormalised = colliding_blocks_at::<2>(Iform::FluidRenormalised, 1.0, Fill::Solid);
+        renormalised.step().expect("step");
+        assert_eq!(
+            renormalised.memory().of("gradients"),
+            all(&renormalised) * (2 * tensor + 8)
+        );
+    }
+
     /// [`colliding_blocks`] with the velocities scaled by `speed`, and optionally of a liquid (`*EOS_LINEAR_POLYNOMIAL`
     /// p = C1 μ, no pressure at rest) instead of the gas.
     fn colliding_blocks_at<const D: usize>(iform: Iform, speed: f64, fill: Fill) -> Simulation<D> {
@@ -2688,7 +2885,7 @@ mod tests {
         assert!(!sim.cells.is_half());
         let full_counts: Vec<u32> = (0..n).map(|i| sim.cells.list.of(i).len() as u32).collect();
         sim.gradients();
-        let full_grads = sim.grads.clone();
+        let full_grads = (sim.corr.clone(), sim.art.clone());
         sim.pair_loop(PairLoop::General);
         // (the pair loop sums the solids' velocity gradients)
         let full_stress_rates = sim.stress_rates.clone();
@@ -2707,8 +2904,8 @@ mod tests {
         compare_gradients(
             iform,
             n,
-            (&full_grads, &full_stress_rates),
-            (&sim.grads, &sim.stress_rates),
+            ((&full_grads.0, &full_grads.1), &full_stress_rates),
+            ((&sim.corr, &sim.art), &sim.stress_rates),
         );
         let half = sim.rates.clone();
         assert_eq!(sim.half_counts, full_counts, "{iform:?}: neighbour counts");
@@ -2717,14 +2914,17 @@ mod tests {
         }
     }
 
+    /// The gradient pass's Cᵢ and Rᵢ.
+    type GradientSlices<'a, const D: usize> = (&'a [Tensor<D>], &'a [Tensor<D>]);
+
     /// Asserts that the gradient pass and the pair loop over half lists give the full lists' corrections,
     /// artificial stresses and stress rates to 1e-13 of each one's largest value (skipping those the model
     /// does not have).
     fn compare_gradients<const D: usize>(
         iform: Iform,
         n: usize,
-        full: (&[Gradients<D>], &[StressRate<D>]),
-        half: (&[Gradients<D>], &[StressRate<D>]),
+        full: (GradientSlices<D>, &[StressRate<D>]),
+        half: (GradientSlices<D>, &[StressRate<D>]),
     ) {
         type Field<'a, const D: usize> = (&'a str, Vec<Tensor<D>>, Vec<Tensor<D>>);
         let rates = |r: &[StressRate<D>], f: &dyn Fn(&StressRate<D>) -> Tensor<D>| {
@@ -2733,13 +2933,13 @@ mod tests {
         let fields: [Field<D>; 4] = [
             (
                 "C",
-                full.0.iter().take(n).map(|g| g.corr).collect(),
-                half.0.iter().take(n).map(|g| g.corr).collect(),
+                full.0 .0.iter().take(n).copied().collect(),
+                half.0 .0.iter().take(n).copied().collect(),
             ),
             (
                 "R",
-                full.0.iter().take(n).map(|g| g.art).collect(),
-                half.0.iter().take(n).map(|g| g.art).collect(),
+                full.0 .1.iter().take(n).copied().collect(),
+                half.0 .1.iter().take(n).copied().collect(),
             ),
             ("dS", rates(full.1, &|r| r.ds), rates(half.1, &|r| r.ds)),
             (
@@ -2750,11 +2950,22 @@ mod tests {
         ];
         // (the solids of these tests have the artificial stress)
         let solid = !full.1.is_empty();
+        // (the plain forms have no Cᵢ, the renormalised ones must)
+        assert_eq!(
+            fields[0].1.is_empty(),
+            !iform.is_renormalised(),
+            "{iform:?}: C"
+        );
         for (name, a, b) in fields {
+            // (a model without it: the half lists' pass may keep the buffer it summed M or L₀ in, which
+            // nothing reads)
+            if a.is_empty() {
+                continue;
+            }
             assert_eq!(a.len(), b.len(), "{name}");
             let s = a.iter().map(|t| t.norm()).fold(0.0, f64::max);
             assert!(
-                !(solid && s == 0.0),
+                !(solid && !a.is_empty() && s == 0.0),
                 "{iform:?}: {name} is zero everywhere: the test exercises nothing"
             );
             for i in 0..a.len() {
