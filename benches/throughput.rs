@@ -8,12 +8,7 @@ fn main() {
     // `cargo bench` passes `--bench`; a name filter may follow
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
     let threads = rayon::current_num_threads();
-    for case in [
-        "fluid3d",
-        "dambreak2d",
-        "taylor3d_iform0",
-        "taylor3d_iform1",
-    ] {
+    for &case in common::CASES {
         if filter.as_deref().is_some_and(|f| !case.contains(f)) {
             continue;
         }

@@ -1,7 +1,7 @@
 //! One benchmark case per process, for `cargo xtask bench`:
 //! `cargo run --release --example throughput -- CASE PARTICLES STEPS` prints one JSON line (particle-steps
 //! per second, pair interactions per second, peak resident bytes per particle, seconds per phase).
-//! Cases: fluid3d, dambreak2d, taylor3d_iform0, taylor3d_iform1 (see benches/common/mod.rs).
+//! Cases: fluid3d, dambreak2d, taylor3d_iform0, taylor3d_iform1, taylor3d_jc (see benches/common/mod.rs).
 //! The process counts its heap allocations (`stats_alloc` as the global allocator), so the JSON line also says how
 //! many allocations the timed steps made.
 

@@ -78,6 +78,16 @@ pub fn peak_rss() -> u64 {
 
 const WATER: &str = r#""material": { "model": "null", "ro": 1000.0 }, "eos": { "model": "murnaghan", "gamma": 7.0, "c0": 40.0 }"#;
 
+/// The benchmark cases (each also with the suffix `+rebuild`: lists rebuilt at every step).
+#[allow(dead_code)]
+pub const CASES: &[&str] = &[
+    "fluid3d",
+    "dambreak2d",
+    "taylor3d_iform0",
+    "taylor3d_iform1",
+    "taylor3d_jc",
+];
+
 /// The case JSON of `name` with about `n` particles.
 pub fn case_json(name: &str, n: usize) -> Option<String> {
     let n = n.max(8) as f64;
@@ -123,6 +133,22 @@ pub fn case_json(name: &str, n: usize) -> Option<String> {
     "geometry": {{ "revolve": {{ "profile": [[0, 0.05], [4, 0.05], [4, 30.05], [0, 30.05]], "axis": "y", "spacing": {d} }} }},
     "material": {{ "model": "plastic_kinematic", "ro": 7.85e-9, "e": 150000.0, "pr": 0.34, "sigy": 390.0, "etan": 90.0 }},
     "initial_velocity": [0.0, -300e3, 0.0] }} ],
+  "boundaries": [ {{ "rigid_wall": {{ "tail": [0, 0, 0], "head": [0, 1, 0] }} }} ] }}"#
+            )
+        }
+        // the Johnson–Cook copper bar of examples/taylor_bar_copper.json (Grüneisen EOS, adiabatic
+        // heating), whole, IFORM 0, 190 m/s onto a rigid wall
+        "taylor3d_jc" => {
+            let d = (std::f64::consts::PI * 0.00381 * 0.00381 * 0.0254 / n).cbrt();
+            format!(
+                r#"{{ "schema_version": 1, "title": "bench: Johnson-Cook Taylor bar",
+  "control": {{ "idim": 3, "iform": 0, "end_time": 8e-5 }},
+  "parts": [ {{ "id": 1,
+    "geometry": {{ "revolve": {{ "profile": [[0, 0.00001], [0.00381, 0.00001], [0.00381, 0.02541], [0, 0.02541]], "axis": "y", "spacing": {d} }} }},
+    "material": {{ "model": "johnson_cook", "ro": 8960.0, "g": 46.27e9, "e": 124e9, "pr": 0.34,
+      "a": 90e6, "b": 292e6, "n": 0.31, "c": 0.025, "m": 1.09, "tm": 1356.0, "tr": 294.0, "epso": 1.0, "cp": 383.0 }},
+    "eos": {{ "model": "gruneisen", "c": 3940.0, "s1": 1.49, "gamma0": 2.0, "a": 0.47 }},
+    "initial_velocity": [0.0, -190.0, 0.0] }} ],
   "boundaries": [ {{ "rigid_wall": {{ "tail": [0, 0, 0], "head": [0, 1, 0] }} }} ] }}"#
             )
         }

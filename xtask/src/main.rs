@@ -148,6 +148,7 @@ fn bench() -> Result<(), String> {
         ),
         ("taylor3d_iform0", vec![100_000], "target ≥ 5e5"),
         ("taylor3d_iform1", vec![100_000], "target ≥ 5e5"),
+        ("taylor3d_jc", vec![100_000], "target ≥ 5e5"),
     ];
     let mut rows = Vec::new();
     // where each case's memory goes: the 1-thread line at its largest size
@@ -192,7 +193,7 @@ fn bench() -> Result<(), String> {
                     100.0 * phases[3] / total,
                 ));
                 if threads == "1" && variant.is_empty() && Some(&n) == ns.last() {
-                    memory.push(memory_row(case, &line));
+                    memory.push(memory_row(&case, &line));
                 }
                 eprintln!("{line}");
             }
@@ -246,7 +247,8 @@ fn bench() -> Result<(), String> {
          thread is a bonus whose size varies from run to run.\n\n\
          ## Time steps (no output)\n\nThe cases of `benches/common/mod.rs`: a 3-D water column in a tank \
          (IFORM 0, CSLH 1.2, variable h, Monaghan viscosity, four symmetry planes with ghosts), PySPH's 2-D dam \
-         break (h = 1.3 dx), a `*MAT_PLASTIC_KINEMATIC` Taylor bar at 300 m/s on a rigid wall (IFORM 0 and 1). \
+         break (h = 1.3 dx), a `*MAT_PLASTIC_KINEMATIC` Taylor bar at 300 m/s on a rigid wall (IFORM 0 and 1), \
+         the Johnson–Cook copper bar of `examples/taylor_bar_copper.json` whole (IFORM 0). \
          Counted: every phase of a step (neighbour search, ghosts, interactions, integration, checks, \
          diagnostics) after two warm-up steps. Bytes per particle: the process's peak resident memory over the \
          particle count (at 10⁴ particles the program itself dominates). Allocations per step: heap \

@@ -82,6 +82,12 @@ impl Material {
         !matches!(self, Material::Null(_))
     }
 
+    /// Whether the material hardens kinematically, and so carries a back stress α (`*MAT_PLASTIC_KINEMATIC`
+    /// with BETA < 1); every other material keeps α = 0.
+    pub fn has_back_stress(&self) -> bool {
+        matches!(self, Material::PlasticKinematic(m) if m.beta < 1.0)
+    }
+
     /// Whether the material has plastic strain (and so a `plastic_strain` output field).
     pub fn is_plastic(&self) -> bool {
         matches!(

@@ -89,12 +89,12 @@ impl<const D: usize> Rate<D> {
     }
 }
 
-/// The rates of the gradient pass: Ṡ, α̇ and the effective strain rate of solids (`ds` carries the viscous
-/// stress of `*MAT_NULL` MU to the particles). Kept only when a part is solid or viscous.
+/// The rates of the gradient pass: Ṡ and the effective strain rate of solids (`ds` carries the viscous
+/// stress of `*MAT_NULL` MU to the particles). Kept only when a part is solid or viscous; α̇ is kept apart,
+/// only when a part hardens kinematically.
 #[derive(Debug, Clone, Copy)]
 struct StressRate<const D: usize> {
     ds: Tensor<D>,
-    dalpha: Tensor<D>,
     eps_rate: f64,
 }
 
@@ -102,7 +102,6 @@ impl<const D: usize> Default for StressRate<D> {
     fn default() -> Self {
         Self {
             ds: Tensor::<D>::zeros(),
-            dalpha: Tensor::<D>::zeros(),
             eps_rate: 0.0,
         }
     }
@@ -160,13 +159,14 @@ fn eos_of(material: &crate::Material, rho: f64, e: f64, failed: bool) -> (f64, f
     }
 }
 
-/// The stress at the end of a step from its half-step value and the rates `r`, returned to the yield
-/// surface at particle `i`'s plastic strain, temperature and failure state.
+/// The stress at the end of a step from its half-step value and the rates `r` (and the back stress at the
+/// end, `alpha`), returned to the yield surface at particle `i`'s plastic strain, temperature and failure
+/// state.
 #[inline]
 fn stress_at_end<const D: usize>(
     material: &crate::Material,
     s_half: Tensor<D>,
-    alpha_half: Tensor<D>,
+    alpha: Tensor<D>,
     r: &StressRate<D>,
     p: &crate::Particles<D>,
     i: usize,
@@ -174,7 +174,7 @@ fn stress_at_end<const D: usize>(
 ) -> crate::solid::Returned<D> {
     material.return_map(
         s_half + r.ds * (0.5 * dt),
-        alpha_half + r.dalpha * (0.5 * dt),
+        alpha,
         p.eps_p[i],
         r.eps_rate,
         p.temperature[i],
@@ -239,11 +239,13 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     artificial: bool,
     fallbacks: usize,
     s_half: Vec<Tensor<D>>,
+    /// Whether a part hardens kinematically: only then are α̇, the half-step α and α's rollback copy kept.
+    kinematic: bool,
+    dalpha: Vec<Tensor<D>>,
     alpha_half: Vec<Tensor<D>>,
     v_half: Vec<Vector<D>>,
     rho_half: Vec<f64>,
     e_half: Vec<f64>,
-    rho0: Vec<f64>,
     saved: Saved<D>,
     time: f64,
     step: u64,
@@ -935,9 +937,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         for (i, sr) in sim.stress_rates.iter_mut().enumerate() {
             *sr = StressRate {
                 ds: r.stress[i],
-                dalpha: r.back_stress[i],
                 eps_rate: r.strain_rate[i],
             };
+        }
+        for (i, da) in sim.dalpha.iter_mut().enumerate() {
+            *da = r.back_stress[i];
         }
         sim.time = state.time;
         sim.step = state.step;
@@ -975,7 +979,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 velocity_divergence: r.iter().map(|r| r.div_v).collect(),
                 mu_max: r.iter().map(|r| r.mu_max).collect(),
                 stress: (0..n).map(|i| self.stress_rate(i).ds).collect(),
-                back_stress: (0..n).map(|i| self.stress_rate(i).dalpha).collect(),
+                back_stress: (0..n)
+                    .map(|i| {
+                        self.dalpha
+                            .get(i)
+                            .copied()
+                            .unwrap_or_else(Tensor::<D>::zeros)
+                    })
+                    .collect(),
                 strain_rate: (0..n).map(|i| self.stress_rate(i).eps_rate).collect(),
             },
             next_order: match &self.pending_order {
@@ -1000,12 +1011,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         }
         model.validate()?;
         let n = model.particles.len();
-        let rho0 = model
-            .particles
-            .part
-            .iter()
-            .map(|&k| model.parts[k].material.rho0())
-            .collect();
         let mut cells = CellList::new();
         cells.reserve(n, model.control.nnei);
         let mut sim = Self {
@@ -1026,11 +1031,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             artificial: false,
             fallbacks: 0,
             s_half: Vec::new(),
+            kinematic: false,
+            dalpha: Vec::new(),
             alpha_half: Vec::new(),
             v_half: vec![Vector::<D>::zeros(); n],
             rho_half: vec![0.0; n],
             e_half: vec![0.0; n],
-            rho0,
             saved: Saved {
                 time: 0.0,
                 x: Vec::new(),
@@ -1080,6 +1086,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if sim.solid {
             // the half-step stresses are only ever read for solid particles
             sim.s_half = vec![Tensor::<D>::zeros(); n];
+        }
+        sim.kinematic = sim.model.parts.iter().any(|p| p.material.has_back_stress());
+        if sim.kinematic {
+            sim.dalpha = vec![Tensor::<D>::zeros(); n];
             sim.alpha_half = vec![Tensor::<D>::zeros(); n];
         }
         sim.walls = sim.model.planes.iter().any(|p| p.wall);
@@ -1186,10 +1196,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 "half step",
                 used(&self.s_half)
                     + used(&self.alpha_half)
+                    + used(&self.dalpha)
                     + used(&self.v_half)
                     + used(&self.rho_half)
-                    + used(&self.e_half)
-                    + used(&self.rho0),
+                    + used(&self.e_half),
             ),
             ("saved step", saved),
             ("list positions", used(&self.list_x) + used(&self.list_h)),
@@ -1274,7 +1284,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             if !self.stress_rates.is_empty() {
                 crate::particles::permute_in_place(&mut self.stress_rates, &order, done);
             }
-            crate::particles::permute_in_place(&mut self.rho0, &order, done);
+            if !self.dalpha.is_empty() {
+                crate::particles::permute_in_place(&mut self.dalpha, &order, done);
+            }
         }
         self.order = order;
     }
@@ -1315,12 +1327,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 self.rho_half[i] = p.rho[i] + 0.5 * dt * r.drho;
                 self.e_half[i] = p.e[i] + 0.5 * dt * r.de;
                 p.x[i] += self.v_half[i] * dt;
-                let section = &self.model.parts[p.part[i]].section;
+                let part = &self.model.parts[p.part[i]];
+                let section = &part.section;
                 let hs = HState {
                     h: p.h[i],
                     h0: p.h0[i],
                     rho: p.rho[i],
-                    rho0: self.rho0[i],
+                    rho0: part.material.rho0(),
                     div_v: r.div_v,
                     dim: D,
                     time: self.time,
@@ -1337,10 +1350,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
                     self.s_half[i] = p.s[i] + sr.ds * (0.5 * dt);
-                    self.alpha_half[i] = p.alpha[i] + sr.dalpha * (0.5 * dt);
+                    // (α̇ and α are zero without kinematic hardening)
+                    let alpha = if self.kinematic {
+                        let da = self.dalpha[i] * (0.5 * dt);
+                        self.alpha_half[i] = p.alpha[i] + da;
+                        self.alpha_half[i] + da
+                    } else {
+                        p.alpha[i]
+                    };
                     // the predicted stress, returned to the yield surface without committing plastic strain
-                    let ret =
-                        stress_at_end(material, self.s_half[i], self.alpha_half[i], sr, p, i, dt);
+                    let ret = stress_at_end(material, self.s_half[i], alpha, sr, p, i, dt);
                     p.s[i] = ret.s;
                     p.alpha[i] = ret.alpha;
                 }
@@ -1378,8 +1397,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let material = &self.model.parts[p.part[i]].material;
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
-                    let ret =
-                        stress_at_end(material, self.s_half[i], self.alpha_half[i], sr, p, i, dt);
+                    let alpha = if self.kinematic {
+                        self.alpha_half[i] + self.dalpha[i] * (0.5 * dt)
+                    } else {
+                        p.alpha[i]
+                    };
+                    let ret = stress_at_end(material, self.s_half[i], alpha, sr, p, i, dt);
                     p.s[i] = ret.s;
                     p.alpha[i] = ret.alpha;
                     if ret.d_eps_p > 0.0 {
@@ -1495,7 +1518,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             s.s.extend_from_slice(&p.s[..n]);
         }
         s.alpha.clear();
-        if self.solid {
+        if self.kinematic {
             s.alpha.extend_from_slice(&p.alpha[..n]);
         }
         copy(&mut s.eps_p, &p.eps_p, self.solid);
@@ -1533,7 +1556,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if self.solid || self.viscous {
             p.s.copy_from_slice(&s.s);
         }
-        if self.solid {
+        if self.kinematic {
             p.alpha.copy_from_slice(&s.alpha);
         }
         for (to, from) in [
@@ -1765,6 +1788,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             for sr in self.stress_rates.iter_mut() {
                 *sr = StressRate::default();
             }
+            self.dalpha.fill(Tensor::<D>::zeros());
         }
         if self.cells.is_half() && !interacting {
             // the half-pair loop did not run to count them
@@ -1797,6 +1821,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 self.rates[i] = Rate::default();
                 if let Some(sr) = self.stress_rates.get_mut(i) {
                     *sr = StressRate::default();
+                }
+                if let Some(da) = self.dalpha.get_mut(i) {
+                    *da = Tensor::<D>::zeros();
                 }
             }
         }
@@ -2317,30 +2344,43 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         let renorm = self.model.control.iform.is_renormalised();
         let (p, parts, corr) = (&self.model.particles, &self.model.parts, &self.corr);
-        self.stress_rates[..n]
-            .par_iter_mut()
-            .with_min_len(256)
-            .enumerate()
-            .for_each(|(i, rate)| {
-                let material = &parts[p.part[i]].material;
-                if !material.is_solid() {
-                    *rate = StressRate::default();
-                    return;
-                }
-                let l0 = rate.ds;
+        // particle i's Ṡ and ε̄̇ into `rate`, and α̇ into `dalpha` where the model keeps it
+        let finish = |i: usize, rate: &mut StressRate<D>, dalpha: Option<&mut Tensor<D>>| {
+            let material = &parts[p.part[i]].material;
+            let l0 = rate.ds;
+            *rate = StressRate::default();
+            let mut da = Tensor::<D>::zeros();
+            if material.is_solid() {
                 let l = if renorm { l0 * corr[i].transpose() } else { l0 };
                 let d = (l + l.transpose()) * 0.5;
                 let w = (l - l.transpose()) * 0.5;
-                *rate = StressRate {
-                    eps_rate: crate::solid::effective_strain_rate(&d),
-                    ..StressRate::default()
-                };
+                rate.eps_rate = crate::solid::effective_strain_rate(&d);
                 if !p.failed[i] {
                     rate.ds = crate::solid::deviator(&d) * (2.0 * material.shear_modulus())
                         + crate::solid::jaumann(&p.s[i], &w);
-                    rate.dalpha = crate::solid::jaumann(&p.alpha[i], &w);
+                    if dalpha.is_some() {
+                        da = crate::solid::jaumann(&p.alpha[i], &w);
+                    }
                 }
-            });
+            }
+            if let Some(out) = dalpha {
+                *out = da;
+            }
+        };
+        if self.kinematic {
+            self.stress_rates[..n]
+                .par_iter_mut()
+                .zip(self.dalpha[..n].par_iter_mut())
+                .with_min_len(256)
+                .enumerate()
+                .for_each(|(i, (rate, da))| finish(i, rate, Some(da)));
+        } else {
+            self.stress_rates[..n]
+                .par_iter_mut()
+                .with_min_len(256)
+                .enumerate()
+                .for_each(|(i, rate)| finish(i, rate, None));
+        }
     }
 
     /// The pair loop of [`Self::interactions`] for the commonest model: stress −p I only, the plain kernel

@@ -7,6 +7,12 @@ use sph_core::{
 };
 
 fn blocks(iform: Iform) -> Model<2> {
+    blocks_of(iform, false)
+}
+
+/// The two blocks, of gas or (`solid`) of a `*MAT_PLASTIC_KINEMATIC` material with mixed hardening (BETA
+/// 0.5: a back stress) that yields where they hit.
+fn blocks_of(iform: Iform, solid: bool) -> Model<2> {
     let d = 0.05;
     let mut p = Particles::<2>::new();
     let mut id = 1;
@@ -32,10 +38,23 @@ fn blocks(iform: Iform) -> Model<2> {
             eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
         })
     };
+    let plastic = |rho0: f64| {
+        Material::PlasticKinematic(sph_core::solid::PlasticKinematic {
+            rho0,
+            e: 10.0,
+            pr: 0.3,
+            sigy: 0.05,
+            etan: 1.0,
+            beta: 0.5,
+            src: 0.0,
+            srp: 0.0,
+            fs: 1e20,
+        })
+    };
     let part = |id: u32, rho0: f64| Part {
         id,
         name: format!("block {id}"),
-        material: gas(rho0),
+        material: if solid { plastic(rho0) } else { gas(rho0) },
         section: Section::default(),
     };
     Model {
@@ -76,11 +95,18 @@ fn run(iform: Iform, steps: usize) -> (f64, f64) {
 }
 
 /// Sorting particles by cell (NCBS) changes only the summation order: every particle, found by its id,
-/// ends where it ends without sorting, to round-off.
+/// ends where it ends without sorting, to round-off, gas and hardening solid (its stress and back stress
+/// too: every per-particle rate follows its particle).
 #[test]
 fn sorting_by_cell_changes_nothing_but_round_off() {
+    for solid in [false, true] {
+        sorting_changes_nothing(solid);
+    }
+}
+
+fn sorting_changes_nothing(solid: bool) {
     let run = |ncbs: u32| {
-        let mut m = blocks(Iform::Standard);
+        let mut m = blocks_of(Iform::Standard, solid);
         m.control.ncbs = ncbs;
         // shuffle the input order so that the sort has work to do
         let n = m.particles.len();
@@ -91,8 +117,20 @@ fn sorting_by_cell_changes_nothing_but_round_off() {
             sim.step().expect("step");
         }
         let p = sim.particles();
-        let mut by_id: Vec<(u64, [f64; 2], f64)> = (0..sim.n_particles())
-            .map(|i| (p.id[i], [p.x[i][0], p.x[i][1]], p.rho[i]))
+        if solid {
+            assert!(p.eps_p.iter().any(|&e| e > 0.0), "the blocks yield");
+        }
+        // (the deviatoric and back stresses as a fraction of the yield stress)
+        let mut by_id: Vec<(u64, [f64; 2], f64, f64, f64)> = (0..sim.n_particles())
+            .map(|i| {
+                (
+                    p.id[i],
+                    [p.x[i][0], p.x[i][1]],
+                    p.rho[i],
+                    p.s[i].norm() / 0.05,
+                    p.alpha[i].norm() / 0.05,
+                )
+            })
             .collect();
         by_id.sort_by_key(|t| t.0);
         (by_id, p.id[..sim.n_particles()].to_vec())
@@ -110,6 +148,10 @@ fn sorting_by_cell_changes_nothing_but_round_off() {
             .max((a.1[0] - b.1[0]).abs())
             .max((a.1[1] - b.1[1]).abs());
         worst = worst.max((a.2 - b.2).abs() / a.2);
+        worst = worst.max((a.3 - b.3).abs()).max((a.4 - b.4).abs());
+    }
+    if solid {
+        assert!(sorted.iter().any(|t| t.4 > 0.0), "no back stress");
     }
     println!("largest difference sorted vs unsorted after 200 steps: {worst:e}");
     assert!(worst < 1e-10, "{worst}");
