@@ -17,6 +17,7 @@ pub mod memory;
 pub mod model;
 pub mod monaghan_viscosity;
 pub mod neighbours;
+pub mod packed;
 pub mod particles;
 pub mod simulation;
 pub mod smoothing_length;

@@ -38,6 +38,7 @@ use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
 use crate::neighbours::CellList;
+use crate::packed::SymTensors;
 use crate::smoothing_length::HState;
 use crate::state::{Rates, State};
 use crate::{Tensor, Vector};
@@ -204,8 +205,8 @@ struct Saved<const D: usize> {
     e: Vec<f64>,
     h: Vec<f64>,
     active: Vec<bool>,
-    s: Vec<Tensor<D>>,
-    alpha: Vec<Tensor<D>>,
+    s: SymTensors<D>,
+    alpha: SymTensors<D>,
     eps_p: Vec<f64>,
     temperature: Vec<f64>,
     damage: Vec<f64>,
@@ -238,11 +239,12 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     solid: bool,
     artificial: bool,
     fallbacks: usize,
-    s_half: Vec<Tensor<D>>,
+    /// The half-step deviatoric stresses (and below, α̇ and the half-step α), packed (symmetric tensors).
+    s_half: SymTensors<D>,
     /// Whether a part hardens kinematically: only then are α̇, the half-step α and α's rollback copy kept.
     kinematic: bool,
-    dalpha: Vec<Tensor<D>>,
-    alpha_half: Vec<Tensor<D>>,
+    dalpha: SymTensors<D>,
+    alpha_half: SymTensors<D>,
     v_half: Vec<Vector<D>>,
     rho_half: Vec<f64>,
     e_half: Vec<f64>,
@@ -940,8 +942,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 eps_rate: r.strain_rate[i],
             };
         }
-        for (i, da) in sim.dalpha.iter_mut().enumerate() {
-            *da = r.back_stress[i];
+        for i in 0..sim.dalpha.len() {
+            sim.dalpha.set(i, &r.back_stress[i]);
         }
         sim.time = state.time;
         sim.step = state.step;
@@ -981,10 +983,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 stress: (0..n).map(|i| self.stress_rate(i).ds).collect(),
                 back_stress: (0..n)
                     .map(|i| {
-                        self.dalpha
-                            .get(i)
-                            .copied()
-                            .unwrap_or_else(Tensor::<D>::zeros)
+                        if i < self.dalpha.len() {
+                            self.dalpha.get(i)
+                        } else {
+                            Tensor::<D>::zeros()
+                        }
                     })
                     .collect(),
                 strain_rate: (0..n).map(|i| self.stress_rate(i).eps_rate).collect(),
@@ -1030,10 +1033,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             solid: false,
             artificial: false,
             fallbacks: 0,
-            s_half: Vec::new(),
+            s_half: SymTensors::new(),
             kinematic: false,
-            dalpha: Vec::new(),
-            alpha_half: Vec::new(),
+            dalpha: SymTensors::new(),
+            alpha_half: SymTensors::new(),
             v_half: vec![Vector::<D>::zeros(); n],
             rho_half: vec![0.0; n],
             e_half: vec![0.0; n],
@@ -1045,8 +1048,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 e: Vec::new(),
                 h: Vec::new(),
                 active: Vec::new(),
-                s: Vec::new(),
-                alpha: Vec::new(),
+                s: SymTensors::new(),
+                alpha: SymTensors::new(),
                 eps_p: Vec::new(),
                 temperature: Vec::new(),
                 damage: Vec::new(),
@@ -1085,12 +1088,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         }
         if sim.solid {
             // the half-step stresses are only ever read for solid particles
-            sim.s_half = vec![Tensor::<D>::zeros(); n];
+            sim.s_half = SymTensors::zeros(n);
         }
         sim.kinematic = sim.model.parts.iter().any(|p| p.material.has_back_stress());
         if sim.kinematic {
-            sim.dalpha = vec![Tensor::<D>::zeros(); n];
-            sim.alpha_half = vec![Tensor::<D>::zeros(); n];
+            sim.dalpha = SymTensors::zeros(n);
+            sim.alpha_half = SymTensors::zeros(n);
         }
         sim.walls = sim.model.planes.iter().any(|p| p.wall);
         sim.artificial = sim
@@ -1169,8 +1172,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             + used(&s.e)
             + used(&s.h)
             + used(&s.active)
-            + used(&s.s)
-            + used(&s.alpha)
+            + s.s.bytes()
+            + s.alpha.bytes()
             + used(&s.eps_p)
             + used(&s.temperature)
             + used(&s.damage)
@@ -1194,9 +1197,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ),
             (
                 "half step",
-                used(&self.s_half)
-                    + used(&self.alpha_half)
-                    + used(&self.dalpha)
+                self.s_half.bytes()
+                    + self.alpha_half.bytes()
+                    + self.dalpha.bytes()
                     + used(&self.v_half)
                     + used(&self.rho_half)
                     + used(&self.e_half),
@@ -1285,7 +1288,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 crate::particles::permute_in_place(&mut self.stress_rates, &order, done);
             }
             if !self.dalpha.is_empty() {
-                crate::particles::permute_in_place(&mut self.dalpha, &order, done);
+                self.dalpha.permute_with(&order, done);
             }
         }
         self.order = order;
@@ -1349,17 +1352,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let material = &self.model.parts[p.part[i]].material;
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
-                    self.s_half[i] = p.s[i] + sr.ds * (0.5 * dt);
+                    let s_half = p.s[i] + sr.ds * (0.5 * dt);
+                    self.s_half.set(i, &s_half);
                     // (α̇ and α are zero without kinematic hardening)
                     let alpha = if self.kinematic {
-                        let da = self.dalpha[i] * (0.5 * dt);
-                        self.alpha_half[i] = p.alpha[i] + da;
-                        self.alpha_half[i] + da
+                        let da = self.dalpha.get(i) * (0.5 * dt);
+                        let alpha_half = p.alpha[i] + da;
+                        self.alpha_half.set(i, &alpha_half);
+                        alpha_half + da
                     } else {
                         p.alpha[i]
                     };
                     // the predicted stress, returned to the yield surface without committing plastic strain
-                    let ret = stress_at_end(material, self.s_half[i], alpha, sr, p, i, dt);
+                    let ret = stress_at_end(material, s_half, alpha, sr, p, i, dt);
                     p.s[i] = ret.s;
                     p.alpha[i] = ret.alpha;
                 }
@@ -1398,11 +1403,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
                     let alpha = if self.kinematic {
-                        self.alpha_half[i] + self.dalpha[i] * (0.5 * dt)
+                        self.alpha_half.get(i) + self.dalpha.get(i) * (0.5 * dt)
                     } else {
                         p.alpha[i]
                     };
-                    let ret = stress_at_end(material, self.s_half[i], alpha, sr, p, i, dt);
+                    let ret = stress_at_end(material, self.s_half.get(i), alpha, sr, p, i, dt);
                     p.s[i] = ret.s;
                     p.alpha[i] = ret.alpha;
                     if ret.d_eps_p > 0.0 {
@@ -1515,11 +1520,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         };
         s.s.clear();
         if self.solid || self.viscous {
-            s.s.extend_from_slice(&p.s[..n]);
+            s.s.extend_from(&p.s[..n]);
         }
         s.alpha.clear();
         if self.kinematic {
-            s.alpha.extend_from_slice(&p.alpha[..n]);
+            s.alpha.extend_from(&p.alpha[..n]);
         }
         copy(&mut s.eps_p, &p.eps_p, self.solid);
         copy(&mut s.temperature, &p.temperature, heats);
@@ -1554,10 +1559,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         p.h.copy_from_slice(&s.h);
         p.active.copy_from_slice(&s.active);
         if self.solid || self.viscous {
-            p.s.copy_from_slice(&s.s);
+            s.s.unpack_into(&mut p.s);
         }
         if self.kinematic {
-            p.alpha.copy_from_slice(&s.alpha);
+            s.alpha.unpack_into(&mut p.alpha);
         }
         for (to, from) in [
             (&mut p.eps_p, &s.eps_p),
@@ -1788,7 +1793,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             for sr in self.stress_rates.iter_mut() {
                 *sr = StressRate::default();
             }
-            self.dalpha.fill(Tensor::<D>::zeros());
+            self.dalpha.fill_zero();
         }
         if self.cells.is_half() && !interacting {
             // the half-pair loop did not run to count them
@@ -1822,8 +1827,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 if let Some(sr) = self.stress_rates.get_mut(i) {
                     *sr = StressRate::default();
                 }
-                if let Some(da) = self.dalpha.get_mut(i) {
-                    *da = Tensor::<D>::zeros();
+                if i < self.dalpha.len() {
+                    self.dalpha.set(i, &Tensor::<D>::zeros());
                 }
             }
         }
@@ -2345,7 +2350,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let renorm = self.model.control.iform.is_renormalised();
         let (p, parts, corr) = (&self.model.particles, &self.model.parts, &self.corr);
         // particle i's Ṡ and ε̄̇ into `rate`, and α̇ into `dalpha` where the model keeps it
-        let finish = |i: usize, rate: &mut StressRate<D>, dalpha: Option<&mut Tensor<D>>| {
+        let finish = |i: usize, rate: &mut StressRate<D>, dalpha: Option<&mut [f64]>| {
             let material = &parts[p.part[i]].material;
             let l0 = rate.ds;
             *rate = StressRate::default();
@@ -2364,13 +2369,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
             }
             if let Some(out) = dalpha {
-                *out = da;
+                crate::packed::pack(&da, out);
             }
         };
         if self.kinematic {
             self.stress_rates[..n]
                 .par_iter_mut()
-                .zip(self.dalpha[..n].par_iter_mut())
+                .zip(
+                    self.dalpha.as_mut_slice()[..n * SymTensors::<D>::STRIDE]
+                        .par_chunks_mut(SymTensors::<D>::STRIDE),
+                )
                 .with_min_len(256)
                 .enumerate()
                 .for_each(|(i, (rate, da))| finish(i, rate, Some(da)));

@@ -1,0 +1,198 @@
+//! Symmetric D×D tensors stored as their D(D+1)/2 upper-triangle entries, one after the other in a flat
+//! array: 6 numbers instead of 9 in 3-D (3 instead of 4 in 2-D), for the solver's own per-particle buffers
+//! of deviatoric and back stresses. Packing keeps the upper triangle; a tensor that is exactly symmetric
+//! (as the stress update keeps them: see [`crate::solid::jaumann`]) comes back bit for bit.
+
+use crate::Tensor;
+
+/// A vector of symmetric tensors, packed.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SymTensors<const D: usize> {
+    data: Vec<f64>,
+}
+
+impl<const D: usize> SymTensors<D> {
+    /// Numbers per tensor.
+    pub const STRIDE: usize = D * (D + 1) / 2;
+
+    /// No tensors.
+    pub fn new() -> Self {
+        Self { data: Vec::new() }
+    }
+
+    /// `n` zero tensors.
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            data: vec![0.0; n * Self::STRIDE],
+        }
+    }
+
+    /// Number of tensors.
+    pub fn len(&self) -> usize {
+        self.data.len() / Self::STRIDE
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    /// Removes every tensor (the capacity stays).
+    pub fn clear(&mut self) {
+        self.data.clear();
+    }
+
+    /// Heap bytes used.
+    pub fn bytes(&self) -> usize {
+        crate::memory::used(&self.data)
+    }
+
+    /// Tensor `i`.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> Tensor<D> {
+        unpack(&self.data[i * Self::STRIDE..(i + 1) * Self::STRIDE])
+    }
+
+    /// Sets tensor `i` to the symmetric tensor `t` (its upper triangle).
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, t: &Tensor<D>) {
+        pack(t, &mut self.data[i * Self::STRIDE..(i + 1) * Self::STRIDE]);
+    }
+
+    /// Appends the symmetric tensors `ts`.
+    pub fn extend_from(&mut self, ts: &[Tensor<D>]) {
+        let start = self.data.len();
+        self.data.resize(start + ts.len() * Self::STRIDE, 0.0);
+        for (slot, t) in self.data[start..].chunks_exact_mut(Self::STRIDE).zip(ts) {
+            pack(t, slot);
+        }
+    }
+
+    /// Writes the tensors into `out` (of the same length).
+    pub fn unpack_into(&self, out: &mut [Tensor<D>]) {
+        for (t, slot) in out.iter_mut().zip(self.data.chunks_exact(Self::STRIDE)) {
+            *t = unpack(slot);
+        }
+    }
+
+    /// Sets every tensor to zero.
+    pub fn fill_zero(&mut self) {
+        self.data.fill(0.0);
+    }
+
+    /// The packed numbers, `STRIDE` per tensor (to iterate over in chunks with [`pack`] and [`unpack`]).
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
+    /// Reorders the tensors so that new index `k` holds old tensor `order[k]` (a permutation of `0..len`),
+    /// in place along the cycles of `order`, with `done` as the reused scratch.
+    pub fn permute_with(&mut self, order: &[usize], done: &mut Vec<bool>) {
+        let s = Self::STRIDE;
+        debug_assert_eq!(self.len(), order.len());
+        done.clear();
+        done.resize(order.len(), false);
+        let mut first = [0.0; 6];
+        for start in 0..order.len() {
+            if done[start] {
+                continue;
+            }
+            first[..s].copy_from_slice(&self.data[start * s..(start + 1) * s]);
+            let mut k = start;
+            loop {
+                done[k] = true;
+                let src = order[k];
+                if src == start {
+                    self.data[k * s..(k + 1) * s].copy_from_slice(&first[..s]);
+                    break;
+                }
+                self.data.copy_within(src * s..(src + 1) * s, k * s);
+                k = src;
+            }
+        }
+    }
+}
+
+/// The upper triangle of `t`, row by row, into `slot`.
+#[inline(always)]
+pub fn pack<const D: usize>(t: &Tensor<D>, slot: &mut [f64]) {
+    let mut k = 0;
+    for a in 0..D {
+        for b in a..D {
+            slot[k] = t[(a, b)];
+            k += 1;
+        }
+    }
+}
+
+/// The symmetric tensor whose upper triangle `slot` holds.
+#[inline(always)]
+pub fn unpack<const D: usize>(slot: &[f64]) -> Tensor<D> {
+    let mut t = Tensor::<D>::zeros();
+    let mut k = 0;
+    for a in 0..D {
+        for b in a..D {
+            t[(a, b)] = slot[k];
+            t[(b, a)] = slot[k];
+            k += 1;
+        }
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn symmetric<const D: usize>(seed: f64) -> Tensor<D> {
+        let mut t = Tensor::<D>::zeros();
+        for a in 0..D {
+            for b in 0..D {
+                t[(a, b)] = (seed + (a * b) as f64 + 0.37 * (a + b) as f64).sin();
+            }
+        }
+        t
+    }
+
+    fn round_trip<const D: usize>() {
+        assert_eq!(SymTensors::<D>::STRIDE, [0, 1, 3, 6][D]);
+        let ts: Vec<Tensor<D>> = (0..7).map(|k| symmetric::<D>(k as f64)).collect();
+        let mut packed = SymTensors::<D>::new();
+        packed.extend_from(&ts);
+        assert_eq!(packed.len(), 7);
+        assert_eq!(packed.bytes(), 7 * SymTensors::<D>::STRIDE * 8);
+        for (i, t) in ts.iter().enumerate() {
+            assert_eq!(packed.get(i), *t, "bit for bit");
+        }
+        let mut out = vec![Tensor::<D>::zeros(); 7];
+        packed.unpack_into(&mut out);
+        assert_eq!(out, ts);
+        // a permutation with a cycle of 3, a swap and a fixed point, as the cell sort makes
+        let order = [2, 0, 1, 4, 3, 5, 6];
+        packed.permute_with(&order, &mut Vec::new());
+        for (k, &src) in order.iter().enumerate() {
+            assert_eq!(packed.get(k), ts[src]);
+        }
+        packed.set(5, &Tensor::<D>::identity());
+        assert_eq!(packed.get(5), Tensor::<D>::identity());
+        packed.fill_zero();
+        assert_eq!(packed.get(3), Tensor::<D>::zeros());
+    }
+
+    #[test]
+    fn symmetric_tensors_pack_and_unpack_exactly() {
+        round_trip::<1>();
+        round_trip::<2>();
+        round_trip::<3>();
+    }
+
+    /// Packing keeps the upper triangle: an unsymmetric tensor comes back symmetrised from it.
+    #[test]
+    fn packing_keeps_the_upper_triangle() {
+        let t = Tensor::<2>::new(1.0, 2.0, 3.0, 4.0);
+        let mut slot = [0.0; 3];
+        pack(&t, &mut slot);
+        assert_eq!(slot, [1.0, 2.0, 4.0]);
+        assert_eq!(unpack::<2>(&slot), Tensor::<2>::new(1.0, 2.0, 2.0, 4.0));
+    }
+}
