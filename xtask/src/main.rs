@@ -87,9 +87,11 @@ const MEMORY_GROUPS: [&str; 11] = [
 /// A row of the memory table from a `throughput` JSON line.
 fn memory_row(case: &str, line: &str) -> String {
     let f = |k: &str| json_field(line, k);
+    // the groups from the `used` object (its "particles" is a group, not the particle count)
+    let used = line.split("\"used\":").nth(1).unwrap_or("");
     let groups: Vec<String> = MEMORY_GROUPS
         .iter()
-        .map(|g| format!("{:.0}", f(g)))
+        .map(|g| format!("{:.0}", json_field(used, g)))
         .collect();
     format!(
         "| {case} | {} | {:.0} | {:.0} | {} |",
@@ -554,5 +556,20 @@ fn main() -> ExitCode {
             eprintln!("xtask: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A memory row takes the particle count from the line and the groups from its `used` object.
+    #[test]
+    fn memory_row_reads_the_groups_from_the_used_object() {
+        let line = r#"{"case":"c","particles":1000,"bytes_per_particle":1600,"used_total":1295.4,"used":{"particles":302.0,"neighbour lists":280.2,"neighbour search":68.0,"rates":60.0,"stress rates":80.0,"gradients":82.0,"pair inputs":17.0,"half step":184.0,"saved step":178.0,"list positions":32.0,"ghosts and order":12.0}}"#;
+        assert_eq!(
+            memory_row("c", line),
+            "| c | 1000 | 1600 | 1295 | 302 | 280 | 68 | 60 | 80 | 82 | 17 | 184 | 178 | 32 | 12 |"
+        );
     }
 }
