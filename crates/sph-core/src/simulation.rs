@@ -243,6 +243,10 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     s_half: SymTensors<D>,
     /// Whether a part hardens kinematically: only then are α̇, the half-step α and α's rollback copy kept.
     kinematic: bool,
+    /// Whether a part heats with plastic work (Johnson–Cook) and whether one accumulates damage: only then
+    /// does the rollback copy keep temperatures and damage.
+    heats: bool,
+    damages: bool,
     dalpha: SymTensors<D>,
     alpha_half: SymTensors<D>,
     v_half: Vec<Vector<D>>,
@@ -1035,6 +1039,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             fallbacks: 0,
             s_half: SymTensors::new(),
             kinematic: false,
+            heats: false,
+            damages: false,
             dalpha: SymTensors::new(),
             alpha_half: SymTensors::new(),
             v_half: vec![Vector::<D>::zeros(); n],
@@ -1091,6 +1097,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             sim.s_half = SymTensors::zeros(n);
         }
         sim.kinematic = sim.model.parts.iter().any(|p| p.material.has_back_stress());
+        for part in &sim.model.parts {
+            if let crate::Material::JohnsonCook(m) = &part.material {
+                sim.heats = true;
+                sim.damages |= m.has_damage();
+            }
+        }
         if sim.kinematic {
             sim.dalpha = SymTensors::zeros(n);
             sim.alpha_half = SymTensors::zeros(n);
@@ -1491,7 +1503,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     }
 
     fn save(&mut self) {
-        let (heats, damages) = self.heating_and_damage();
+        let (heats, damages) = (self.heats, self.damages);
         let p = &self.model.particles;
         let n = self.n_real;
         let s = &mut self.saved;
@@ -1531,18 +1543,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         copy(&mut s.damage, &p.damage, damages);
         s.failed.clear();
         s.failed.extend_from_slice(&p.failed[..n]);
-    }
-
-    /// Whether a part's material heats with plastic work (Johnson–Cook) and whether one accumulates damage.
-    fn heating_and_damage(&self) -> (bool, bool) {
-        let mut out = (false, false);
-        for part in &self.model.parts {
-            if let crate::Material::JohnsonCook(m) = &part.material {
-                out.0 = true;
-                out.1 |= m.has_damage();
-            }
-        }
-        out
     }
 
     fn restore(&mut self) {
