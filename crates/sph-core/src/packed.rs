@@ -3,7 +3,14 @@
 //! of deviatoric and back stresses. Packing keeps the upper triangle; a tensor that is exactly symmetric
 //! (as the stress update keeps them: see [`crate::solid::jaumann`]) comes back bit for bit.
 
-use crate::Tensor;
+use crate::{Tensor, Vector};
+
+/// Where entry (a, b) of a packed D×D symmetric tensor is stored.
+#[inline(always)]
+const fn slot_of<const D: usize>(a: usize, b: usize) -> usize {
+    let (a, b) = if a <= b { (a, b) } else { (b, a) };
+    a * D - a * (a + 1) / 2 + b
+}
 
 /// A vector of symmetric tensors, packed.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -42,6 +49,53 @@ impl<const D: usize> SymTensors<D> {
         self.data.clear();
     }
 
+    /// Makes this a copy of the first `n` tensors of `from` (none if `from` is empty), keeping the capacity.
+    pub fn assign_first(&mut self, from: &Self, n: usize) {
+        self.data.clear();
+        if !from.is_empty() {
+            self.data.extend_from_slice(&from.data[..n * Self::STRIDE]);
+        }
+    }
+
+    /// Keeps the first `n` tensors.
+    pub fn truncate(&mut self, n: usize) {
+        self.data.truncate(n * Self::STRIDE);
+    }
+
+    /// Makes the length `n`, appending zero tensors or dropping the last ones.
+    pub fn resize(&mut self, n: usize) {
+        self.data.resize(n * Self::STRIDE, 0.0);
+    }
+
+    /// Appends the symmetric tensor `t` (its upper triangle).
+    #[inline]
+    pub fn push(&mut self, t: &Tensor<D>) {
+        let start = self.data.len();
+        self.data.resize(start + Self::STRIDE, 0.0);
+        pack(t, &mut self.data[start..]);
+    }
+
+    /// Tensor `i`, or zero when there are none (an empty array stands for all zero).
+    #[inline]
+    pub fn get_or_zero(&self, i: usize) -> Tensor<D> {
+        if self.data.is_empty() {
+            Tensor::<D>::zeros()
+        } else {
+            self.get(i)
+        }
+    }
+
+    /// The first `n` tensors as full D×D matrices, row-major (component (a, b) at a·D + b), zeros when
+    /// there are none.
+    pub fn row_major(&self, n: usize) -> Vec<f64> {
+        (0..n)
+            .flat_map(|i| {
+                let t = self.get_or_zero(i);
+                (0..D * D).map(move |k| t[(k / D, k % D)])
+            })
+            .collect()
+    }
+
     /// Heap bytes used.
     pub fn bytes(&self) -> usize {
         crate::memory::used(&self.data)
@@ -50,13 +104,28 @@ impl<const D: usize> SymTensors<D> {
     /// Tensor `i`.
     #[inline(always)]
     pub fn get(&self, i: usize) -> Tensor<D> {
-        unpack(&self.data[i * Self::STRIDE..(i + 1) * Self::STRIDE])
+        // (sliced to a known length, so that the entries need no bounds checks of their own)
+        unpack(&self.data[i * Self::STRIDE..][..Self::STRIDE])
+    }
+
+    /// Tensor `i` times `v`, read from the packed entries: bit for bit `self.get(i) * v` (each component
+    /// summed over the columns in order, as nalgebra's product does), without forming the tensor.
+    #[inline(always)]
+    pub fn mul_vec(&self, i: usize, v: &Vector<D>) -> Vector<D> {
+        let s = &self.data[i * Self::STRIDE..][..Self::STRIDE];
+        Vector::<D>::from_fn(|a, _| {
+            let mut y = s[slot_of::<D>(a, 0)] * v[0];
+            for b in 1..D {
+                y += s[slot_of::<D>(a, b)] * v[b];
+            }
+            y
+        })
     }
 
     /// Sets tensor `i` to the symmetric tensor `t` (its upper triangle).
     #[inline(always)]
     pub fn set(&mut self, i: usize, t: &Tensor<D>) {
-        pack(t, &mut self.data[i * Self::STRIDE..(i + 1) * Self::STRIDE]);
+        pack(t, &mut self.data[i * Self::STRIDE..][..Self::STRIDE]);
     }
 
     /// Appends the symmetric tensors `ts`.
@@ -163,6 +232,10 @@ mod tests {
         assert_eq!(packed.bytes(), 7 * SymTensors::<D>::STRIDE * 8);
         for (i, t) in ts.iter().enumerate() {
             assert_eq!(packed.get(i), *t, "bit for bit");
+        }
+        for (i, t) in ts.iter().enumerate() {
+            let v = Vector::<D>::from_fn(|a, _| 0.3 - 1.7 * a as f64 + i as f64);
+            assert_eq!(packed.mul_vec(i, &v), t * v, "bit for bit");
         }
         let mut out = vec![Tensor::<D>::zeros(); 7];
         packed.unpack_into(&mut out);

@@ -5,6 +5,7 @@
 //! while the arrays may be reordered for memory locality.
 
 use crate::error::{CoreError, Result};
+use crate::packed::SymTensors;
 use crate::{Tensor, Vector};
 
 /// The names of the per-particle output fields, in output order (the project's point-data contract).
@@ -25,7 +26,8 @@ pub const FIELD_NAMES: &[&str] = &[
     "active",
 ];
 
-/// Particle fields. All vectors have the same length.
+/// Particle fields. All vectors have the same length, except the two stress tensors, which are either empty
+/// (zero for every particle: the model carries none) or of that length.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Particles<const D: usize> {
     /// Stable particle (node) id.
@@ -50,10 +52,13 @@ pub struct Particles<const D: usize> {
     pub p: Vec<f64>,
     /// Sound speed.
     pub c: Vec<f64>,
-    /// Deviatoric stress S (σ = −p I + S, tension positive). Zero for inviscid fluids.
-    pub s: Vec<Tensor<D>>,
-    /// Back stress α of kinematic hardening (deviatoric; zero unless the material hardens kinematically).
-    pub alpha: Vec<Tensor<D>>,
+    /// Deviatoric stress S (σ = −p I + S, tension positive), symmetric, packed. Empty (zero) until a
+    /// simulation sizes it, and empty for models of inviscid fluids only; read it with
+    /// [`Self::deviatoric_stress`].
+    pub s: SymTensors<D>,
+    /// Back stress α of kinematic hardening (deviatoric, packed). Empty (zero) unless a material of the model
+    /// hardens kinematically; read it with [`Self::back_stress`].
+    pub alpha: SymTensors<D>,
     /// Effective plastic strain.
     pub eps_p: Vec<f64>,
     /// Temperature (Johnson–Cook's adiabatic heating; the room temperature TR otherwise).
@@ -100,8 +105,8 @@ impl<const D: usize> Particles<D> {
             + used(&self.h0)
             + used(&self.p)
             + used(&self.c)
-            + used(&self.s)
-            + used(&self.alpha)
+            + self.s.bytes()
+            + self.alpha.bytes()
             + used(&self.eps_p)
             + used(&self.temperature)
             + used(&self.damage)
@@ -111,7 +116,20 @@ impl<const D: usize> Particles<D> {
             + used(&self.neighbours)
     }
 
-    /// Appends one particle at rest with zero energy; `h` is also its initial smoothing length.
+    /// The deviatoric stress of particle `i` (zero when the particles carry none).
+    #[inline]
+    pub fn deviatoric_stress(&self, i: usize) -> Tensor<D> {
+        self.s.get_or_zero(i)
+    }
+
+    /// The back stress of particle `i` (zero when the particles carry none).
+    #[inline]
+    pub fn back_stress(&self, i: usize) -> Tensor<D> {
+        self.alpha.get_or_zero(i)
+    }
+
+    /// Appends one particle at rest with zero energy and no stress; `h` is also its initial smoothing
+    /// length. (The stress tensors stay as they are: a simulation sizes them for its model.)
     pub fn push(&mut self, id: u64, part: usize, x: Vector<D>, mass: f64, rho: f64, h: f64) {
         self.id.push(id);
         self.part.push(part);
@@ -124,8 +142,12 @@ impl<const D: usize> Particles<D> {
         self.h0.push(h);
         self.p.push(0.0);
         self.c.push(0.0);
-        self.s.push(Tensor::<D>::zeros());
-        self.alpha.push(Tensor::<D>::zeros());
+        if !self.s.is_empty() {
+            self.s.push(&Tensor::<D>::zeros());
+        }
+        if !self.alpha.is_empty() {
+            self.alpha.push(&Tensor::<D>::zeros());
+        }
         self.eps_p.push(0.0);
         self.temperature.push(0.0);
         self.damage.push(0.0);
@@ -148,8 +170,12 @@ impl<const D: usize> Particles<D> {
         self.h0.push(self.h0[k]);
         self.p.push(self.p[k]);
         self.c.push(self.c[k]);
-        self.s.push(s);
-        self.alpha.push(Tensor::<D>::zeros());
+        if !self.s.is_empty() {
+            self.s.push(&s);
+        }
+        if !self.alpha.is_empty() {
+            self.alpha.push(&Tensor::<D>::zeros());
+        }
         self.eps_p.push(self.eps_p[k]);
         self.temperature.push(self.temperature[k]);
         self.damage.push(self.damage[k]);
@@ -171,8 +197,12 @@ impl<const D: usize> Particles<D> {
         self.h0[g] = self.h0[k];
         self.p[g] = self.p[k];
         self.c[g] = self.c[k];
-        self.s[g] = s;
-        self.alpha[g] = Tensor::<D>::zeros();
+        if !self.s.is_empty() {
+            self.s.set(g, &s);
+        }
+        if !self.alpha.is_empty() {
+            self.alpha.set(g, &Tensor::<D>::zeros());
+        }
         self.eps_p[g] = self.eps_p[k];
         self.temperature[g] = self.temperature[k];
         self.damage[g] = self.damage[k];
@@ -226,8 +256,12 @@ impl<const D: usize> Particles<D> {
         permute_in_place(&mut self.h0, order, done);
         permute_in_place(&mut self.p, order, done);
         permute_in_place(&mut self.c, order, done);
-        permute_in_place(&mut self.s, order, done);
-        permute_in_place(&mut self.alpha, order, done);
+        if !self.s.is_empty() {
+            self.s.permute_with(order, done);
+        }
+        if !self.alpha.is_empty() {
+            self.alpha.permute_with(order, done);
+        }
         permute_in_place(&mut self.eps_p, order, done);
         permute_in_place(&mut self.temperature, order, done);
         permute_in_place(&mut self.damage, order, done);
@@ -237,11 +271,11 @@ impl<const D: usize> Particles<D> {
         permute_in_place(&mut self.neighbours, order, done);
     }
 
-    /// Checks that all fields have the same length and that mass, density and h are positive and finite,
+    /// Checks that all fields have the same length (the stress tensors that, or none) and that mass, density and h are positive and finite,
     /// positions, velocities and energies finite, and part indices below `n_parts`.
     pub fn validate(&self, n_parts: usize) -> Result<()> {
         let n = self.x.len();
-        let lens: [(&'static str, usize); 19] = [
+        let lens: [(&'static str, usize); 17] = [
             ("id", self.id.len()),
             ("part", self.part.len()),
             ("v", self.v.len()),
@@ -252,8 +286,6 @@ impl<const D: usize> Particles<D> {
             ("h0", self.h0.len()),
             ("p", self.p.len()),
             ("c", self.c.len()),
-            ("s", self.s.len()),
-            ("alpha", self.alpha.len()),
             ("eps_p", self.eps_p.len()),
             ("temperature", self.temperature.len()),
             ("damage", self.damage.len()),
@@ -262,7 +294,11 @@ impl<const D: usize> Particles<D> {
             ("active", self.active.len()),
             ("neighbours", self.neighbours.len()),
         ];
-        for (field, len) in lens {
+        let tensors = [("s", self.s.len()), ("alpha", self.alpha.len())];
+        for (field, len) in lens
+            .into_iter()
+            .chain(tensors.into_iter().filter(|t| t.1 > 0))
+        {
             if len != n {
                 return Err(CoreError::LengthMismatch {
                     field,

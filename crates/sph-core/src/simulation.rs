@@ -675,7 +675,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             c: p.c[i],
             p: p.p[i],
             sigma: if DEVIATORIC {
-                p.s[i] - Tensor::<D>::identity() * p.p[i]
+                p.s.get(i) - Tensor::<D>::identity() * p.p[i]
             } else {
                 Tensor::<D>::zeros()
             },
@@ -716,7 +716,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         // σᵢ·tᵢ and σⱼ·tⱼ
         let (st_i, st_j) = if DEVIATORIC {
             // σⱼ·tⱼ = Sⱼ·tⱼ − pⱼ tⱼ, without forming σⱼ
-            (me.sigma * ti, p.s[j] * tj - tj * p.p[j])
+            (me.sigma * ti, p.s.mul_vec(j, &tj) - tj * p.p[j])
         } else {
             (ti * -me.p, tj * -p.p[j])
         };
@@ -1114,6 +1114,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             sim.dalpha = SymTensors::zeros(n);
             sim.alpha_half = SymTensors::zeros(n);
         }
+        // the particles carry a deviatoric stress only where a part can have one, and a back stress only
+        // where one hardens kinematically (empty arrays stand for zero)
+        let p = &mut sim.model.particles;
+        if sim.solid || sim.viscous {
+            p.s.resize(n);
+        } else {
+            p.s = SymTensors::new();
+        }
+        if sim.kinematic {
+            p.alpha.resize(n);
+        } else {
+            p.alpha = SymTensors::new();
+        }
         sim.walls = sim.model.planes.iter().any(|p| p.wall);
         sim.artificial = sim
             .model
@@ -1375,21 +1388,23 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let material = &self.model.parts[p.part[i]].material;
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
-                    let s_half = p.s[i] + sr.ds * (0.5 * dt);
+                    let s_half = p.s.get(i) + sr.ds * (0.5 * dt);
                     self.s_half.set(i, &s_half);
                     // (α̇ and α are zero without kinematic hardening)
                     let alpha = if self.kinematic {
                         let da = self.dalpha.get(i) * (0.5 * dt);
-                        let alpha_half = p.alpha[i] + da;
+                        let alpha_half = p.alpha.get(i) + da;
                         self.alpha_half.set(i, &alpha_half);
                         alpha_half + da
                     } else {
-                        p.alpha[i]
+                        Tensor::<D>::zeros()
                     };
                     // the predicted stress, returned to the yield surface without committing plastic strain
                     let ret = stress_at_end(material, s_half, alpha, sr, p, i, dt);
-                    p.s[i] = ret.s;
-                    p.alpha[i] = ret.alpha;
+                    p.s.set(i, &ret.s);
+                    if self.kinematic {
+                        p.alpha.set(i, &ret.alpha);
+                    }
                 }
             }
             // rigid walls: particles that crossed a plane are reflected back
@@ -1428,11 +1443,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let alpha = if self.kinematic {
                         self.alpha_half.get(i) + self.dalpha.get(i) * (0.5 * dt)
                     } else {
-                        p.alpha[i]
+                        Tensor::<D>::zeros()
                     };
                     let ret = stress_at_end(material, self.s_half.get(i), alpha, sr, p, i, dt);
-                    p.s[i] = ret.s;
-                    p.alpha[i] = ret.alpha;
+                    p.s.set(i, &ret.s);
+                    if self.kinematic {
+                        p.alpha.set(i, &ret.alpha);
+                    }
                     if ret.d_eps_p > 0.0 {
                         p.eps_p[i] += ret.d_eps_p;
                         match material {
@@ -1469,7 +1486,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let (mut pr, c) = eos_of(material, p.rho[i], p.e[i], p.failed[i]);
                 if let crate::Material::JohnsonCook(m) = material {
                     let spalls = match m.spall {
-                        2 => crate::solid::max_principal(&p.s[i], pr) >= -m.pc,
+                        2 => crate::solid::max_principal(&p.s.get(i), pr) >= -m.pc,
                         3 => pr < m.pc,
                         _ => false,
                     };
@@ -1479,8 +1496,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     }
                 }
                 if p.failed[i] {
-                    p.s[i] = Tensor::<D>::zeros();
-                    p.alpha[i] = Tensor::<D>::zeros();
+                    if !p.s.is_empty() {
+                        p.s.set(i, &Tensor::<D>::zeros());
+                    }
+                    if self.kinematic {
+                        p.alpha.set(i, &Tensor::<D>::zeros());
+                    }
                 }
                 p.p[i] = pr;
                 p.c[i] = c;
@@ -1541,14 +1562,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 to.extend_from_slice(&from[..n]);
             }
         };
-        s.s.clear();
-        if self.solid || self.viscous {
-            s.s.extend_from(&p.s[..n]);
-        }
-        s.alpha.clear();
-        if self.kinematic {
-            s.alpha.extend_from(&p.alpha[..n]);
-        }
+        // (the stress tensors are empty where the model carries none)
+        s.s.assign_first(&p.s, n);
+        s.alpha.assign_first(&p.alpha, n);
         copy(&mut s.eps_p, &p.eps_p, self.solid);
         copy(&mut s.temperature, &p.temperature, heats);
         copy(&mut s.damage, &p.damage, damages);
@@ -1569,12 +1585,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         p.e.copy_from_slice(&s.e);
         p.h.copy_from_slice(&s.h);
         p.active.copy_from_slice(&s.active);
-        if self.solid || self.viscous {
-            s.s.unpack_into(&mut p.s);
-        }
-        if self.kinematic {
-            s.alpha.unpack_into(&mut p.alpha);
-        }
+        p.s.assign_first(&s.s, n);
+        p.alpha.assign_first(&s.alpha, n);
         for (to, from) in [
             (&mut p.eps_p, &s.eps_p),
             (&mut p.temperature, &s.temperature),
@@ -1997,7 +2009,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let d = plane.distance(&p.x[k]);
             let x = plane.reflect_point(&p.x[k]);
             let v = plane.reflect_vector(&p.v[k]);
-            let s = plane.reflect_tensor(&p.s[k]);
+            let s = plane.reflect_tensor(&p.deviatoric_stress(k));
             p.set_image(n + g, k, x, v, s);
             self.ghost_live[g] = p.active[k]
                 && d >= 0.0
@@ -2042,7 +2054,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     self.ghost_reflection.push(r * parent);
                     let x = plane.reflect_point(&p.x[k]);
                     let v = plane.reflect_vector(&p.v[k]);
-                    let s = plane.reflect_tensor(&p.s[k]);
+                    let s = plane.reflect_tensor(&p.deviatoric_stress(k));
                     p.push_image(k, x, v, s);
                     self.ghost_of.push(src);
                     let wall = if plane.wall {
@@ -2216,7 +2228,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let eps = part.section.artificial_stress;
             let art = if eps > 0.0 {
                 // with the neighbourhood's pressure: see [`Self::smoothed_pressure`]
-                let sigma = p.s[i] - Tensor::<D>::identity() * p_bar[i];
+                let sigma = p.deviatoric_stress(i) - Tensor::<D>::identity() * p_bar[i];
                 crate::solid::artificial_stress(&sigma, p.rho[i], eps)
             } else {
                 Tensor::<D>::zeros()
@@ -2270,7 +2282,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             for (i, rate) in self.stress_rates[..n].iter_mut().enumerate() {
                 let material = &parts[p.part[i]].material;
                 if !material.is_solid() && material.viscosity() > 0.0 {
-                    p.s[i] = std::mem::replace(&mut rate.ds, Tensor::<D>::zeros());
+                    p.s.set(i, &std::mem::replace(&mut rate.ds, Tensor::<D>::zeros()));
                 }
             }
         }
@@ -2284,7 +2296,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 self.art[k] = r * self.art[src] * r.transpose();
             }
             if parts[p.part[src]].material.viscosity() > 0.0 {
-                p.s[k] = r * p.s[src] * r.transpose();
+                p.s.set(k, &(r * p.s.get(src) * r.transpose()));
             }
         }
         if self.artificial {
@@ -2413,6 +2425,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             PairLoop::Fastest if half => self.interactions_half::<true>(),
             PairLoop::Fastest if scalar => self.interactions_plain_fluid(),
             PairLoop::Fastest if plain => self.interactions::<false>(),
+            _ if plain => {
+                // the reference loop reads every particle's S, which an inviscid model does not carry: zero
+                // for the loop's length
+                let total = self.model.particles.len();
+                self.model.particles.s.resize(total);
+                self.interactions::<true>();
+                self.model.particles.s = SymTensors::new();
+            }
             _ => self.interactions::<true>(),
         }
         if self.solid {
@@ -2447,9 +2467,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 rate.eps_rate = crate::solid::effective_strain_rate(&d);
                 if !p.failed[i] {
                     rate.ds = crate::solid::deviator(&d) * (2.0 * material.shear_modulus())
-                        + crate::solid::jaumann(&p.s[i], &w);
+                        + crate::solid::jaumann(&p.s.get(i), &w);
                     if dalpha.is_some() {
-                        da = crate::solid::jaumann(&p.alpha[i], &w);
+                        da = crate::solid::jaumann(&p.alpha.get(i), &w);
                     }
                 }
             }
@@ -2819,7 +2839,7 @@ mod tests {
                 p.eps_p[i] / eps_f
             );
             if p.failed[i] {
-                assert_eq!(p.s[i], Tensor::<2>::zeros());
+                assert_eq!(p.deviatoric_stress(i), Tensor::<2>::zeros());
             }
         }
         // no damage constants: the block shears on, nothing fails
@@ -2875,10 +2895,11 @@ mod tests {
     /// IFORM 0, and both for a renormalised solid.
     #[test]
     fn memory_report_counts_what_the_model_holds() {
-        // in 2-D: id, part, mass, ρ, e, h, h₀, p, c, ε̄, T, D (8 bytes each), x and v (16), S and α (32),
-        // failed, constraint, active (1), the neighbour count (4)
-        let per_particle = 12 * 8 + 2 * 16 + 2 * 32 + 3 + 4;
+        // in 2-D: id, part, mass, ρ, e, h, h₀, p, c, ε̄, T, D (8 bytes each), x and v (16), failed,
+        // constraint, active (1), the neighbour count (4); an inviscid fluid carries neither S nor α
+        let per_particle = 12 * 8 + 2 * 16 + 3 + 4;
         let tensor = 4 * 8;
+        let packed = 3 * 8;
         let all = |s: &Simulation<2>| s.n_particles() + s.n_ghosts();
         let gas = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Gas);
         let m = gas.memory();
@@ -2891,6 +2912,17 @@ mod tests {
         // the artificial stress Rᵢ and the initial spacings, no Cᵢ; the real particles' averaged pressure and
         // its weight
         let solid = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Solid);
+        // a kinematically hardening solid carries S and α, each packed
+        assert_eq!(
+            solid.memory().of("particles"),
+            all(&solid) * (per_particle + 2 * packed)
+        );
+        // Johnson–Cook hardens isotropically: S only
+        let jc = sheared_johnson_cook_block([0.0; 5], 0);
+        assert_eq!(
+            jc.memory().of("particles"),
+            all(&jc) * (per_particle + packed)
+        );
         assert_eq!(
             solid.memory().of("gradients"),
             all(&solid) * (tensor + 8) + solid.n_particles() * 16

@@ -10,6 +10,7 @@
 //! HDF5 restart groups, the project's own binary state file) stores it without knowing the solver's types.
 
 use crate::error::{CoreError, Result};
+use crate::packed::SymTensors;
 use crate::particles::Particles;
 use crate::{Tensor, Vector};
 
@@ -123,6 +124,16 @@ fn tensors<const D: usize>(v: &[Tensor<D>]) -> Vec<f64> {
         .collect()
 }
 
+/// Symmetric tensors, packed (their upper triangles); none when every entry is +0 (as a state of particles
+/// that carry none writes them), which is what an empty array stands for.
+fn packed<const D: usize>(ts: Vec<Tensor<D>>) -> SymTensors<D> {
+    let mut out = SymTensors::new();
+    if ts.iter().any(|t| t.iter().any(|x| x.to_bits() != 0)) {
+        out.extend_from(&ts);
+    }
+    out
+}
+
 impl<const D: usize> State<D> {
     /// The state as named columns (the rates prefixed `rate_`). Scalars (time, step, dt) are not columns.
     pub fn columns(&self) -> Vec<Column> {
@@ -146,8 +157,8 @@ impl<const D: usize> State<D> {
             f64_col("h0", 1, p.h0.clone()),
             f64_col("p", 1, p.p.clone()),
             f64_col("c", 1, p.c.clone()),
-            f64_col("s", D * D, tensors(&p.s)),
-            f64_col("alpha", D * D, tensors(&p.alpha)),
+            f64_col("s", D * D, p.s.row_major(p.len())),
+            f64_col("alpha", D * D, p.alpha.row_major(p.len())),
             f64_col("eps_p", 1, p.eps_p.clone()),
             f64_col("temperature", 1, p.temperature.clone()),
             f64_col("damage", 1, p.damage.clone()),
@@ -294,8 +305,8 @@ impl<const D: usize> State<D> {
             h0: f64s("h0", 1)?,
             p: f64s("p", 1)?,
             c: f64s("c", 1)?,
-            s: tens("s")?,
-            alpha: tens("alpha")?,
+            s: packed(tens("s")?),
+            alpha: packed(tens("alpha")?),
             eps_p: f64s("eps_p", 1)?,
             temperature: f64s("temperature", 1)?,
             // states written before Johnson–Cook damage existed have none: no damage
@@ -397,7 +408,10 @@ mod tests {
         let mut p = Particles::<2>::new();
         for i in 0..5 {
             p.push(10 + i, 0, Vector::<2>::new(i as f64, 0.5), 1.0, 2.0, 0.3);
-            p.s[i as usize] = Tensor::<2>::new(1.0, 2.0, 3.0, i as f64);
+        }
+        p.s.resize(5);
+        for i in 0..5 {
+            p.s.set(i, &Tensor::<2>::new(1.0, 2.0, 2.0, i as f64));
         }
         p.active[3] = false;
         let r = Rates {

@@ -127,8 +127,8 @@ fn sorting_changes_nothing(solid: bool) {
                     p.id[i],
                     [p.x[i][0], p.x[i][1]],
                     p.rho[i],
-                    p.s[i].norm() / 0.05,
-                    p.alpha[i].norm() / 0.05,
+                    p.deviatoric_stress(i).norm() / 0.05,
+                    p.back_stress(i).norm() / 0.05,
                 )
             })
             .collect();

@@ -220,7 +220,7 @@ fn bar_impact(wall: bool) -> (f64, f64, Option<f64>, f64) {
             .expect("particles");
         let t = sim.time();
         if t > 0.2 * t_contact && t < 0.8 * t_contact {
-            stresses.push(p.s[k][(0, 0)] - p.p[k]);
+            stresses.push(p.deviatoric_stress(k)[(0, 0)] - p.p[k]);
         }
         if left_at.is_none() && t > 0.5 * t_contact && p.v[k][0] > 0.5 * v0 {
             left_at = Some(t);

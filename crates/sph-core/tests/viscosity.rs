@@ -62,12 +62,13 @@ fn linear_shear_gives_s_xy_equal_mu_times_shear_rate() {
         let x = p.x[i];
         // interior particles: full kernel support inside the block
         if (0.15..0.85).contains(&x[0]) && (0.15..0.85).contains(&x[1]) {
-            let sxy = p.s[i][(0, 1)];
+            let sxy = p.deviatoric_stress(i)[(0, 1)];
             assert!(
                 (sxy - mu * rate).abs() < 0.02 * mu * rate,
                 "S_xy = {sxy} at {x:?}"
             );
-            assert!(p.s[i][(0, 0)].abs() < 1e-9 && p.s[i][(1, 1)].abs() < 1e-9);
+            let s = p.deviatoric_stress(i);
+            assert!(s[(0, 0)].abs() < 1e-9 && s[(1, 1)].abs() < 1e-9);
             checked += 1;
         }
     }

@@ -130,7 +130,7 @@ impl Frame {
                     data: indices
                         .iter()
                         .flat_map(|&i| {
-                            let s = sph_core::solid::stress3(&p.s[i], p.p[i]);
+                            let s = sph_core::solid::stress3(&p.deviatoric_stress(i), p.p[i]);
                             [s[0][0], s[1][1], s[2][2], s[0][1], s[1][2], s[0][2]]
                         })
                         .collect(),
