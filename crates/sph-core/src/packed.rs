@@ -1,7 +1,8 @@
 //! Symmetric D×D tensors stored as their D(D+1)/2 upper-triangle entries, one after the other in a flat
-//! array: 6 numbers instead of 9 in 3-D (3 instead of 4 in 2-D), for the solver's own per-particle buffers
-//! of deviatoric and back stresses. Packing keeps the upper triangle; a tensor that is exactly symmetric
-//! (as the stress update keeps them: see [`crate::solid::jaumann`]) comes back bit for bit.
+//! array: 6 numbers instead of 9 in 3-D (3 instead of 4 in 2-D), for the per-particle deviatoric and back
+//! stresses (the particles' own and the solver's half-step and rollback copies). Packing keeps the upper
+//! triangle; a tensor that is exactly symmetric (as the stress update keeps them: see
+//! [`crate::solid::jaumann`]) comes back bit for bit.
 
 use crate::{Tensor, Vector};
 
