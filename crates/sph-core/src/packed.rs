@@ -86,17 +86,6 @@ impl<const D: usize> SymTensors<D> {
         }
     }
 
-    /// The first `n` tensors as full D×D matrices, row-major (component (a, b) at a·D + b), zeros when
-    /// there are none.
-    pub fn row_major(&self, n: usize) -> Vec<f64> {
-        (0..n)
-            .flat_map(|i| {
-                let t = self.get_or_zero(i);
-                (0..D * D).map(move |k| t[(k / D, k % D)])
-            })
-            .collect()
-    }
-
     /// Heap bytes used.
     pub fn bytes(&self) -> usize {
         crate::memory::used(&self.data)
@@ -135,13 +124,6 @@ impl<const D: usize> SymTensors<D> {
         self.data.resize(start + ts.len() * Self::STRIDE, 0.0);
         for (slot, t) in self.data[start..].chunks_exact_mut(Self::STRIDE).zip(ts) {
             pack(t, slot);
-        }
-    }
-
-    /// Writes the tensors into `out` (of the same length).
-    pub fn unpack_into(&self, out: &mut [Tensor<D>]) {
-        for (t, slot) in out.iter_mut().zip(self.data.chunks_exact(Self::STRIDE)) {
-            *t = unpack(slot);
         }
     }
 
@@ -238,9 +220,6 @@ mod tests {
             let v = Vector::<D>::from_fn(|a, _| 0.3 - 1.7 * a as f64 + i as f64);
             assert_eq!(packed.mul_vec(i, &v), t * v, "bit for bit");
         }
-        let mut out = vec![Tensor::<D>::zeros(); 7];
-        packed.unpack_into(&mut out);
-        assert_eq!(out, ts);
         // a permutation with a cycle of 3, a swap and a fixed point, as the cell sort makes
         let order = [2, 0, 1, 4, 3, 5, 6];
         packed.permute_with(&order, &mut Vec::new());

@@ -117,9 +117,9 @@ fn vectors<const D: usize>(v: &[Vector<D>]) -> Vec<f64> {
     v.iter().flat_map(|x| x.iter().copied()).collect()
 }
 
-fn tensors<const D: usize>(v: &[Tensor<D>]) -> Vec<f64> {
+fn tensors<const D: usize>(v: impl IntoIterator<Item = Tensor<D>>) -> Vec<f64> {
     // row-major: component (a, b) at a·D + b
-    v.iter()
+    v.into_iter()
         .flat_map(|t| (0..D * D).map(move |k| t[(k / D, k % D)]))
         .collect()
 }
@@ -157,8 +157,16 @@ impl<const D: usize> State<D> {
             f64_col("h0", 1, p.h0.clone()),
             f64_col("p", 1, p.p.clone()),
             f64_col("c", 1, p.c.clone()),
-            f64_col("s", D * D, p.s.row_major(p.len())),
-            f64_col("alpha", D * D, p.alpha.row_major(p.len())),
+            f64_col(
+                "s",
+                D * D,
+                tensors((0..p.len()).map(|i| p.deviatoric_stress(i))),
+            ),
+            f64_col(
+                "alpha",
+                D * D,
+                tensors((0..p.len()).map(|i| p.back_stress(i))),
+            ),
             f64_col("eps_p", 1, p.eps_p.clone()),
             f64_col("temperature", 1, p.temperature.clone()),
             f64_col("damage", 1, p.damage.clone()),
@@ -183,8 +191,8 @@ impl<const D: usize> State<D> {
             f64_col("rate_e", 1, r.energy.clone()),
             f64_col("rate_div_v", 1, r.velocity_divergence.clone()),
             f64_col("rate_mu_max", 1, r.mu_max.clone()),
-            f64_col("rate_s", D * D, tensors(&r.stress)),
-            f64_col("rate_alpha", D * D, tensors(&r.back_stress)),
+            f64_col("rate_s", D * D, tensors(r.stress.iter().copied())),
+            f64_col("rate_alpha", D * D, tensors(r.back_stress.iter().copied())),
             f64_col("rate_eps", 1, r.strain_rate.clone()),
             Column {
                 name: "next_order".into(),
