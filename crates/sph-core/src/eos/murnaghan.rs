@@ -46,7 +46,8 @@ const LARGEST_WHOLE_EXPONENT: f64 = 16.0;
 /// `powf`. Called twice per particle and step, this was the costliest part of a fluid's EOS.
 #[inline]
 fn power(x: f64, e: f64) -> f64 {
-    if e.fract() == 0.0 && (0.0..=LARGEST_WHOLE_EXPONENT).contains(&e) {
+    // (a round trip through an integer, not `fract`, which is a call to `trunc`)
+    if (0.0..=LARGEST_WHOLE_EXPONENT).contains(&e) && f64::from(e as u32) == e {
         let mut n = e as u32;
         let mut base = x;
         let mut result = 1.0;
@@ -88,7 +89,7 @@ mod tests {
         assert_eq!(power(0.0, 0.0), 1.0);
     }
 
-    /// Water's γ = 7 gives the pressure and sound speed of the formula to round-off.
+    /// Water's γ = 7 gives the pressure, ∂p/∂ρ and sound speed of the formula to round-off.
     #[test]
     fn tait_water() {
         let eos = Murnaghan::from_sound_speed(7.0, 20.0, 1000.0);
@@ -99,6 +100,13 @@ mod tests {
             assert!((s.p - p).abs() <= 1e-12 * eos.k0, "{rho}: {} vs {p}", s.p);
             let c2 = 400.0 * ratio.powf(6.0);
             assert!((s.dp_drho - c2).abs() <= 1e-13 * c2);
+            // c = c₀ (ρ/ρ₀)³
+            let c = 20.0 * ratio.powf(3.0);
+            assert!(
+                (s.sound_speed(rho) - c).abs() <= 1e-13 * c,
+                "{rho}: c {}",
+                s.sound_speed(rho)
+            );
         }
     }
 }
