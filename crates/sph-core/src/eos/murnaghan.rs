@@ -70,8 +70,8 @@ fn power(x: f64, e: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// Whole exponents by squaring agree with `powf` to a few units in the last place, over the densities of
-    /// weakly compressible flow and far beyond; other exponents are `powf` itself.
+    /// Whole exponents e by squaring agree with `powf` within e units in the last place, over the densities
+    /// of weakly compressible flow and far beyond; other exponents are `powf` itself.
     #[test]
     fn whole_powers_match_powf() {
         for e in 0..=16 {
