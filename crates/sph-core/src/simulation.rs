@@ -3169,7 +3169,20 @@ mod tests {
     }
 
     fn same_rates<const D: usize>(iform: Iform) {
-        same_rates_of(iform, colliding_blocks::<D>(iform));
+        let sim = colliding_blocks::<D>(iform);
+        assert!(sim.walls);
+        same_rates_of(iform, sim);
+        // and by a symmetry plane, whose ghosts have no wall's rule (the loops' copies without walls)
+        let mut model = colliding_blocks::<D>(iform).model;
+        for plane in &mut model.planes {
+            plane.wall = false;
+        }
+        let mut sim = Simulation::<D>::new(model).expect("valid model");
+        for _ in 0..5 {
+            sim.step().expect("step");
+        }
+        assert!(!sim.walls);
+        same_rates_of(iform, sim);
     }
 
     /// The pair loops of `sim` give the general loop's rates (and the gradient pass the full lists'
@@ -3178,7 +3191,7 @@ mod tests {
         // in cell order (as sorting by cell leaves them), so that the half-pair loop has many slabs
         sim.reorder_by_cell(None);
         sim.evaluate();
-        assert!(sim.n_ghosts() > 0 && sim.walls);
+        assert!(sim.n_ghosts() > 0);
         let n = sim.n_real;
         sim.fill_inverses();
         let skin = sim.list_skin;
