@@ -76,6 +76,22 @@ impl<const D: usize> SymTensors<D> {
         pack(t, &mut self.data[start..]);
     }
 
+    /// Appends `t` if these tensors are carried: an empty array stands for zero everywhere and stays empty.
+    #[inline]
+    pub fn push_if_carried(&mut self, t: &Tensor<D>) {
+        if !self.is_empty() {
+            self.push(t);
+        }
+    }
+
+    /// Sets tensor `i` to `t` if these tensors are carried (see [`Self::push_if_carried`]).
+    #[inline]
+    pub fn set_if_carried(&mut self, i: usize, t: &Tensor<D>) {
+        if !self.is_empty() {
+            self.set(i, t);
+        }
+    }
+
     /// Tensor `i`, or zero when there are none (an empty array stands for all zero).
     #[inline]
     pub fn get_or_zero(&self, i: usize) -> Tensor<D> {
@@ -138,8 +154,12 @@ impl<const D: usize> SymTensors<D> {
     }
 
     /// Reorders the tensors so that new index `k` holds old tensor `order[k]` (a permutation of `0..len`),
-    /// in place along the cycles of `order`, with `done` as the reused scratch.
+    /// in place along the cycles of `order`, with `done` as the reused scratch. (Tensors that are not
+    /// carried stay so.)
     pub fn permute_with(&mut self, order: &[usize], done: &mut Vec<bool>) {
+        if self.is_empty() {
+            return;
+        }
         let s = Self::STRIDE;
         debug_assert_eq!(self.len(), order.len());
         done.clear();

@@ -142,12 +142,8 @@ impl<const D: usize> Particles<D> {
         self.h0.push(h);
         self.p.push(0.0);
         self.c.push(0.0);
-        if !self.s.is_empty() {
-            self.s.push(&Tensor::<D>::zeros());
-        }
-        if !self.alpha.is_empty() {
-            self.alpha.push(&Tensor::<D>::zeros());
-        }
+        self.s.push_if_carried(&Tensor::<D>::zeros());
+        self.alpha.push_if_carried(&Tensor::<D>::zeros());
         self.eps_p.push(0.0);
         self.temperature.push(0.0);
         self.damage.push(0.0);
@@ -170,12 +166,8 @@ impl<const D: usize> Particles<D> {
         self.h0.push(self.h0[k]);
         self.p.push(self.p[k]);
         self.c.push(self.c[k]);
-        if !self.s.is_empty() {
-            self.s.push(&s);
-        }
-        if !self.alpha.is_empty() {
-            self.alpha.push(&Tensor::<D>::zeros());
-        }
+        self.s.push_if_carried(&s);
+        self.alpha.push_if_carried(&Tensor::<D>::zeros());
         self.eps_p.push(self.eps_p[k]);
         self.temperature.push(self.temperature[k]);
         self.damage.push(self.damage[k]);
@@ -197,12 +189,8 @@ impl<const D: usize> Particles<D> {
         self.h0[g] = self.h0[k];
         self.p[g] = self.p[k];
         self.c[g] = self.c[k];
-        if !self.s.is_empty() {
-            self.s.set(g, &s);
-        }
-        if !self.alpha.is_empty() {
-            self.alpha.set(g, &Tensor::<D>::zeros());
-        }
+        self.s.set_if_carried(g, &s);
+        self.alpha.set_if_carried(g, &Tensor::<D>::zeros());
         self.eps_p[g] = self.eps_p[k];
         self.temperature[g] = self.temperature[k];
         self.damage[g] = self.damage[k];
@@ -256,12 +244,8 @@ impl<const D: usize> Particles<D> {
         permute_in_place(&mut self.h0, order, done);
         permute_in_place(&mut self.p, order, done);
         permute_in_place(&mut self.c, order, done);
-        if !self.s.is_empty() {
-            self.s.permute_with(order, done);
-        }
-        if !self.alpha.is_empty() {
-            self.alpha.permute_with(order, done);
-        }
+        self.s.permute_with(order, done);
+        self.alpha.permute_with(order, done);
         permute_in_place(&mut self.eps_p, order, done);
         permute_in_place(&mut self.temperature, order, done);
         permute_in_place(&mut self.damage, order, done);

@@ -524,31 +524,31 @@ struct HalfPairs<'a, const D: usize, K: Kernel> {
 impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
     /// The pairs of slab `s`, whose first particle is `base`: `rates` and `counts` hold slabs s and s + 1.
     fn slab(&self, s: usize, base: usize, rates: &mut [Rate<D>], counts: &mut [u32]) {
-        // one copy of the loop for each form and for walls or none, so that none of them tests either per pair
+        // one copy of the loop for each form and for walls or none (as the general loop's), so that none of
+        // them tests either per pair
+        let fixed = |form, walls| Self {
+            form,
+            walls,
+            ..*self
+        };
+        let (sym, fluid, standard) = (Iform::Symmetric, Iform::Fluid, Iform::Standard);
         let out = (rates, counts);
         match (self.form, self.walls) {
-            (Iform::Symmetric, false) => self.slab_of(s, base, out, Iform::Symmetric, false),
-            (Iform::Symmetric, true) => self.slab_of(s, base, out, Iform::Symmetric, true),
-            (Iform::Fluid, false) => self.slab_of(s, base, out, Iform::Fluid, false),
-            (Iform::Fluid, true) => self.slab_of(s, base, out, Iform::Fluid, true),
-            (_, false) => self.slab_of(s, base, out, Iform::Standard, false),
-            (_, true) => self.slab_of(s, base, out, Iform::Standard, true),
+            (Iform::Symmetric, false) => fixed(sym, false).slab_of(s, base, out),
+            (Iform::Symmetric, true) => fixed(sym, true).slab_of(s, base, out),
+            (Iform::Fluid, false) => fixed(fluid, false).slab_of(s, base, out),
+            (Iform::Fluid, true) => fixed(fluid, true).slab_of(s, base, out),
+            (_, false) => fixed(standard, false).slab_of(s, base, out),
+            (_, true) => fixed(standard, true).slab_of(s, base, out),
         }
     }
 
-    /// [`Self::slab`] for the plain form `form`, with rigid walls if `walls`.
+    /// [`Self::slab`], for one form.
     #[inline(always)]
-    fn slab_of(
-        &self,
-        s: usize,
-        base: usize,
-        (rates, counts): (&mut [Rate<D>], &mut [u32]),
-        form: Iform,
-        walls: bool,
-    ) {
+    fn slab_of(&self, s: usize, base: usize, (rates, counts): (&mut [Rate<D>], &mut [u32])) {
         let p = self.p;
         let (inv_h, inv_rho) = (self.inv_h, self.inv_rho);
-        let (visc, n) = (self.visc, self.n);
+        let (form, visc, n) = (self.form, self.visc, self.n);
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = FluidSide::of(p, inv_h, inv_rho, i);
             let (mi, rhoi, ci) = (p.mass[i], p.rho[i], p.c[i]);
@@ -577,7 +577,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                 }
                 mu_max = mu_max.max(mu);
                 // a ghost is one-sided, with the rigid wall's rule
-                let pulls_to_wall = walls
+                let pulls_to_wall = self.walls
                     && j >= n
                     && self.ghost_wall[j - n].is_some_and(|w| sp * t.xij.dot(&w) < 0.0);
                 let mut scale = 0.0;
@@ -1551,12 +1551,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     }
                 }
                 if p.failed[i] {
-                    if !p.s.is_empty() {
-                        p.s.set(i, &Tensor::<D>::zeros());
-                    }
-                    if self.kinematic {
-                        p.alpha.set(i, &Tensor::<D>::zeros());
-                    }
+                    p.s.set_if_carried(i, &Tensor::<D>::zeros());
+                    p.alpha.set_if_carried(i, &Tensor::<D>::zeros());
                 }
                 p.p[i] = pr;
                 p.c[i] = c;
