@@ -329,6 +329,8 @@ impl<const D: usize> CellList<D> {
         let mut out = std::mem::take(&mut self.list);
         let verlet = &self.verlet;
         gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
+            // (cut to one length: one bounds check on a candidate serves the three arrays)
+            let (h, interacts) = (&h[..x.len()], &interacts[..x.len()]);
             let candidates = verlet.of(i);
             let len = buf.len();
             buf.resize(len + candidates.len(), 0);

@@ -87,7 +87,7 @@ impl<const D: usize> Rate<D> {
         self.drho += s.drho;
         self.de += s.de;
         self.div_v += s.div_v;
-        self.mu_max = self.mu_max.max(s.mu_max);
+        self.mu_max = larger(self.mu_max, s.mu_max);
     }
 }
 
@@ -326,6 +326,52 @@ fn gradient_factors<K: Kernel, const D: usize>(
     }
 }
 
+/// The per-particle arrays the plain-fluid pair loops read, reals and ghosts, all cut to one length: one
+/// bounds check on a neighbour's index then serves every array (the compiler sees the lengths are equal
+/// only where this is built, so build it inside the loops, per slab or per particle).
+#[derive(Debug, Clone, Copy)]
+struct FluidArrays<'a, const D: usize> {
+    x: &'a [Vector<D>],
+    v: &'a [Vector<D>],
+    h: &'a [f64],
+    inv_h: &'a [f64],
+    inv_rho: &'a [f64],
+    p: &'a [f64],
+    mass: &'a [f64],
+    c: &'a [f64],
+    rho: &'a [f64],
+}
+
+impl<'a, const D: usize> FluidArrays<'a, D> {
+    /// The particles' arrays and the evaluation's 1/h and 1/ρ (filled for every particle and ghost).
+    #[inline(always)]
+    fn of(p: &'a crate::Particles<D>, inv_h: &'a [f64], inv_rho: &'a [f64]) -> Self {
+        let n = p.x.len();
+        Self {
+            x: &p.x[..n],
+            v: &p.v[..n],
+            h: &p.h[..n],
+            inv_h: &inv_h[..n],
+            inv_rho: &inv_rho[..n],
+            p: &p.p[..n],
+            mass: &p.mass[..n],
+            c: &p.c[..n],
+            rho: &p.rho[..n],
+        }
+    }
+}
+
+/// The larger of a running maximum `a`, which is never NaN, and `b`: f64::max's result (a NaN `b` is passed
+/// over by both), in one instruction instead of max's NaN test of `a`.
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
 /// A particle's own values in the plain-fluid pair loops.
 #[derive(Debug, Clone, Copy)]
 struct FluidSide<const D: usize> {
@@ -339,14 +385,14 @@ struct FluidSide<const D: usize> {
 
 impl<const D: usize> FluidSide<D> {
     #[inline(always)]
-    fn of(p: &crate::Particles<D>, inv_h: &[f64], inv_rho: &[f64], i: usize) -> Self {
+    fn of(a: &FluidArrays<D>, i: usize) -> Self {
         Self {
-            x: p.x[i],
-            v: p.v[i],
-            h: p.h[i],
-            inv_h: inv_h[i],
-            inv_rho: inv_rho[i],
-            p: p.p[i],
+            x: a.x[i],
+            v: a.v[i],
+            h: a.h[i],
+            inv_h: a.inv_h[i],
+            inv_rho: a.inv_rho[i],
+            p: a.p[i],
         }
     }
 }
@@ -371,9 +417,7 @@ struct FluidPair<const D: usize> {
 fn fluid_pair<K: Kernel, const D: usize>(
     form: Iform,
     me: &FluidSide<D>,
-    p: &crate::Particles<D>,
-    inv_h: &[f64],
-    inv_rho: &[f64],
+    p: &FluidArrays<D>,
     j: usize,
 ) -> FluidPair<D> {
     let xij = me.x - p.x[j];
@@ -384,8 +428,8 @@ fn fluid_pair<K: Kernel, const D: usize>(
     let vr = vij.dot(&xij);
     let h_bar = 0.5 * (me.h + p.h[j]);
     let mj = p.mass[j];
-    let inv_rhoj = inv_rho[j];
-    let (fi, fj) = gradient_factors::<K, D>(form, r, inv_r, me.inv_h, inv_h[j], h_bar);
+    let inv_rhoj = p.inv_rho[j];
+    let (fi, fj) = gradient_factors::<K, D>(form, r, inv_r, me.inv_h, p.inv_h[j], h_bar);
     // φᵢ = −pᵢ ∇ᵢW / ρᵢ² (or / ρᵢρⱼ for IFORM 5) = xᵢⱼ qᵢ Fᵢ, the same for j
     let (qi, qj) = match form {
         Iform::Fluid => {
@@ -546,11 +590,10 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
     /// [`Self::slab`], for one form.
     #[inline(always)]
     fn slab_of(&self, s: usize, base: usize, (rates, counts): (&mut [Rate<D>], &mut [u32])) {
-        let p = self.p;
-        let (inv_h, inv_rho) = (self.inv_h, self.inv_rho);
+        let p = FluidArrays::of(self.p, self.inv_h, self.inv_rho);
         let (form, visc, n) = (self.form, self.visc, self.n);
         for i in self.slabs[s]..self.slabs[s + 1] {
-            let me = FluidSide::of(p, inv_h, inv_rho, i);
+            let me = FluidSide::of(&p, i);
             let (mi, rhoi, ci) = (p.mass[i], p.rho[i], p.c[i]);
             let mut a = Vector::<D>::zeros();
             let mut drho = 0.0;
@@ -560,7 +603,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
             let neighbours = self.list.of(i);
             for &j in neighbours {
                 let j = j as usize;
-                let t = fluid_pair::<K, D>(form, &me, p, inv_h, inv_rho, j);
+                let t = fluid_pair::<K, D>(form, &me, &p, j);
                 // the pressure scalar, the same for both particles (each times the other's mass)
                 let sp = t.qi * t.fi + t.qj * t.fj;
                 let (mut visc_term, mut mu) = (0.0, 0.0);
@@ -575,7 +618,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                     visc_term = 0.5 * (t.fi + t.fj) * pi;
                     mu = m.abs();
                 }
-                mu_max = mu_max.max(mu);
+                mu_max = larger(mu_max, mu);
                 // a ghost is one-sided, with the rigid wall's rule
                 let pulls_to_wall = self.walls
                     && j >= n
@@ -605,7 +648,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                         _ => mi * (t.fj * t.vr),
                     };
                     rj.div_v -= mi * inv_rhoi * (t.fj * t.vr);
-                    rj.mu_max = rj.mu_max.max(mu);
+                    rj.mu_max = larger(rj.mu_max, mu);
                     counts[j - base] += 1;
                 }
             }
@@ -625,8 +668,10 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
 /// stress, artificial viscosity, rigid walls).
 struct GeneralPairs<'a, const D: usize, K: Kernel> {
     p: &'a crate::Particles<D>,
-    inv_h: &'a [f64],
-    inv_rho: &'a [f64],
+    /// The particles' arrays, 1/h and 1/ρ (see [`Self::cut`]).
+    a: FluidArrays<'a, D>,
+    /// Each particle's part.
+    part: &'a [usize],
     list: &'a crate::neighbours::NeighbourList,
     corr: &'a [Tensor<D>],
     art: &'a [Tensor<D>],
@@ -685,19 +730,19 @@ struct PairTerms<const D: usize> {
 impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
     #[inline(always)]
     fn side<const DEVIATORIC: bool>(&self, i: usize) -> GeneralSide<D> {
-        let p = self.p;
+        let p = &self.a;
         GeneralSide {
             x: p.x[i],
             v: p.v[i],
             h: p.h[i],
-            inv_h: self.inv_h[i],
+            inv_h: p.inv_h[i],
             rho: p.rho[i],
-            inv_rho: self.inv_rho[i],
+            inv_rho: p.inv_rho[i],
             mass: p.mass[i],
             c: p.c[i],
             p: p.p[i],
             sigma: if DEVIATORIC {
-                p.s.get(i) - Tensor::<D>::identity() * p.p[i]
+                self.p.s.get(i) - Tensor::<D>::identity() * p.p[i]
             } else {
                 Tensor::<D>::zeros()
             },
@@ -706,7 +751,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             } else {
                 Tensor::<D>::identity()
             },
-            art_n: self.parts[p.part[i]].section.artificial_stress_n,
+            art_n: self.parts[self.part[i]].section.artificial_stress_n,
         }
     }
 
@@ -718,16 +763,15 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         i: usize,
         j: usize,
     ) -> PairTerms<D> {
-        let p = self.p;
+        let p = &self.a;
         let xij = me.x - p.x[j];
         let r2 = xij.norm_squared();
         let r = r2.sqrt();
         let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
         let vij = me.v - p.v[j];
         let h_bar = 0.5 * (me.h + p.h[j]);
-        let inv_rhoj = self.inv_rho[j];
-        let (fi, fj) =
-            gradient_factors::<K, D>(self.form, r, inv_r, me.inv_h, self.inv_h[j], h_bar);
+        let inv_rhoj = p.inv_rho[j];
+        let (fi, fj) = gradient_factors::<K, D>(self.form, r, inv_r, me.inv_h, p.inv_h[j], h_bar);
         let (gi, gj) = (xij * fi, xij * fj);
         // the gradients as each particle sees them (renormalised for IFORM 1/3/6)
         let (ti, tj) = if self.renorm {
@@ -738,7 +782,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         // σᵢ·tᵢ and σⱼ·tⱼ
         let (st_i, st_j) = if DEVIATORIC {
             // σⱼ·tⱼ = Sⱼ·tⱼ − pⱼ tⱼ, without forming σⱼ
-            (me.sigma * ti, p.s.mul_vec(j, &tj) - tj * p.p[j])
+            (me.sigma * ti, self.p.s.mul_vec(j, &tj) - tj * p.p[j])
         } else {
             (ti * -me.p, tj * -p.p[j])
         };
@@ -779,7 +823,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             if rsum != Tensor::<D>::zeros() {
                 let dp = 0.5 * (self.spacing[i] + self.spacing[j]);
                 let f = K::w_ratio(r, dp, h_bar, D);
-                let nn = 0.5 * (me.art_n + self.parts[p.part[j]].section.artificial_stress_n);
+                let nn = 0.5 * (me.art_n + self.parts[self.part[j]].section.artificial_stress_n);
                 let fnn = if nn == 4.0 {
                     (f * f) * (f * f)
                 } else {
@@ -819,8 +863,8 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         t: &PairTerms<D>,
         j: usize,
     ) {
-        let mj = self.p.mass[j];
-        let inv_rhoj = self.inv_rho[j];
+        let mj = self.a.mass[j];
+        let inv_rhoj = self.a.inv_rho[j];
         if G::SUMS {
             *l0 -= t.vij * (t.gi.transpose() * (mj * inv_rhoj));
         }
@@ -831,7 +875,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             _ => mj * t.vg_i,
         };
         sum.div_v -= mj * inv_rhoj * t.vg_i;
-        sum.mu_max = sum.mu_max.max(t.mu);
+        sum.mu_max = larger(sum.mu_max, t.mu);
     }
 
     /// Particle i's rates (and into `l`, its plain velocity gradient) gathered over its full list.
@@ -843,27 +887,56 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         out: &mut Rate<D>,
         l: &mut G,
     ) {
-        let me = self.side::<DEVIATORIC>(i);
+        let this = self.cut();
+        let me = this.side::<DEVIATORIC>(i);
         let mut sum = Rate::default();
         let mut l0 = Tensor::<D>::zeros();
-        for &j in self.list.of(i) {
+        for &j in this.list.of(i) {
             let j = j as usize;
-            let t = self.pair::<DEVIATORIC>(&me, i, j);
-            self.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
+            let t = this.pair::<DEVIATORIC>(&me, i, j);
+            this.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
         }
         sum.a += gravity;
         *out = sum;
         l.put(l0);
     }
 
-    /// These pairs with the plain form `form`, renormalised if `renorm`: called with constants, the copy's
-    /// tests of both fold away.
+    /// These pairs with every per-particle array the pairs read cut to one length, the particles' and
+    /// ghosts' number (the arrays of unused terms stay as they are): built in a loop's function, one bounds
+    /// check on a neighbour's index then serves every array, as in [`FluidArrays`].
+    #[inline(always)]
+    fn cut(&self) -> Self {
+        let n = self.a.x.len();
+        Self {
+            a: FluidArrays::of(self.p, self.a.inv_h, self.a.inv_rho),
+            part: &self.part[..n],
+            corr: if self.renorm {
+                &self.corr[..n]
+            } else {
+                self.corr
+            },
+            art: if self.artificial {
+                &self.art[..n]
+            } else {
+                self.art
+            },
+            spacing: if self.artificial {
+                &self.spacing[..n]
+            } else {
+                self.spacing
+            },
+            ..*self
+        }
+    }
+
+    /// These pairs with the plain form `form`, renormalised if `renorm`, and cut ([`Self::cut`]): called
+    /// with constants, the copy's tests of both fold away.
     #[inline(always)]
     fn with_form(&self, form: Iform, renorm: bool) -> Self {
         Self {
             form,
             renorm,
-            ..*self
+            ..self.cut()
         }
     }
 
@@ -897,7 +970,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         base: usize,
         (rates, counts, l): SlabOut<Rate<D>, u32, G>,
     ) {
-        let (p, n) = (self.p, self.n);
+        let (p, n) = (&self.a, self.n);
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = self.side::<DEVIATORIC>(i);
             let vol_i = me.mass * me.inv_rho;
@@ -921,7 +994,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
                         _ => me.mass * t.vg_j,
                     };
                     rj.div_v -= me.mass * me.inv_rho * t.vg_j;
-                    rj.mu_max = rj.mu_max.max(t.mu);
+                    rj.mu_max = larger(rj.mu_max, t.mu);
                     counts[j - base] += 1;
                 }
             }
@@ -2210,25 +2283,34 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let n_sums = |i: usize| renorm || needs_l_of(i);
             let slab =
                 |s: usize, base: usize, (out_m, out_l, _): SlabOut<Tensor<D>, Tensor<D>, ()>| {
+                    let a = FluidArrays::of(p, inv_h, inv_rho);
+                    // 1/h of the kernel gradient of pair i, j as i sees it
+                    let inv_h_of = |i: usize, j: usize| {
+                        if symmetric {
+                            1.0 / (0.5 * (a.h[i] + a.h[j]))
+                        } else {
+                            a.inv_h[i]
+                        }
+                    };
                     for i in self.slabs[s]..self.slabs[s + 1] {
-                        let (xi, vi) = (p.x[i], p.v[i]);
-                        let vol_i = p.mass[i] * inv_rho[i];
+                        let (xi, vi) = (a.x[i], a.v[i]);
+                        let vol_i = a.mass[i] * a.inv_rho[i];
                         let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
                         for &j in list.of(i) {
                             let j = j as usize;
-                            let xij = xi - p.x[j];
-                            let vij = vi - p.v[j];
+                            let xij = xi - a.x[j];
+                            let vij = vi - a.v[j];
                             let r = xij.norm();
                             let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
                             let fi = K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
-                            let gt = (xij * fi).transpose() * (p.mass[j] * inv_rho[j]);
+                            let gt = (xij * fi).transpose() * (a.mass[j] * a.inv_rho[j]);
                             m -= xij * gt;
                             l0 -= vij * gt;
                             if j < n && n_sums(j) {
                                 let fj = if symmetric {
                                     fi
                                 } else {
-                                    K::dw_dr_over_r(r, inv_r, inv_h[j], D)
+                                    K::dw_dr_over_r(r, inv_r, a.inv_h[j], D)
                                 };
                                 let gt_j = (xij * fj).transpose() * vol_i;
                                 out_m[j - base] -= xij * gt_j;
@@ -2371,7 +2453,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn smoothed_pressure(&mut self) {
         let n = self.n_real;
         let p = &self.model.particles;
-        let (inv_rho, list) = (&self.inv_rho, &self.cells.list);
+        let (inv_h, inv_rho, list) = (&self.inv_h, &self.inv_rho, &self.cells.list);
         let mut num = std::mem::take(&mut self.p_bar);
         let mut den = std::mem::take(&mut self.p_bar_weight);
         let self_weight = |i: usize| p.mass[i] * inv_rho[i] * K::w(0.0, p.h[i], D);
@@ -2384,17 +2466,21 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if self.cells.is_half() {
             // each pair once, added to both (a ghost's sums are not needed)
             let slab = |s: usize, base: usize, (num, den, _): SlabOut<f64, f64, ()>| {
+                // (cut to one length: one bounds check on j for every array)
+                let q = FluidArrays::of(p, inv_h, inv_rho);
+                let w_of =
+                    |i: usize, j: usize| K::w((q.x[i] - q.x[j]).norm(), 0.5 * (q.h[i] + q.h[j]), D);
                 for i in self.slabs[s]..self.slabs[s + 1] {
-                    let vol_i = p.mass[i] * inv_rho[i];
+                    let vol_i = q.mass[i] * q.inv_rho[i];
                     let (mut a, mut b) = (0.0, 0.0);
                     for &j in list.of(i) {
                         let j = j as usize;
                         let w = w_of(i, j);
-                        let vw = p.mass[j] * inv_rho[j] * w;
-                        a += vw * p.p[j];
+                        let vw = q.mass[j] * q.inv_rho[j] * w;
+                        a += vw * q.p[j];
                         b += vw;
                         if j < n {
-                            num[j - base] += vol_i * w * p.p[i];
+                            num[j - base] += vol_i * w * q.p[i];
                             den[j - base] += vol_i * w;
                         }
                     }
@@ -2553,8 +2639,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// sum: the same terms as the general loop, equal to round-off.
     fn interactions_plain_fluid(&mut self) {
         // 1/h and 1/ρ of the evaluation (filled before the gradient pass)
-        let p = &self.model.particles;
-        let (inv_h, inv_rho) = (&self.inv_h, &self.inv_rho);
+        let (particles, inv_h, inv_rho) = (&self.model.particles, &self.inv_h, &self.inv_rho);
         let list = &self.cells.list;
         let form = self.model.control.iform.base();
         let visc = self.model.control.viscosity;
@@ -2567,7 +2652,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             .with_min_len(256)
             .enumerate()
             .for_each(|(i, out)| {
-                let me = FluidSide::of(p, inv_h, inv_rho, i);
+                let p = FluidArrays::of(particles, inv_h, inv_rho);
+                let me = FluidSide::of(&p, i);
                 let (rhoi, ci) = (p.rho[i], p.c[i]);
                 // a = Σ xᵢⱼ × (the pair's pressure and viscous scalar)
                 let mut a = Vector::<D>::zeros();
@@ -2577,7 +2663,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let mut mu_max: f64 = 0.0;
                 for &j in list.of(i) {
                     let j = j as usize;
-                    let t = fluid_pair::<K, D>(form, &me, p, inv_h, inv_rho, j);
+                    let t = fluid_pair::<K, D>(form, &me, &p, j);
                     let s = t.qi * t.fi + t.qj * t.fj;
                     let pulls_to_wall = walls
                         && j >= n
@@ -2604,7 +2690,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         let f_bar = 0.5 * (t.fi + t.fj);
                         scale -= f_bar * t.mj * pi;
                         de += 0.5 * t.mj * pi * f_bar * t.vr;
-                        mu_max = mu_max.max(mu.abs());
+                        mu_max = larger(mu_max, mu.abs());
                     }
                     a += t.xij * scale;
                 }
@@ -2729,10 +2815,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     /// What the general pair loops read (1/h and 1/ρ filled before the gradient pass).
     fn general_pairs(&self) -> GeneralPairs<'_, D, K> {
+        let p = &self.model.particles;
         GeneralPairs {
-            p: &self.model.particles,
-            inv_h: &self.inv_h,
-            inv_rho: &self.inv_rho,
+            p,
+            a: FluidArrays::of(p, &self.inv_h, &self.inv_rho),
+            part: &p.part,
             list: &self.cells.list,
             corr: &self.corr,
             art: &self.art,
