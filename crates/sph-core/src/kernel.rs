@@ -42,8 +42,16 @@ pub trait Kernel: Send + Sync + 'static {
     /// `dw_dr(r, h) / r` up to round-off.
     #[inline(always)]
     fn dw_dr_over_r(r: f64, inv_r: f64, inv_h: f64, dim: usize) -> f64 {
-        Self::dw_dr(r, 1.0 / inv_h, dim) * inv_r
+        Self::dw_dr_over_r_scaled(r, inv_r, inv_h, Self::gradient_scale(inv_h, dim))
     }
+
+    /// The factor of (∂W/∂r)/r that depends on h alone, from 1/h: a kernel W = θ(r/h)/h^D has
+    /// ∂W/∂r = θ′(r/h)/h^(D+1), and a loop can take 1/h^(D+1) (with any normalisation) once per particle
+    /// instead of once per pair, for [`Kernel::dw_dr_over_r_scaled`].
+    fn gradient_scale(inv_h: f64, dim: usize) -> f64;
+
+    /// [`Kernel::dw_dr_over_r`] from r, 1/r, 1/h and `scale = gradient_scale(1/h)`: bit for bit the same.
+    fn dw_dr_over_r_scaled(r: f64, inv_r: f64, inv_h: f64, scale: f64) -> f64;
 
     /// W(r, h) / W(s, h) (the artificial stress's f), for W(s, h) > 0. Equal to the quotient up to
     /// round-off; kernels of the form θ(r/h)/h^D need no normalisation for it.
@@ -125,8 +133,13 @@ impl Kernel for CubicSpline {
     }
 
     #[inline(always)]
-    fn dw_dr_over_r(r: f64, inv_r: f64, inv_h: f64, dim: usize) -> f64 {
-        Self::normalisation(dim) * cubic_dtheta(r * inv_h) * (powi_dim(inv_h, dim) * inv_h) * inv_r
+    fn gradient_scale(inv_h: f64, dim: usize) -> f64 {
+        Self::normalisation(dim) * (powi_dim(inv_h, dim) * inv_h)
+    }
+
+    #[inline(always)]
+    fn dw_dr_over_r_scaled(r: f64, inv_r: f64, inv_h: f64, scale: f64) -> f64 {
+        cubic_dtheta(r * inv_h) * scale * inv_r
     }
 }
 
@@ -234,6 +247,19 @@ mod tests {
                 assert!(
                     (got - want).abs() <= 1e-13 * want.abs().max(1e-300),
                     "dim {dim} r {r}: {got} vs {want}"
+                );
+            }
+            // the per-particle scale gives the same bits
+            for &r in &[1e-3, 0.36, 0.6] {
+                let inv_h = 1.0 / h;
+                assert_eq!(
+                    CubicSpline::dw_dr_over_r_scaled(
+                        r,
+                        1.0 / r,
+                        inv_h,
+                        CubicSpline::gradient_scale(inv_h, dim)
+                    ),
+                    CubicSpline::dw_dr_over_r(r, 1.0 / r, inv_h, dim)
                 );
             }
             assert_eq!(CubicSpline::dw_dr_over_r(0.0, 0.0, 1.0 / h, dim), 0.0);

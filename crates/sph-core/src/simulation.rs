@@ -272,9 +272,8 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     permuted: Vec<bool>,
     /// Reused output of the summation density.
     summed: Vec<f64>,
-    /// 1/h and 1/ρ of every particle and ghost, for the pair loop.
-    inv_h: Vec<f64>,
-    inv_rho: Vec<f64>,
+    /// The inverses the pair loops read.
+    inv: Inverses,
     /// Verlet lists: the skin as a fraction of the largest support radius, the skin of the current lists
     /// (absolute), and the positions and smoothing lengths of the real particles when the lists were built
     /// (empty: no lists to reuse). `lists_built` is false when the lists must be rebuilt from those saved
@@ -304,14 +303,15 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
 pub const DEFAULT_SKIN_FRACTION: f64 = 0.1;
 
 /// The factors Fᵢ, Fⱼ that turn xᵢⱼ into the kernel gradients ∇ᵢW as particles i and j see them: W′(r, hᵢ)/r
-/// and W′(r, hⱼ)/r, or both with h̄ᵢⱼ for the symmetric form (IFORM 2/3).
+/// and W′(r, hⱼ)/r, or both with h̄ᵢⱼ for the symmetric form (IFORM 2/3). Each particle comes with its 1/h
+/// and its [`Kernel::gradient_scale`].
 #[inline(always)]
 fn gradient_factors<K: Kernel, const D: usize>(
     form: Iform,
     r: f64,
     inv_r: f64,
-    inv_hi: f64,
-    inv_hj: f64,
+    (inv_hi, gi): (f64, f64),
+    (inv_hj, gj): (f64, f64),
     h_bar: f64,
 ) -> (f64, f64) {
     match form {
@@ -320,8 +320,8 @@ fn gradient_factors<K: Kernel, const D: usize>(
             (f, f)
         }
         _ => (
-            K::dw_dr_over_r(r, inv_r, inv_hi, D),
-            K::dw_dr_over_r(r, inv_r, inv_hj, D),
+            K::dw_dr_over_r_scaled(r, inv_r, inv_hi, gi),
+            K::dw_dr_over_r_scaled(r, inv_r, inv_hj, gj),
         ),
     }
 }
@@ -335,6 +335,8 @@ struct FluidArrays<'a, const D: usize> {
     v: &'a [Vector<D>],
     h: &'a [f64],
     inv_h: &'a [f64],
+    /// [`Kernel::gradient_scale`] of 1/h.
+    g: &'a [f64],
     inv_rho: &'a [f64],
     p: &'a [f64],
     mass: &'a [f64],
@@ -343,22 +345,50 @@ struct FluidArrays<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> FluidArrays<'a, D> {
-    /// The particles' arrays and the evaluation's 1/h and 1/ρ (filled for every particle and ghost).
+    /// The particles' arrays and the evaluation's inverses (filled for every particle and ghost), cut.
     #[inline(always)]
-    fn of(p: &'a crate::Particles<D>, inv_h: &'a [f64], inv_rho: &'a [f64]) -> Self {
-        let n = p.x.len();
+    fn of(p: &'a crate::Particles<D>, inv: &'a Inverses) -> Self {
         Self {
-            x: &p.x[..n],
-            v: &p.v[..n],
-            h: &p.h[..n],
-            inv_h: &inv_h[..n],
-            inv_rho: &inv_rho[..n],
-            p: &p.p[..n],
-            mass: &p.mass[..n],
-            c: &p.c[..n],
-            rho: &p.rho[..n],
+            x: &p.x,
+            v: &p.v,
+            h: &p.h,
+            inv_h: &inv.h,
+            g: &inv.grad,
+            inv_rho: &inv.rho,
+            p: &p.p,
+            mass: &p.mass,
+            c: &p.c,
+            rho: &p.rho,
+        }
+        .cut()
+    }
+
+    /// These arrays cut to the length of the positions.
+    #[inline(always)]
+    fn cut(&self) -> Self {
+        let n = self.x.len();
+        Self {
+            x: self.x,
+            v: &self.v[..n],
+            h: &self.h[..n],
+            inv_h: &self.inv_h[..n],
+            g: &self.g[..n],
+            inv_rho: &self.inv_rho[..n],
+            p: &self.p[..n],
+            mass: &self.mass[..n],
+            c: &self.c[..n],
+            rho: &self.rho[..n],
         }
     }
+}
+
+/// 1/h, the kernel's gradient scale of 1/h ([`Kernel::gradient_scale`]) and 1/ρ of every particle and ghost,
+/// for the pair loops.
+#[derive(Debug, Default)]
+struct Inverses {
+    h: Vec<f64>,
+    grad: Vec<f64>,
+    rho: Vec<f64>,
 }
 
 /// The larger of a running maximum `a`, which is never NaN, and `b`: f64::max's result (a NaN `b` is passed
@@ -379,6 +409,8 @@ struct FluidSide<const D: usize> {
     v: Vector<D>,
     h: f64,
     inv_h: f64,
+    /// [`Kernel::gradient_scale`] of 1/h.
+    g: f64,
     inv_rho: f64,
     p: f64,
 }
@@ -391,6 +423,7 @@ impl<const D: usize> FluidSide<D> {
             v: a.v[i],
             h: a.h[i],
             inv_h: a.inv_h[i],
+            g: a.g[i],
             inv_rho: a.inv_rho[i],
             p: a.p[i],
         }
@@ -429,7 +462,8 @@ fn fluid_pair<K: Kernel, const D: usize>(
     let h_bar = 0.5 * (me.h + p.h[j]);
     let mj = p.mass[j];
     let inv_rhoj = p.inv_rho[j];
-    let (fi, fj) = gradient_factors::<K, D>(form, r, inv_r, me.inv_h, p.inv_h[j], h_bar);
+    let (i_h, j_h) = ((me.inv_h, me.g), (p.inv_h[j], p.g[j]));
+    let (fi, fj) = gradient_factors::<K, D>(form, r, inv_r, i_h, j_h, h_bar);
     // φᵢ = −pᵢ ∇ᵢW / ρᵢ² (or / ρᵢρⱼ for IFORM 5) = xᵢⱼ qᵢ Fᵢ, the same for j
     let (qi, qj) = match form {
         Iform::Fluid => {
@@ -553,8 +587,7 @@ impl<const D: usize> VelocityGradient<D> for () {
 /// What the half-pair loop of plain fluids reads.
 struct HalfPairs<'a, const D: usize, K: Kernel> {
     p: &'a crate::Particles<D>,
-    inv_h: &'a [f64],
-    inv_rho: &'a [f64],
+    inv: &'a Inverses,
     list: &'a crate::neighbours::NeighbourList,
     form: Iform,
     visc: crate::monaghan_viscosity::MonaghanViscosity,
@@ -590,7 +623,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
     /// [`Self::slab`], for one form.
     #[inline(always)]
     fn slab_of(&self, s: usize, base: usize, (rates, counts): (&mut [Rate<D>], &mut [u32])) {
-        let p = FluidArrays::of(self.p, self.inv_h, self.inv_rho);
+        let p = FluidArrays::of(self.p, self.inv);
         let (form, visc, n) = (self.form, self.visc, self.n);
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = FluidSide::of(&p, i);
@@ -694,6 +727,8 @@ struct GeneralSide<const D: usize> {
     v: Vector<D>,
     h: f64,
     inv_h: f64,
+    /// [`Kernel::gradient_scale`] of 1/h.
+    g: f64,
     rho: f64,
     inv_rho: f64,
     mass: f64,
@@ -736,6 +771,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             v: p.v[i],
             h: p.h[i],
             inv_h: p.inv_h[i],
+            g: p.g[i],
             rho: p.rho[i],
             inv_rho: p.inv_rho[i],
             mass: p.mass[i],
@@ -771,7 +807,8 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let vij = me.v - p.v[j];
         let h_bar = 0.5 * (me.h + p.h[j]);
         let inv_rhoj = p.inv_rho[j];
-        let (fi, fj) = gradient_factors::<K, D>(self.form, r, inv_r, me.inv_h, p.inv_h[j], h_bar);
+        let (i_h, j_h) = ((me.inv_h, me.g), (p.inv_h[j], p.g[j]));
+        let (fi, fj) = gradient_factors::<K, D>(self.form, r, inv_r, i_h, j_h, h_bar);
         let (gi, gj) = (xij * fi, xij * fj);
         // the gradients as each particle sees them (renormalised for IFORM 1/3/6)
         let (ti, tj) = if self.renorm {
@@ -908,7 +945,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
     fn cut(&self) -> Self {
         let n = self.a.x.len();
         Self {
-            a: FluidArrays::of(self.p, self.a.inv_h, self.a.inv_rho),
+            a: self.a.cut(),
             part: &self.part[..n],
             corr: if self.renorm {
                 &self.corr[..n]
@@ -1206,8 +1243,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             order: Vec::new(),
             permuted: Vec::new(),
             summed: Vec::new(),
-            inv_h: Vec::new(),
-            inv_rho: Vec::new(),
+            inv: Inverses::default(),
             skin_fraction: DEFAULT_SKIN_FRACTION,
             list_skin: 0.0,
             list_builds: 0,
@@ -1354,8 +1390,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ),
             (
                 "pair inputs",
-                used(&self.inv_h)
-                    + used(&self.inv_rho)
+                used(&self.inv.h)
+                    + used(&self.inv.grad)
+                    + used(&self.inv.rho)
                     + used(&self.interacts)
                     + used(&self.summed),
             ),
@@ -1987,13 +2024,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.stress_rates.get(i).copied().unwrap_or_default()
     }
 
-    /// 1/h and 1/ρ of every particle and ghost, for the pair loops.
+    /// 1/h, its gradient scale and 1/ρ of every particle and ghost, for the pair loops.
     fn fill_inverses(&mut self) {
         let p = &self.model.particles;
-        self.inv_h.clear();
-        self.inv_h.extend(p.h.iter().map(|&h| 1.0 / h));
-        self.inv_rho.clear();
-        self.inv_rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
+        let inv = &mut self.inv;
+        inv.h.clear();
+        inv.h.extend(p.h.iter().map(|&h| 1.0 / h));
+        inv.grad.clear();
+        inv.grad
+            .extend(inv.h.iter().map(|&inv_h| K::gradient_scale(inv_h, D)));
+        inv.rho.clear();
+        inv.rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
     }
 
     /// Sets the Verlet skin of the neighbour lists as a fraction of the largest support radius (default
@@ -2220,7 +2261,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let list = &self.cells.list;
         let p = &self.model.particles;
         let parts = &self.model.parts;
-        let (inv_h, inv_rho) = (&self.inv_h, &self.inv_rho);
+        let inv = &self.inv;
+        let (inv_h, inv_rho) = (&inv.h, &inv.rho);
         let total = p.len();
         // the half lists' pass below sums M into `corr` and L₀ into `art`
         let accumulate = half && (renorm || self.viscous);
@@ -2283,7 +2325,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let n_sums = |i: usize| renorm || needs_l_of(i);
             let slab =
                 |s: usize, base: usize, (out_m, out_l, _): SlabOut<Tensor<D>, Tensor<D>, ()>| {
-                    let a = FluidArrays::of(p, inv_h, inv_rho);
+                    let a = FluidArrays::of(p, inv);
                     // 1/h of the kernel gradient of pair i, j as i sees it
                     let inv_h_of = |i: usize, j: usize| {
                         if symmetric {
@@ -2310,7 +2352,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                                 let fj = if symmetric {
                                     fi
                                 } else {
-                                    K::dw_dr_over_r(r, inv_r, a.inv_h[j], D)
+                                    K::dw_dr_over_r_scaled(r, inv_r, a.inv_h[j], a.g[j])
                                 };
                                 let gt_j = (xij * fj).transpose() * vol_i;
                                 out_m[j - base] -= xij * gt_j;
@@ -2453,7 +2495,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn smoothed_pressure(&mut self) {
         let n = self.n_real;
         let p = &self.model.particles;
-        let (inv_h, inv_rho, list) = (&self.inv_h, &self.inv_rho, &self.cells.list);
+        let (inv, list) = (&self.inv, &self.cells.list);
+        let inv_rho = &inv.rho;
         let mut num = std::mem::take(&mut self.p_bar);
         let mut den = std::mem::take(&mut self.p_bar_weight);
         let self_weight = |i: usize| p.mass[i] * inv_rho[i] * K::w(0.0, p.h[i], D);
@@ -2467,7 +2510,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             // each pair once, added to both (a ghost's sums are not needed)
             let slab = |s: usize, base: usize, (num, den, _): SlabOut<f64, f64, ()>| {
                 // (cut to one length: one bounds check on j for every array)
-                let q = FluidArrays::of(p, inv_h, inv_rho);
+                let q = FluidArrays::of(p, inv);
                 let w_of =
                     |i: usize, j: usize| K::w((q.x[i] - q.x[j]).norm(), 0.5 * (q.h[i] + q.h[j]), D);
                 for i in self.slabs[s]..self.slabs[s + 1] {
@@ -2639,7 +2682,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// sum: the same terms as the general loop, equal to round-off.
     fn interactions_plain_fluid(&mut self) {
         // 1/h and 1/ρ of the evaluation (filled before the gradient pass)
-        let (particles, inv_h, inv_rho) = (&self.model.particles, &self.inv_h, &self.inv_rho);
+        let (particles, inv) = (&self.model.particles, &self.inv);
         let list = &self.cells.list;
         let form = self.model.control.iform.base();
         let visc = self.model.control.viscosity;
@@ -2652,7 +2695,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             .with_min_len(256)
             .enumerate()
             .for_each(|(i, out)| {
-                let p = FluidArrays::of(particles, inv_h, inv_rho);
+                let p = FluidArrays::of(particles, inv);
                 let me = FluidSide::of(&p, i);
                 let (rhoi, ci) = (p.rho[i], p.c[i]);
                 // a = Σ xᵢⱼ × (the pair's pressure and viscous scalar)
@@ -2710,8 +2753,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.start_half_pass();
         let pass = HalfPairs::<D, K> {
             p: &self.model.particles,
-            inv_h: &self.inv_h,
-            inv_rho: &self.inv_rho,
+            inv: &self.inv,
             list: &self.cells.list,
             form: self.model.control.iform.base(),
             visc: self.model.control.viscosity,
@@ -2818,7 +2860,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p = &self.model.particles;
         GeneralPairs {
             p,
-            a: FluidArrays::of(p, &self.inv_h, &self.inv_rho),
+            a: FluidArrays::of(p, &self.inv),
             part: &p.part,
             list: &self.cells.list,
             corr: &self.corr,
