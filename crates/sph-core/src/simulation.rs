@@ -162,7 +162,7 @@ fn eos_of(material: &crate::Material, rho: f64, e: f64, failed: bool) -> (f64, f
 }
 
 /// The stress at the end of a step from its half-step value and the rates `r` (and the back stress at the
-/// end, `alpha`), returned to the yield surface at particle `i`'s plastic strain, temperature and failure
+/// end, `alpha`), returned to the yield surface at the particle's plastic strain, temperature and failure
 /// state.
 #[inline]
 fn stress_at_end<const D: usize>(
@@ -170,17 +170,16 @@ fn stress_at_end<const D: usize>(
     s_half: Tensor<D>,
     alpha: Tensor<D>,
     r: &StressRate<D>,
-    p: &crate::Particles<D>,
-    i: usize,
+    (eps_p, temperature, failed): (f64, f64, bool),
     dt: f64,
 ) -> crate::solid::Returned<D> {
     material.return_map(
         s_half + r.ds * (0.5 * dt),
         alpha,
-        p.eps_p[i],
+        eps_p,
         r.eps_rate,
-        p.temperature[i],
-        p.failed[i],
+        temperature,
+        failed,
     )
 }
 
@@ -1520,65 +1519,98 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         let summation = self.model.control.density == DensityUpdate::Summation;
         {
-            let p = &mut self.model.particles;
+            // the arrays cut to the real particles (one bounds check on i serves them all), apart
+            let crate::Particles {
+                x,
+                v,
+                rho,
+                e,
+                h,
+                h0,
+                part,
+                active,
+                constraint,
+                s,
+                alpha,
+                eps_p,
+                temperature,
+                failed,
+                ..
+            } = &mut self.model.particles;
+            let (x, v, rho, e, h) = (
+                &mut x[..n],
+                &mut v[..n],
+                &mut rho[..n],
+                &mut e[..n],
+                &mut h[..n],
+            );
+            let (h0, part, active, constraint) =
+                (&h0[..n], &part[..n], &active[..n], &constraint[..n]);
+            let (eps_p, temperature, failed) = (&eps_p[..n], &temperature[..n], &failed[..n]);
+            let rates = &self.rates[..n];
+            let v_half = &mut self.v_half[..n];
+            let rho_half = &mut self.rho_half[..n];
+            let e_half = &mut self.e_half[..n];
+            let parts = &self.model.parts;
             for i in 0..n {
-                if !p.active[i] {
+                if !active[i] {
                     continue;
                 }
-                let r = &self.rates[i];
-                self.v_half[i] = p.v[i] + r.a * (0.5 * dt);
-                constrain(&mut self.v_half[i], p.constraint[i]);
-                self.rho_half[i] = p.rho[i] + 0.5 * dt * r.drho;
-                self.e_half[i] = p.e[i] + 0.5 * dt * r.de;
-                p.x[i] += self.v_half[i] * dt;
-                let part = &self.model.parts[p.part[i]];
+                let r = &rates[i];
+                v_half[i] = v[i] + r.a * (0.5 * dt);
+                constrain(&mut v_half[i], constraint[i]);
+                rho_half[i] = rho[i] + 0.5 * dt * r.drho;
+                e_half[i] = e[i] + 0.5 * dt * r.de;
+                x[i] += v_half[i] * dt;
+                let part = &parts[part[i]];
                 let section = &part.section;
                 let hs = HState {
-                    h: p.h[i],
-                    h0: p.h0[i],
-                    rho: p.rho[i],
+                    h: h[i],
+                    h0: h0[i],
+                    rho: rho[i],
                     rho0: part.material.rho0(),
                     div_v: r.div_v,
                     dim: D,
                     time: self.time,
                 };
-                let h = section.law.advance(&hs, dt);
-                p.h[i] = h.clamp(section.hmin * p.h0[i], section.hmax * p.h0[i]);
-                p.v[i] = self.v_half[i] + r.a * (0.5 * dt);
-                constrain(&mut p.v[i], p.constraint[i]);
+                let h_new = section.law.advance(&hs, dt);
+                h[i] = h_new.clamp(section.hmin * h0[i], section.hmax * h0[i]);
+                v[i] = v_half[i] + r.a * (0.5 * dt);
+                constrain(&mut v[i], constraint[i]);
                 if !summation {
-                    p.rho[i] = self.rho_half[i] + 0.5 * dt * r.drho;
+                    rho[i] = rho_half[i] + 0.5 * dt * r.drho;
                 }
-                p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
-                let material = &self.model.parts[p.part[i]].material;
+                e[i] = e_half[i] + 0.5 * dt * r.de;
+                let material = &part.material;
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
-                    let s_half = p.s.get(i) + sr.ds * (0.5 * dt);
+                    let s_half = s.get(i) + sr.ds * (0.5 * dt);
                     self.s_half.set(i, &s_half);
                     // (α̇ and α are zero without kinematic hardening)
-                    let alpha = if self.kinematic {
+                    let alpha_end = if self.kinematic {
                         let da = self.dalpha.get(i) * (0.5 * dt);
-                        let alpha_half = p.alpha.get(i) + da;
+                        let alpha_half = alpha.get(i) + da;
                         self.alpha_half.set(i, &alpha_half);
                         alpha_half + da
                     } else {
                         Tensor::<D>::zeros()
                     };
                     // the predicted stress, returned to the yield surface without committing plastic strain
-                    let ret = stress_at_end(material, s_half, alpha, sr, p, i, dt);
-                    p.s.set(i, &ret.s);
+                    let state = (eps_p[i], temperature[i], failed[i]);
+                    let ret = stress_at_end(material, s_half, alpha_end, sr, state, dt);
+                    s.set(i, &ret.s);
                     if self.kinematic {
-                        p.alpha.set(i, &ret.alpha);
+                        alpha.set(i, &ret.alpha);
                     }
                 }
             }
             // rigid walls: particles that crossed a plane are reflected back
             for plane in &self.model.planes {
                 for i in 0..n {
-                    if plane.distance(&p.x[i]) < 0.0 {
-                        p.x[i] = plane.reflect_point(&p.x[i]);
-                        p.v[i] = plane.reflect_vector(&p.v[i]);
-                        self.v_half[i] = plane.reflect_vector(&self.v_half[i]);
+                    if plane.distance(&x[i]) < 0.0 {
+                        x[i] = plane.reflect_point(&x[i]);
+                        v[i] = plane.reflect_vector(&v[i]);
+                        v_half[i] = plane.reflect_vector(&v_half[i]);
                     }
                 }
             }
@@ -1588,59 +1620,83 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.evaluate();
         let t1 = Instant::now();
         let deactivated = {
-            let p = &mut self.model.particles;
+            // (cut as in the first half step)
+            let crate::Particles {
+                v,
+                rho,
+                e,
+                p: pressure,
+                c: sound_speed,
+                part,
+                active,
+                constraint,
+                s,
+                alpha,
+                eps_p,
+                temperature,
+                damage,
+                failed,
+                ..
+            } = &mut self.model.particles;
+            let (v, rho, e) = (&mut v[..n], &mut rho[..n], &mut e[..n]);
+            let (pressure, sound_speed) = (&mut pressure[..n], &mut sound_speed[..n]);
+            let (part, active, constraint) = (&part[..n], &mut active[..n], &constraint[..n]);
+            let (eps_p, temperature) = (&mut eps_p[..n], &mut temperature[..n]);
+            let (damage, failed) = (&mut damage[..n], &mut failed[..n]);
+            let rates = &self.rates[..n];
+            let v_half = &self.v_half[..n];
+            let rho_half = &self.rho_half[..n];
+            let e_half = &self.e_half[..n];
+            let parts = &self.model.parts;
             let maxvel = self.model.control.maxvel;
             let mut deactivated = false;
             for i in 0..n {
-                if !p.active[i] {
+                if !active[i] {
                     continue;
                 }
-                let r = &self.rates[i];
-                p.v[i] = self.v_half[i] + r.a * (0.5 * dt);
-                constrain(&mut p.v[i], p.constraint[i]);
+                let r = &rates[i];
+                v[i] = v_half[i] + r.a * (0.5 * dt);
+                constrain(&mut v[i], constraint[i]);
                 if !summation {
-                    p.rho[i] = self.rho_half[i] + 0.5 * dt * r.drho;
+                    rho[i] = rho_half[i] + 0.5 * dt * r.drho;
                 }
-                p.e[i] = self.e_half[i] + 0.5 * dt * r.de;
-                let material = &self.model.parts[p.part[i]].material;
+                e[i] = e_half[i] + 0.5 * dt * r.de;
+                let material = &parts[part[i]].material;
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
-                    let alpha = if self.kinematic {
+                    let alpha_end = if self.kinematic {
                         self.alpha_half.get(i) + self.dalpha.get(i) * (0.5 * dt)
                     } else {
                         Tensor::<D>::zeros()
                     };
-                    let ret = stress_at_end(material, self.s_half.get(i), alpha, sr, p, i, dt);
-                    p.s.set(i, &ret.s);
+                    let state = (eps_p[i], temperature[i], failed[i]);
+                    let ret = stress_at_end(material, self.s_half.get(i), alpha_end, sr, state, dt);
+                    s.set(i, &ret.s);
                     if self.kinematic {
-                        p.alpha.set(i, &ret.alpha);
+                        alpha.set(i, &ret.alpha);
                     }
                     if ret.d_eps_p > 0.0 {
-                        p.eps_p[i] += ret.d_eps_p;
+                        eps_p[i] += ret.d_eps_p;
                         match material {
-                            crate::Material::PlasticKinematic(m) if p.eps_p[i] > m.fs => {
-                                p.failed[i] = true;
+                            crate::Material::PlasticKinematic(m) if eps_p[i] > m.fs => {
+                                failed[i] = true;
                             }
                             crate::Material::JohnsonCook(m) => {
                                 // adiabatic: all plastic work heats the material
-                                p.temperature[i] +=
-                                    ret.yield_stress * ret.d_eps_p / (p.rho[i] * m.cp);
+                                temperature[i] += ret.yield_stress * ret.d_eps_p / (rho[i] * m.cp);
                                 if m.has_damage() {
                                     // the triaxiality from the step's start pressure (none in
                                     // molten material, which has no flow stress)
                                     let triaxiality = if ret.yield_stress > 0.0 {
-                                        -p.p[i] / ret.yield_stress
+                                        -pressure[i] / ret.yield_stress
                                     } else {
                                         0.0
                                     };
-                                    let eps_f = m.failure_strain(
-                                        triaxiality,
-                                        sr.eps_rate,
-                                        p.temperature[i],
-                                    );
-                                    p.damage[i] += ret.d_eps_p / eps_f;
-                                    if p.damage[i] >= 1.0 {
-                                        p.failed[i] = true;
+                                    let eps_f =
+                                        m.failure_strain(triaxiality, sr.eps_rate, temperature[i]);
+                                    damage[i] += ret.d_eps_p / eps_f;
+                                    if damage[i] >= 1.0 {
+                                        failed[i] = true;
                                     }
                                 }
                             }
@@ -1648,26 +1704,26 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         }
                     }
                 }
-                let (mut pr, c) = eos_of(material, p.rho[i], p.e[i], p.failed[i]);
+                let (mut pr, c) = eos_of(material, rho[i], e[i], failed[i]);
                 if let crate::Material::JohnsonCook(m) = material {
                     let spalls = match m.spall {
-                        2 => crate::solid::max_principal(&p.s.get(i), pr) >= -m.pc,
+                        2 => crate::solid::max_principal(&s.get(i), pr) >= -m.pc,
                         3 => pr < m.pc,
                         _ => false,
                     };
-                    if spalls && !p.failed[i] {
-                        p.failed[i] = true;
+                    if spalls && !failed[i] {
+                        failed[i] = true;
                         pr = pr.max(0.0);
                     }
                 }
-                if p.failed[i] {
-                    p.s.set_if_carried(i, &Tensor::<D>::zeros());
-                    p.alpha.set_if_carried(i, &Tensor::<D>::zeros());
+                if failed[i] {
+                    s.set_if_carried(i, &Tensor::<D>::zeros());
+                    alpha.set_if_carried(i, &Tensor::<D>::zeros());
                 }
-                p.p[i] = pr;
-                p.c[i] = c;
-                if p.v[i].norm() > maxvel && p.active[i] {
-                    p.active[i] = false;
+                pressure[i] = pr;
+                sound_speed[i] = c;
+                if v[i].norm() > maxvel && active[i] {
+                    active[i] = false;
                     deactivated = true;
                 }
             }
