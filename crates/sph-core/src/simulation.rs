@@ -325,9 +325,10 @@ fn gradient_factors<K: Kernel, const D: usize>(
     }
 }
 
-/// The per-particle arrays the plain-fluid pair loops read, reals and ghosts, all cut to one length: one
-/// bounds check on a neighbour's index then serves every array (the compiler sees the lengths are equal
-/// only where this is built, so build it inside the loops, per slab or per particle).
+/// The per-particle arrays the pair loops read (the plain-fluid and general loops, the gradient pass, the
+/// averaged pressure), reals and ghosts, all cut to one length: one bounds check on a neighbour's index
+/// then serves every array (the compiler sees the lengths are equal only where this is built, so build it
+/// inside the loops, per slab or per particle).
 #[derive(Debug, Clone, Copy)]
 struct FluidArrays<'a, const D: usize> {
     x: &'a [Vector<D>],
@@ -700,7 +701,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
 /// stress, artificial viscosity, rigid walls).
 struct GeneralPairs<'a, const D: usize, K: Kernel> {
     p: &'a crate::Particles<D>,
-    /// The particles' arrays, 1/h and 1/ρ (see [`Self::cut`]).
+    /// The particles' arrays and the inverses (see [`Self::cut`]).
     a: FluidArrays<'a, D>,
     /// Each particle's part.
     part: &'a [usize],
@@ -1519,7 +1520,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         let summation = self.model.control.density == DensityUpdate::Summation;
         {
-            // the arrays cut to the real particles (one bounds check on i serves them all), apart
+            // the particle arrays, taken apart and cut to the real particles: one bounds check on i serves
+            // them all
             let crate::Particles {
                 x,
                 v,
@@ -1620,7 +1622,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.evaluate();
         let t1 = Instant::now();
         let deactivated = {
-            // (cut as in the first half step)
+            // (taken apart and cut as in the first half step)
             let crate::Particles {
                 v,
                 rho,
@@ -2737,7 +2739,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// (∇ᵢWᵢⱼ = xᵢⱼ Fᵢ with Fᵢ = W′(r, hᵢ)/r), so the loop works on scalars and multiplies by xᵢⱼ once per
     /// sum: the same terms as the general loop, equal to round-off.
     fn interactions_plain_fluid(&mut self) {
-        // 1/h and 1/ρ of the evaluation (filled before the gradient pass)
+        // the evaluation's inverses (filled before the gradient pass)
         let (particles, inv) = (&self.model.particles, &self.inv);
         let list = &self.cells.list;
         let form = self.model.control.iform.base();
@@ -2911,7 +2913,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.add_gravity();
     }
 
-    /// What the general pair loops read (1/h and 1/ρ filled before the gradient pass).
+    /// What the general pair loops read (the inverses filled before the gradient pass).
     fn general_pairs(&self) -> GeneralPairs<'_, D, K> {
         let p = &self.model.particles;
         GeneralPairs {
