@@ -1,6 +1,7 @@
 //! Global diagnostics: energies, momentum, extremes. Sums run in particle order on one thread, so they are
 //! bit-identical whatever the number of threads.
 
+use crate::extrema::{larger, smaller};
 use crate::particles::Particles;
 use crate::Vector;
 
@@ -63,24 +64,31 @@ impl Diagnostics {
             p_max: f64::NEG_INFINITY,
             v_max: 0.0,
         };
-        for i in 0..n_real {
-            let m = p.mass[i];
-            let v2 = p.v[i].norm_squared();
+        // (cut to one length, so that one bounds check serves every array)
+        let n = n_real;
+        let (mass, x, v, e) = (&p.mass[..n], &p.x[..n], &p.v[..n], &p.e[..n]);
+        let (rho, pressure, active) = (&p.rho[..n], &p.p[..n], &p.active[..n]);
+        // the largest |v|², whose root is the largest |v| (the root is monotone and correctly rounded)
+        let mut v2_max: f64 = 0.0;
+        for i in 0..n {
+            let m = mass[i];
+            let v2 = v[i].norm_squared();
             d.kinetic += 0.5 * m * v2;
-            d.internal += m * p.e[i];
-            d.potential -= m * gravity.dot(&p.x[i]);
+            d.internal += m * e[i];
+            d.potential -= m * gravity.dot(&x[i]);
             for a in 0..D {
-                d.momentum[a] += m * p.v[i][a];
+                d.momentum[a] += m * v[i][a];
             }
-            if p.active[i] {
+            if active[i] {
                 d.active += 1;
-                d.rho_min = d.rho_min.min(p.rho[i]);
-                d.rho_max = d.rho_max.max(p.rho[i]);
-                d.p_min = d.p_min.min(p.p[i]);
-                d.p_max = d.p_max.max(p.p[i]);
-                d.v_max = d.v_max.max(v2.sqrt());
+                d.rho_min = smaller(d.rho_min, rho[i]);
+                d.rho_max = larger(d.rho_max, rho[i]);
+                d.p_min = smaller(d.p_min, pressure[i]);
+                d.p_max = larger(d.p_max, pressure[i]);
+                v2_max = larger(v2_max, v2);
             }
         }
+        d.v_max = v2_max.sqrt();
         d.total = d.kinetic + d.internal + d.potential;
         d
     }

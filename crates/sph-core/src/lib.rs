@@ -10,6 +10,7 @@
 pub mod diagnostics;
 pub mod eos;
 pub mod error;
+mod extrema;
 pub mod formulation;
 pub mod kernel;
 pub mod material;

@@ -35,6 +35,7 @@ use rayon::prelude::*;
 
 use crate::diagnostics::Diagnostics;
 use crate::error::{CoreError, Result};
+use crate::extrema::larger;
 use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
@@ -389,17 +390,6 @@ struct Inverses {
     h: Vec<f64>,
     grad: Vec<f64>,
     rho: Vec<f64>,
-}
-
-/// The larger of a running maximum `a`, which is never NaN, and `b`: f64::max's result (a NaN `b` is passed
-/// over by both), in one instruction instead of max's NaN test of `a`.
-#[inline(always)]
-fn larger(a: f64, b: f64) -> f64 {
-    if b > a {
-        b
-    } else {
-        a
-    }
 }
 
 /// A particle's own values in the plain-fluid pair loops.
@@ -1826,7 +1816,24 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     fn check_finite(&self) -> Result<()> {
         let p = &self.model.particles;
-        for i in 0..self.n_real {
+        let n = self.n_real;
+        // first all at once: a finite value times zero is ±0, an infinite or NaN one NaN, so the sum of
+        // these products is zero exactly when every value is finite; only then is it worth looking for the
+        // culprit
+        let (x, v, h) = (&p.x[..n], &p.v[..n], &p.h[..n]);
+        let (rho, e, pressure) = (&p.rho[..n], &p.e[..n], &p.p[..n]);
+        let mut probe = 0.0;
+        for i in 0..n {
+            let mut s = rho[i] * 0.0 + e[i] * 0.0 + h[i] * 0.0 + pressure[i] * 0.0;
+            for a in 0..D {
+                s += x[i][a] * 0.0 + v[i][a] * 0.0;
+            }
+            probe += s;
+        }
+        if probe == 0.0 {
+            return Ok(());
+        }
+        for i in 0..n {
             let bad = if !p.x[i].iter().all(|c| c.is_finite()) {
                 Some("position")
             } else if !p.v[i].iter().all(|c| c.is_finite()) {
@@ -1890,31 +1897,44 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let renorm = self.model.control.iform.is_renormalised();
         let mut best = f64::INFINITY;
         let mut who = 0;
-        for i in 0..self.n_real {
-            if !p.active[i] {
+        // (cut to one length, so that one bounds check serves every array)
+        let n = self.n_real;
+        let (active, c, v, h) = (&p.active[..n], &p.c[..n], &p.v[..n], &p.h[..n]);
+        let (rho, part, rates) = (&p.rho[..n], &p.part[..n], &self.rates[..n]);
+        // (Cᵢ where it is kept)
+        let corr = if renorm {
+            &self.corr[..n.min(self.corr.len())]
+        } else {
+            &[]
+        };
+        let parts = &self.model.parts;
+        for i in 0..n {
+            if !active[i] {
                 continue;
             }
-            let r = &self.rates[i];
+            let r = &rates[i];
             // a renormalised gradient stiffens the particle by up to the size of its correction Cᵢ
-            let stiffening = if renorm && i < self.corr.len() {
-                (self.corr[i].norm() / (D as f64).sqrt()).max(1.0)
-            } else {
-                1.0
+            let stiffening = match corr.get(i) {
+                Some(corr) => (corr.norm() / (D as f64).sqrt()).max(1.0),
+                None => 1.0,
             };
-            let signal = p.c[i] * stiffening
-                + p.v[i].norm()
-                + 0.6 * (visc.alpha * p.c[i] + visc.beta * r.mu_max);
-            let mut dt = p.h[i] / signal;
-            let mu = self.model.parts[p.part[i]].material.viscosity();
+            let signal =
+                c[i] * stiffening + v[i].norm() + 0.6 * (visc.alpha * c[i] + visc.beta * r.mu_max);
+            let mut dt = h[i] / signal;
+            // (only `*MAT_NULL` has a viscosity)
+            let mu = if self.viscous {
+                parts[part[i]].material.viscosity()
+            } else {
+                0.0
+            };
             if mu > 0.0 {
                 // viscous diffusion limit (Morris, Fox & Zhu 1997), before the TSSFAC factor
-                dt = dt.min(
-                    0.125 * p.h[i] * p.h[i] * p.rho[i] / mu / self.model.control.tssfac.max(1e-300),
-                );
+                dt = dt
+                    .min(0.125 * h[i] * h[i] * rho[i] / mu / self.model.control.tssfac.max(1e-300));
             }
             let a = r.a.norm();
             if a > 0.0 {
-                dt = dt.min((p.h[i] / a).sqrt());
+                dt = dt.min((h[i] / a).sqrt());
             }
             if dt < best {
                 best = dt;
@@ -1950,10 +1970,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         {
             let parts = &self.model.parts;
             let p = &mut self.model.particles;
+            // (cut to one length, so that one bounds check serves every array)
+            let (part, rho, e, failed) = (&p.part[..n], &p.rho[..n], &p.e[..n], &p.failed[..n]);
+            let (pressure, sound_speed) = (&mut p.p[..n], &mut p.c[..n]);
             for i in 0..n {
-                let (pr, c) = eos_of(&parts[p.part[i]].material, p.rho[i], p.e[i], p.failed[i]);
-                p.p[i] = pr;
-                p.c[i] = c;
+                let (pr, c) = eos_of(&parts[part[i]].material, rho[i], e[i], failed[i]);
+                pressure[i] = pr;
+                sound_speed[i] = c;
             }
         }
         let interacting =
@@ -2148,10 +2171,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p = &self.model.particles;
         let mut d2: f64 = 0.0;
         let mut dh: f64 = 0.0;
-        for i in 0..self.n_real.min(self.list_x.len()) {
-            if p.active[i] {
-                d2 = d2.max((p.x[i] - self.list_x[i]).norm_squared());
-                dh = dh.max(p.h[i] - self.list_h[i]);
+        let n = self.n_real.min(self.list_x.len()).min(self.list_h.len());
+        let (x, h, active) = (&p.x[..n], &p.h[..n], &p.active[..n]);
+        let (list_x, list_h) = (&self.list_x[..n], &self.list_h[..n]);
+        for i in 0..n {
+            if active[i] {
+                d2 = larger(d2, (x[i] - list_x[i]).norm_squared());
+                dh = larger(dh, h[i] - list_h[i]);
             }
         }
         (d2.sqrt(), dh)
