@@ -143,6 +143,53 @@ fn gather<F>(
     });
 }
 
+/// The test that narrows a Verlet list's candidates to the pairs within the support now, `support · (hᵢ +
+/// hⱼ)/2`, of particles that interact: [`CellList::refine`] applies it to make the exact lists, and a pass
+/// that reads the candidates itself applies it pair by pair (the same pairs in the same order, at the cost of
+/// the test instead of the copy, and without the exact lists' memory).
+#[derive(Debug, Clone, Copy)]
+pub struct Within<'a> {
+    interacts: &'a [bool],
+    half: f64,
+}
+
+impl<'a> Within<'a> {
+    /// The test for a kernel of `support` (in units of h) among particles of which those with `interacts`
+    /// interact.
+    pub fn new(support: f64, interacts: &'a [bool]) -> Self {
+        Self {
+            interacts,
+            half: 0.5 * support,
+        }
+    }
+
+    /// The test with `interacts` cut to `n`, the length of the positions it is given: cut where the loop
+    /// over the candidates is compiled, so that one bounds check on a candidate serves them all.
+    #[inline(always)]
+    pub fn cut(self, n: usize) -> Self {
+        Self {
+            interacts: &self.interacts[..n],
+            ..self
+        }
+    }
+
+    /// For particle i at `xi` with `hi` and candidate k among particles at `x` with `h`: xₖ − xᵢ, its
+    /// square and whether k is a neighbour.
+    #[inline(always)]
+    pub fn test<const D: usize>(
+        &self,
+        (x, h): (&[Vector<D>], &[f64]),
+        xi: &Vector<D>,
+        hi: f64,
+        k: usize,
+    ) -> (Vector<D>, f64, bool) {
+        let d = x[k] - xi;
+        let r2 = d.norm_squared();
+        let rmax = self.half * (hi + h[k]);
+        (d, r2, r2 < rmax * rmax && self.interacts[k])
+    }
+}
+
 /// Cells per support length.
 const SUBDIVISION: usize = 2;
 
@@ -322,7 +369,7 @@ impl<const D: usize> CellList<D> {
         if self.skin <= 0.0 {
             return;
         }
-        let half = 0.5 * support;
+        let within = Within::new(support, interacts);
         let n_query = self.verlet.len();
         let mut scratch = std::mem::take(&mut self.scratch);
         let mut counts = std::mem::take(&mut self.counts);
@@ -330,7 +377,7 @@ impl<const D: usize> CellList<D> {
         let verlet = &self.verlet;
         gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
             // (cut to one length: one bounds check on a candidate serves the three arrays)
-            let (h, interacts) = (&h[..x.len()], &interacts[..x.len()]);
+            let (h, within) = (&h[..x.len()], within.cut(x.len()));
             let candidates = verlet.of(i);
             let len = buf.len();
             buf.resize(len + candidates.len(), 0);
@@ -338,17 +385,26 @@ impl<const D: usize> CellList<D> {
             let (xi, hi) = (x[i], h[i]);
             let mut w = 0;
             for &j in candidates {
-                let k = j as usize;
-                let r2 = (x[k] - xi).norm_squared();
-                let rmax = half * (hi + h[k]);
                 dst[w] = j;
-                w += (r2 < rmax * rmax && interacts[k]) as usize;
+                w += within.test((x, h), &xi, hi, j as usize).2 as usize;
             }
             buf.truncate(len + w);
         });
         self.list = out;
         self.scratch = scratch;
         self.counts = counts;
+    }
+
+    /// The Verlet lists of the last build with a skin: the candidates that [`Within`] (or [`Self::refine`])
+    /// narrows to the pairs within the support. None without a skin (the built lists are then exact).
+    pub fn candidates(&self) -> Option<&NeighbourList> {
+        (self.skin > 0.0).then_some(&self.verlet)
+    }
+
+    /// Frees the exact lists, for a solver that narrows the candidates pair by pair instead of refining
+    /// them (see [`Within`]).
+    pub fn free_exact_lists(&mut self) {
+        self.list = NeighbourList::default();
     }
 
     /// Counting sort of all particles into cells.

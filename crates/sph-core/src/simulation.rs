@@ -39,7 +39,7 @@ use crate::extrema::larger;
 use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
-use crate::neighbours::CellList;
+use crate::neighbours::{CellList, Within};
 use crate::packed::SymTensors;
 use crate::smoothing_length::HState;
 use crate::state::{Rates, State};
@@ -292,6 +292,13 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     ghost_live: Vec<bool>,
     /// Whether each particle and ghost takes part in the pairs (the reals and the ghosts in range).
     interacts: Vec<bool>,
+    /// Whether the pair loop may narrow the Verlet lists itself where it is the only pass that reads lists
+    /// (the plain-fluid half loop), instead of reading exact lists refined before it (see
+    /// [`Self::loop_narrows`]); the results are the same to the bit. On by default; off for the tests that
+    /// compare the two.
+    narrow_in_loop: bool,
+    /// Whether the current evaluation's pair loop narrows the Verlet lists (no exact lists refined).
+    narrowing: bool,
     /// Half-pair evaluation (the lists hold each pair of reals once when `cells.is_half()`): the slabs of
     /// the last build's lists (empty for full lists), and the neighbour counts the half-pair loops find.
     slabs: Vec<usize>,
@@ -423,6 +430,8 @@ impl<const D: usize> FluidSide<D> {
 /// What both plain-fluid pair loops compute first for a pair i, j: the separation xᵢⱼ, r², vᵢⱼ · xᵢⱼ, h̄,
 /// the gradient factors Fᵢ, Fⱼ (∇ᵢW = xᵢⱼ F), the pressure factors qᵢ = −pᵢ/ρᵢ² and qⱼ (or −p/(ρᵢρⱼ) for
 /// IFORM 5), mⱼ and 1/ρⱼ.
+/// `geometry` is xᵢⱼ and r² where the caller has them already (from [`Within::test`], whose xⱼ − xᵢ is −xᵢⱼ
+/// to the bit: a difference rounds the same either way round).
 struct FluidPair<const D: usize> {
     xij: Vector<D>,
     r2: f64,
@@ -442,9 +451,12 @@ fn fluid_pair<K: Kernel, const D: usize>(
     me: &FluidSide<D>,
     p: &FluidArrays<D>,
     j: usize,
+    geometry: Option<(Vector<D>, f64)>,
 ) -> FluidPair<D> {
-    let xij = me.x - p.x[j];
-    let r2 = xij.norm_squared();
+    let (xij, r2) = geometry.unwrap_or_else(|| {
+        let xij = me.x - p.x[j];
+        (xij, xij.norm_squared())
+    });
     let r = r2.sqrt();
     let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
     let vij = me.v - p.v[j];
@@ -579,6 +591,9 @@ struct HalfPairs<'a, const D: usize, K: Kernel> {
     p: &'a crate::Particles<D>,
     inv: &'a Inverses,
     list: &'a crate::neighbours::NeighbourList,
+    /// The test that narrows `list`, the Verlet lists, to the pairs within the support as the loop reads
+    /// them; none when `list` holds exactly those pairs.
+    within: Option<Within<'a>>,
     form: Iform,
     visc: crate::monaghan_viscosity::MonaghanViscosity,
     n: usize,
@@ -591,6 +606,25 @@ struct HalfPairs<'a, const D: usize, K: Kernel> {
 impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
     /// The pairs of slab `s`, whose first particle is `base`: `rates` and `counts` hold slabs s and s + 1.
     fn slab(&self, s: usize, base: usize, rates: &mut [Rate<D>], counts: &mut [u32]) {
+        // (a copy of the loop that tests the candidates, and one that reads exact lists)
+        match self.within {
+            Some(within) => self.slab_forms::<true>(s, base, (rates, counts), within),
+            None => {
+                let none = Within::new(0.0, &[]);
+                self.slab_forms::<false>(s, base, (rates, counts), none)
+            }
+        }
+    }
+
+    /// [`Self::slab`], testing each candidate with `within` if `TESTS`.
+    #[inline(always)]
+    fn slab_forms<const TESTS: bool>(
+        &self,
+        s: usize,
+        base: usize,
+        out: (&mut [Rate<D>], &mut [u32]),
+        within: Within,
+    ) {
         // one copy of the loop for each form and for walls or none (as the general loop's), so that none of
         // them tests either per pair
         let fixed = |form, walls| Self {
@@ -599,21 +633,28 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
             ..*self
         };
         let (sym, fluid, standard) = (Iform::Symmetric, Iform::Fluid, Iform::Standard);
-        let out = (rates, counts);
+        let w = within;
         match (self.form, self.walls) {
-            (Iform::Symmetric, false) => fixed(sym, false).slab_of(s, base, out),
-            (Iform::Symmetric, true) => fixed(sym, true).slab_of(s, base, out),
-            (Iform::Fluid, false) => fixed(fluid, false).slab_of(s, base, out),
-            (Iform::Fluid, true) => fixed(fluid, true).slab_of(s, base, out),
-            (_, false) => fixed(standard, false).slab_of(s, base, out),
-            (_, true) => fixed(standard, true).slab_of(s, base, out),
+            (Iform::Symmetric, false) => fixed(sym, false).slab_of::<TESTS>(s, base, out, w),
+            (Iform::Symmetric, true) => fixed(sym, true).slab_of::<TESTS>(s, base, out, w),
+            (Iform::Fluid, false) => fixed(fluid, false).slab_of::<TESTS>(s, base, out, w),
+            (Iform::Fluid, true) => fixed(fluid, true).slab_of::<TESTS>(s, base, out, w),
+            (_, false) => fixed(standard, false).slab_of::<TESTS>(s, base, out, w),
+            (_, true) => fixed(standard, true).slab_of::<TESTS>(s, base, out, w),
         }
     }
 
     /// [`Self::slab`], for one form.
     #[inline(always)]
-    fn slab_of(&self, s: usize, base: usize, (rates, counts): (&mut [Rate<D>], &mut [u32])) {
+    fn slab_of<const TESTS: bool>(
+        &self,
+        s: usize,
+        base: usize,
+        (rates, counts): (&mut [Rate<D>], &mut [u32]),
+        within: Within,
+    ) {
         let p = FluidArrays::of(self.p, self.inv);
+        let within = if TESTS { within.cut(p.x.len()) } else { within };
         let (form, visc, n) = (self.form, self.visc, self.n);
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = FluidSide::of(&p, i);
@@ -623,10 +664,20 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
             let mut de = 0.0;
             let mut div_v = 0.0;
             let mut mu_max: f64 = 0.0;
-            let neighbours = self.list.of(i);
-            for &j in neighbours {
+            let mut count = 0;
+            for &j in self.list.of(i) {
                 let j = j as usize;
-                let t = fluid_pair::<K, D>(form, &me, &p, j);
+                let geometry = if TESTS {
+                    let (d, r2, within) = within.test((p.x, p.h), &me.x, me.h, j);
+                    if !within {
+                        continue;
+                    }
+                    Some((-d, r2))
+                } else {
+                    None
+                };
+                count += 1;
+                let t = fluid_pair::<K, D>(form, &me, &p, j, geometry);
                 // the pressure scalar, the same for both particles (each times the other's mass)
                 let sp = t.qi * t.fi + t.qj * t.fj;
                 let (mut visc_term, mut mu) = (0.0, 0.0);
@@ -682,7 +733,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                 div_v,
                 mu_max,
             });
-            counts[i - base] += neighbours.len() as u32;
+            counts[i - base] += count;
         }
     }
 }
@@ -1244,6 +1295,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ghost_plane: Vec::new(),
             ghost_live: Vec::new(),
             interacts: Vec::new(),
+            narrow_in_loop: true,
+            narrowing: false,
             slabs: Vec::new(),
             half_counts: Vec::new(),
             _kernel: PhantomData,
@@ -2033,8 +2086,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             t1 = Instant::now();
             self.times.neighbours += t1 - tg;
         }
-        // the exact lists of the current positions, from the Verlet lists
-        self.refine_lists();
+        // the exact lists of the current positions, from the Verlet lists; or none, where the pair loop
+        // tests the Verlet lists' candidates itself
+        self.narrowing = self.loop_narrows(interacting);
+        if self.narrowing {
+            self.fill_interacts();
+            // (their memory, from the check for coincident particles or an evaluation that refined)
+            self.cells.free_exact_lists();
+        } else {
+            self.refine_lists();
+        }
         let t2 = Instant::now();
         self.times.neighbours += t2 - t1;
         let control = &self.model.control;
@@ -2155,12 +2216,29 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             || self.artificial)
     }
 
-    /// Refines the Verlet lists to the exact lists of the current positions (half lists if they are).
-    fn refine_lists(&mut self) {
+    /// Whether the pair loop of an evaluation (`interacting` or not) tests the Verlet lists' candidates
+    /// itself rather than reading refined exact lists: the plain-fluid half loop, the only pass that reads
+    /// lists in its models, with lists that have a skin. It reads the candidates once, which a refinement
+    /// would read and copy first, and needs no exact lists.
+    fn loop_narrows(&self, interacting: bool) -> bool {
+        interacting
+            && self.narrow_in_loop
+            && self.cells.is_half()
+            && self.scalar_pair_loop()
+            && self.cells.candidates().is_some()
+    }
+
+    /// Which particles and ghosts take part in the pairs: every real, and the ghosts in range.
+    fn fill_interacts(&mut self) {
         let n = self.n_real;
         self.interacts.clear();
         self.interacts.resize(n, true);
         self.interacts.extend_from_slice(&self.ghost_live);
+    }
+
+    /// Refines the Verlet lists to the exact lists of the current positions (half lists if they are).
+    fn refine_lists(&mut self) {
+        self.fill_interacts();
         let p = &self.model.particles;
         self.cells.refine(&p.x, &p.h, K::SUPPORT, &self.interacts);
     }
@@ -2790,7 +2868,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let mut mu_max: f64 = 0.0;
                 for &j in list.of(i) {
                     let j = j as usize;
-                    let t = fluid_pair::<K, D>(form, &me, &p, j);
+                    let t = fluid_pair::<K, D>(form, &me, &p, j, None);
                     let s = t.qi * t.fi + t.qj * t.fj;
                     let pulls_to_wall = walls
                         && j >= n
@@ -2835,10 +2913,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn interactions_plain_fluid_half(&mut self) {
         let n = self.n_real;
         self.start_half_pass();
+        let p = &self.model.particles;
+        // the Verlet lists, narrowed pair by pair, or the exact lists
+        let (list, within) = match self.cells.candidates() {
+            Some(candidates) if self.narrowing => {
+                (candidates, Some(Within::new(K::SUPPORT, &self.interacts)))
+            }
+            _ => (&self.cells.list, None),
+        };
         let pass = HalfPairs::<D, K> {
-            p: &self.model.particles,
+            p,
             inv: &self.inv,
-            list: &self.cells.list,
+            list,
+            within,
             form: self.model.control.iform.base(),
             visc: self.model.control.viscosity,
             n,
@@ -3606,6 +3693,68 @@ mod tests {
         for iform in [Iform::Standard, Iform::FluidRenormalised] {
             skin_changes_nothing_but_round_off::<2>(iform, 40);
             skin_changes_nothing_but_round_off::<3>(iform, 20);
+        }
+    }
+
+    /// The plain-fluid half loop that narrows the Verlet lists pair by pair gives, to the bit, the run of
+    /// the loop that reads the exact lists refined from them: each form, a rigid wall's ghosts and a
+    /// symmetry plane's (some made for the skin only, out of range), lists reused and rebuilt.
+    #[test]
+    fn narrowing_the_verlet_lists_in_the_loop_changes_no_bit() {
+        fn run<const D: usize>(iform: Iform, wall: bool, steps: usize) {
+            let model = || {
+                let mut model = colliding_blocks_at::<D>(iform, 0.1, Fill::Liquid(1.0)).model;
+                for plane in &mut model.planes {
+                    plane.wall = wall;
+                }
+                model
+            };
+            let mut narrowed = Simulation::<D>::new(model()).expect("valid model");
+            let mut refined = Simulation::<D>::new(model()).expect("valid model");
+            refined.narrow_in_loop = false;
+            let (mut skin_ghosts, b0) = (0, narrowed.neighbour_builds());
+            for _ in 0..steps {
+                narrowed.step().expect("step");
+                refined.step().expect("step");
+                assert!(narrowed.narrowing && !refined.narrowing, "{iform:?}");
+                // no exact lists kept where the loop narrows
+                assert!(narrowed.cells.list.indices.is_empty() && narrowed.cells.list.is_empty());
+                assert!(!refined.cells.list.is_empty());
+                skin_ghosts += narrowed.ghost_live.iter().filter(|&&live| !live).count();
+                let (a, b) = (narrowed.particles(), refined.particles());
+                assert_eq!(
+                    narrowed.time().to_bits(),
+                    refined.time().to_bits(),
+                    "{iform:?}"
+                );
+                let n = narrowed.n_particles();
+                for i in 0..n {
+                    assert_eq!(a.id[i], b.id[i]);
+                    for k in 0..D {
+                        assert_eq!(a.x[i][k].to_bits(), b.x[i][k].to_bits(), "{iform:?} x");
+                        assert_eq!(a.v[i][k].to_bits(), b.v[i][k].to_bits(), "{iform:?} v");
+                    }
+                    assert_eq!(a.rho[i].to_bits(), b.rho[i].to_bits(), "{iform:?} rho");
+                    assert_eq!(a.e[i].to_bits(), b.e[i].to_bits(), "{iform:?} e");
+                    assert_eq!(a.h[i].to_bits(), b.h[i].to_bits(), "{iform:?} h");
+                    assert_eq!(a.p[i].to_bits(), b.p[i].to_bits(), "{iform:?} p");
+                    assert_eq!(a.neighbours[i], b.neighbours[i], "{iform:?} neighbours");
+                }
+                assert_eq!(narrowed.pairs, refined.pairs);
+            }
+            // the lists were reused (so narrowed) and rebuilt, and some ghosts were out of range
+            let builds = narrowed.neighbour_builds() - b0;
+            assert!(
+                builds > 0 && builds < steps as u64 / 2,
+                "{iform:?}: {builds} builds"
+            );
+            assert!(skin_ghosts > 0, "{iform:?}: no ghost out of range");
+        }
+        for iform in [Iform::Standard, Iform::Symmetric, Iform::Fluid] {
+            for wall in [true, false] {
+                run::<2>(iform, wall, 40);
+                run::<3>(iform, wall, 15);
+            }
         }
     }
 
