@@ -2336,7 +2336,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let d = plane.distance(&p.x[k]);
             let x = plane.reflect_point(&p.x[k]);
             let v = plane.reflect_vector(&p.v[k]);
-            let s = plane.reflect_tensor(&p.deviatoric_stress(k));
+            // (no reflection of a stress the particles do not carry: set_image keeps none)
+            let s = if p.s.is_empty() {
+                Tensor::<D>::zeros()
+            } else {
+                plane.reflect_tensor(&p.s.get(k))
+            };
             p.set_image(n + g, k, x, v, s);
             self.ghost_live[g] = p.active[k]
                 && d >= 0.0
