@@ -10,7 +10,9 @@
 //!
 //! With a skin ([`CellList::set_skin`]) a build makes Verlet lists of the pairs within the range plus the
 //! skin, and [`CellList::refine`] turns them into the exact lists of the current positions with one distance
-//! test per listed pair, at every step until the particles have moved too far for the skin.
+//! test per listed pair, at every step until the particles have moved too far for the skin. A pass that is
+//! the only one to read the lists can instead apply the same test ([`Within`]) to each candidate as it reads
+//! it: the same pairs in the same order, without the exact lists.
 //!
 //! The binning keeps a copy of the positions and smoothing lengths in cell order, so the candidates of a row
 //! of 5 cells along the first axis (contiguous in that order) are read from contiguous memory; the distance

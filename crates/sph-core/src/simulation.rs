@@ -2182,9 +2182,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Sets the Verlet skin of the neighbour lists as a fraction of the largest support radius (default
     /// [`DEFAULT_SKIN_FRACTION`]; 0 rebuilds the lists at every evaluation). The lists then hold every pair
     /// within the support plus the skin and are rebuilt once the particles have moved (or their smoothing
-    /// lengths grown) by more than the skin allows; at every evaluation they are refined to the pairs within
-    /// the support, so the results are those of lists rebuilt at every step up to round-off (the summation
-    /// order differs).
+    /// lengths grown) by more than the skin allows; at every evaluation they are narrowed to the pairs within
+    /// the support (refined to exact lists, or tested pair by pair in the plain-fluid half loop), so the
+    /// results are those of lists rebuilt at every step up to round-off (the summation order differs).
     pub fn set_neighbour_skin(&mut self, fraction: f64) {
         self.skin_fraction = if fraction.is_finite() {
             fraction.max(0.0)
