@@ -14,10 +14,11 @@
 //! the only one to read the lists can instead apply the same test ([`Within`]) to each candidate as it reads
 //! it: the same pairs in the same order, without the exact lists.
 //!
-//! The binning keeps a copy of the positions and smoothing lengths in cell order, so the candidates of a row
-//! of 5 cells along the first axis (contiguous in that order) are read from contiguous memory; the distance
-//! test writes every candidate and advances the write position only for a neighbour, so it has no
-//! data-dependent branch.
+//! The candidates of a row of 5 cells along the first axis are one contiguous range of the cell order. Their
+//! positions and smoothing lengths are read through that order, with no copy of them kept in it: the solver
+//! renumbers its particles in cell order before a rebuild (every NCBS steps), so these reads are close to
+//! contiguous. The distance test writes every candidate and advances the write position only for a
+//! neighbour, so it has no data-dependent branch.
 
 use rayon::prelude::*;
 
@@ -209,12 +210,10 @@ pub struct CellList<const D: usize> {
     half: bool,
     built_half: bool,
     dims: [usize; D],
-    cell_of: Vec<usize>,
+    /// The cell of every particle (fewer than 2³² cells: see [`Self::bin`]).
+    cell_of: Vec<u32>,
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
-    /// Positions and smoothing lengths in the order of `sorted`.
-    sorted_x: Vec<Vector<D>>,
-    sorted_h: Vec<f64>,
     counts: Vec<usize>,
     scratch: Vec<Vec<u32>>,
     /// The neighbour lists of the last build (or refinement).
@@ -243,8 +242,6 @@ impl<const D: usize> CellList<D> {
             cell_of: Vec::new(),
             cell_start: Vec::new(),
             sorted: Vec::new(),
-            sorted_x: Vec::new(),
-            sorted_h: Vec::new(),
             counts: Vec::new(),
             scratch: Vec::new(),
             list: NeighbourList::default(),
@@ -286,7 +283,7 @@ impl<const D: usize> CellList<D> {
     }
 
     /// Heap bytes used: by the neighbour lists (the exact and the Verlet ones), and by the search (cells,
-    /// the cell order, its copies of positions and smoothing lengths, per-block scratch).
+    /// the cell order, per-block scratch).
     pub fn heap_bytes(&self) -> (usize, usize) {
         use crate::memory::used;
         let list = |l: &NeighbourList| used(&l.offsets) + used(&l.indices);
@@ -294,8 +291,6 @@ impl<const D: usize> CellList<D> {
         let search = used(&self.cell_of)
             + used(&self.cell_start)
             + used(&self.sorted)
-            + used(&self.sorted_x)
-            + used(&self.sorted_h)
             + used(&self.counts)
             + used(&self.scratch)
             + self.scratch.iter().map(used).sum::<usize>();
@@ -341,7 +336,7 @@ impl<const D: usize> CellList<D> {
             let this = &*self;
             gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
                 let before = buf.len();
-                this.visit(x[i], h[i], support, i, buf);
+                this.visit((x, h), support, i, buf);
                 if let Some(keep) = &keep {
                     let mut w = before;
                     for r in before..buf.len() {
@@ -459,12 +454,13 @@ impl<const D: usize> CellList<D> {
         let n_cells: usize = self.dims.iter().product();
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.clear();
-        cell_of.extend(x.iter().map(|p| self.cell_index(p)));
+        // (the grid has at most 4 n + 64 cells, and n < 2³² particles are listed by u32)
+        cell_of.extend(x.iter().map(|p| self.cell_index(p) as u32));
         self.cell_of = cell_of;
         self.cell_start.clear();
         self.cell_start.resize(n_cells + 1, 0);
         for &c in &self.cell_of {
-            self.cell_start[c + 1] += 1;
+            self.cell_start[c as usize + 1] += 1;
         }
         for c in 0..n_cells {
             self.cell_start[c + 1] += self.cell_start[c];
@@ -476,16 +472,11 @@ impl<const D: usize> CellList<D> {
         cursor.clear();
         cursor.extend_from_slice(&self.cell_start[..n_cells]);
         for (i, &c) in self.cell_of.iter().enumerate() {
+            let c = c as usize;
             self.sorted[cursor[c]] = i as u32;
             cursor[c] += 1;
         }
         self.counts = cursor;
-        self.sorted_x.clear();
-        self.sorted_x
-            .extend(self.sorted.iter().map(|&i| x[i as usize]));
-        self.sorted_h.clear();
-        self.sorted_h
-            .extend(self.sorted.iter().map(|&i| h[i as usize]));
     }
 
     #[inline(always)]
@@ -512,10 +503,13 @@ impl<const D: usize> CellList<D> {
         idx
     }
 
-    /// Appends to `out` every j ≠ i within `support · (hᵢ + hⱼ)/2` of particle i (at `xi`, smoothing length
-    /// `hi`), in cell order.
+    /// Appends to `out` every j ≠ i within `support · (hᵢ + hⱼ)/2` of particle i, in cell order (`x` and `h`
+    /// are the positions and smoothing lengths the cells were binned from).
     #[inline(always)]
-    fn visit(&self, xi: Vector<D>, hi: f64, support: f64, i: usize, out: &mut Vec<u32>) {
+    fn visit(&self, (x, h): (&[Vector<D>], &[f64]), support: f64, i: usize, out: &mut Vec<u32>) {
+        // (cut to one length: one bounds check on a candidate serves both)
+        let h = &h[..x.len()];
+        let (xi, hi) = (x[i], h[i]);
         let c = self.coords(&xi);
         let mut lo = [0usize; D];
         let mut hi_c = [0usize; D];
@@ -543,11 +537,8 @@ impl<const D: usize> CellList<D> {
             out.resize(len + range.len(), 0);
             let dst = &mut out[len..];
             let mut w = 0;
-            for ((&j, xj), &hj) in self.sorted[range.clone()]
-                .iter()
-                .zip(&self.sorted_x[range.clone()])
-                .zip(&self.sorted_h[range])
-            {
+            for &j in &self.sorted[range] {
+                let (xj, hj) = (x[j as usize], h[j as usize]);
                 let r2 = (xj - xi).norm_squared();
                 let rmax = half * (hi + hj) + skin;
                 dst[w] = j;

@@ -751,6 +751,9 @@ struct GeneralPairs<'a, const D: usize, K: Kernel> {
     art: &'a [Tensor<D>],
     spacing: &'a [f64],
     parts: &'a [crate::Part],
+    /// The artificial stress's exponent n when every part has the same one (the mean of a pair's is then
+    /// n itself, to the bit), so that no pair looks up its neighbour's part.
+    art_n: Option<f64>,
     form: Iform,
     renorm: bool,
     visc: crate::monaghan_viscosity::MonaghanViscosity,
@@ -779,8 +782,11 @@ struct GeneralSide<const D: usize> {
     sigma: Tensor<D>,
     /// Cᵢ (identity for the plain forms).
     corr: Tensor<D>,
-    /// The artificial stress's exponent n of its part.
+    /// The artificial stress's exponent n of its part, its Rᵢ and its initial spacing (zero without an
+    /// artificial stress).
     art_n: f64,
+    art: Tensor<D>,
+    spacing: f64,
 }
 
 /// One pair's terms, as particle i sees them; j's are the same with the two swapped:
@@ -829,17 +835,22 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
                 Tensor::<D>::identity()
             },
             art_n: self.parts[self.part[i]].section.artificial_stress_n,
+            art: if self.artificial {
+                self.art[i]
+            } else {
+                Tensor::<D>::zeros()
+            },
+            spacing: if self.artificial {
+                self.spacing[i]
+            } else {
+                0.0
+            },
         }
     }
 
     /// The terms of pair i, j ([`PairTerms`]); `me` is i's side.
     #[inline(always)]
-    fn pair<const DEVIATORIC: bool>(
-        &self,
-        me: &GeneralSide<D>,
-        i: usize,
-        j: usize,
-    ) -> PairTerms<D> {
+    fn pair<const DEVIATORIC: bool>(&self, me: &GeneralSide<D>, j: usize) -> PairTerms<D> {
         let p = &self.a;
         let xij = me.x - p.x[j];
         let r2 = xij.norm_squared();
@@ -897,11 +908,14 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let g_bar = (gi + gj) * 0.5;
         if self.artificial {
             // Monaghan (2000): (Rᵢ + Rⱼ) fⁿ, f = W(r)/W(Δp), with Δp the initial spacing
-            let rsum = self.art[i] + self.art[j];
+            let rsum = me.art + self.art[j];
             if rsum != Tensor::<D>::zeros() {
-                let dp = 0.5 * (self.spacing[i] + self.spacing[j]);
+                let dp = 0.5 * (me.spacing + self.spacing[j]);
                 let f = K::w_ratio(r, dp, h_bar, D);
-                let nn = 0.5 * (me.art_n + self.parts[self.part[j]].section.artificial_stress_n);
+                let nn = match self.art_n {
+                    Some(n) => n,
+                    None => 0.5 * (me.art_n + self.parts[self.part[j]].section.artificial_stress_n),
+                };
                 let fnn = if nn == 4.0 {
                     (f * f) * (f * f)
                 } else {
@@ -971,7 +985,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let mut l0 = Tensor::<D>::zeros();
         for &j in this.list.of(i) {
             let j = j as usize;
-            let t = this.pair::<DEVIATORIC>(&me, i, j);
+            let t = this.pair::<DEVIATORIC>(&me, j);
             this.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
         }
         sum.a += gravity;
@@ -1057,7 +1071,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             let neighbours = self.list.of(i);
             for &j in neighbours {
                 let j = j as usize;
-                let t = self.pair::<DEVIATORIC>(&me, i, j);
+                let t = self.pair::<DEVIATORIC>(&me, j);
                 self.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
                 if j < n {
                     if G::SUMS {
@@ -3031,6 +3045,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.add_gravity();
     }
 
+    /// The artificial stress's exponent n if every part has the same one and the mean of n and n is n.
+    fn uniform_artificial_stress_n(&self) -> Option<f64> {
+        let mut exponents = self
+            .model
+            .parts
+            .iter()
+            .map(|part| part.section.artificial_stress_n);
+        let n = exponents.next()?;
+        (exponents.all(|m| m.to_bits() == n.to_bits()) && 0.5 * (n + n) == n).then_some(n)
+    }
+
     /// What the general pair loops read (the inverses filled before the gradient pass).
     fn general_pairs(&self) -> GeneralPairs<'_, D, K> {
         let p = &self.model.particles;
@@ -3043,6 +3068,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             art: &self.art,
             spacing: &self.spacing,
             parts: &self.model.parts,
+            art_n: self.uniform_artificial_stress_n(),
             form: self.model.control.iform.base(),
             renorm: self.model.control.iform.is_renormalised(),
             visc: self.model.control.viscosity,
