@@ -2507,16 +2507,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let slab =
                 |s: usize, base: usize, (out_m, out_l, _): SlabOut<Tensor<D>, Tensor<D>, ()>| {
                     let a = FluidArrays::of(p, inv);
-                    // 1/h of the kernel gradient of pair i, j as i sees it
-                    let inv_h_of = |i: usize, j: usize| {
-                        if symmetric {
-                            1.0 / (0.5 * (a.h[i] + a.h[j]))
-                        } else {
-                            a.inv_h[i]
-                        }
-                    };
                     for i in self.slabs[s]..self.slabs[s + 1] {
                         let (xi, vi) = (a.x[i], a.v[i]);
+                        // i's 1/h and gradient scale (the pair's mean h instead for the symmetric form)
+                        let (inv_hi, gi) = (a.inv_h[i], a.g[i]);
                         let vol_i = a.mass[i] * a.inv_rho[i];
                         let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
                         for &j in list.of(i) {
@@ -2525,7 +2519,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                             let vij = vi - a.v[j];
                             let r = xij.norm();
                             let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
-                            let fi = K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
+                            let fi = if symmetric {
+                                K::dw_dr_over_r(r, inv_r, 1.0 / (0.5 * (a.h[i] + a.h[j])), D)
+                            } else {
+                                K::dw_dr_over_r_scaled(r, inv_r, inv_hi, gi)
+                            };
                             let gt = (xij * fi).transpose() * (a.mass[j] * a.inv_rho[j]);
                             m -= xij * gt;
                             l0 -= vij * gt;
@@ -3316,6 +3314,23 @@ mod tests {
             renormalised.memory().of("gradients"),
             all(&renormalised) * (2 * tensor + 8) + renormalised.n_particles() * 16
         );
+    }
+
+    /// The pair loops take the artificial stress's exponent n without a neighbour's part only when every
+    /// part has the same n (the pair's mean is then n to the bit).
+    #[test]
+    fn a_shared_artificial_stress_exponent_is_taken_only_when_every_part_has_it() {
+        let mut sim = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Solid);
+        assert_eq!(sim.uniform_artificial_stress_n(), Some(4.0));
+        sim.model.parts[1].section.artificial_stress_n = 3.0;
+        assert_eq!(sim.uniform_artificial_stress_n(), None);
+        sim.model.parts[0].section.artificial_stress_n = 3.0;
+        assert_eq!(sim.uniform_artificial_stress_n(), Some(3.0));
+        // (n + n)/2 overflows for the largest exponents: the pairs then take the mean as before
+        for part in &mut sim.model.parts {
+            part.section.artificial_stress_n = f64::MAX;
+        }
+        assert_eq!(sim.uniform_artificial_stress_n(), None);
     }
 
     /// The artificial stress reads the kernel-averaged pressure: a block at rest, compressed by 1 % on
