@@ -1,9 +1,9 @@
 //! The oscillating cantilever plate (validation case 4; Gray, Monaghan & Swift 2001): an elastic plate,
 //! clamped over a quarter of its length, released with the first bending mode's velocity. Thin-plate theory:
 //! period 0.2540 s, tip amplitude 0.0231 m at V_f = 0.01. The shipped example (10 particles through the
-//! thickness, IFORM 1, artificial stress ε = 0.3) is run here for 1.3 periods; `cargo xtask validate`
-//! (SPH_VALIDATE_FULL) runs 20 particles through the thickness and asserts the validation criteria, and
-//! runs the example for four full periods to check the energy.
+//! thickness, IFORM 1, artificial stress ε = 0.3) is run here to the end of its first period; `cargo xtask
+//! validate` (SPH_VALIDATE_FULL) runs 20 particles through the thickness for 1.3 periods and asserts the
+//! validation criteria, and runs the example for four full periods to check the energy.
 //!
 //! Measured: with IFORM 1 the period comes out 1.10× the thin-plate value and the tip amplitude 7.7 %
 //! high at 10 particles through the thickness, 1.045× and 4.5 % high at 20. The plain gradient (IFORM 0)
@@ -31,8 +31,9 @@ struct Plate {
     closest: f64,
 }
 
-/// Runs the shipped example at `spacing` to `t_end`.
-fn run_plate(spacing: f64, t_end: f64) -> Plate {
+/// Runs the shipped example at `spacing` to `t_end`, or until the tip has crossed its rest position
+/// `crossings_wanted` times.
+fn run_plate(spacing: f64, t_end: f64, crossings_wanted: usize) -> Plate {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/oscillating_plate.json");
     let mut loaded = load_case(&path).expect("example loads");
@@ -59,7 +60,7 @@ fn run_plate(spacing: f64, t_end: f64) -> Plate {
     let mut crossings = Vec::new();
     let mut amplitude: f64 = 0.0;
     let mut drift: f64 = 0.0;
-    while sim.time() < t_end {
+    while sim.time() < t_end && crossings.len() < crossings_wanted {
         let d = sim.step().expect("step");
         drift = drift.max(((d.total - d0.total) / d0.total).abs());
         let p = sim.particles();
@@ -127,11 +128,12 @@ fn check_first_period(plate: &Plate, amplitude_tol: f64) {
 #[test]
 fn oscillating_plate_period_amplitude_energy_and_no_clumping() {
     if std::env::var_os("SPH_VALIDATE_FULL").is_some() {
-        // the validation criteria at 20 particles through the thickness
-        check_first_period(&run_plate(0.001, 1.3 * T_THEORY), 0.05);
+        // the validation criteria at 20 particles through the thickness (over 1.3 periods, as reported)
+        check_first_period(&run_plate(0.001, 1.3 * T_THEORY, usize::MAX), 0.05);
     } else {
-        // at the CI resolution what it reaches, with a margin
-        check_first_period(&run_plate(0.002, 1.3 * T_THEORY), 0.10);
+        // at the CI resolution what it reaches, with a margin, to the end of the first period (the second
+        // crossing; both extremes of the tip come before it)
+        check_first_period(&run_plate(0.002, 1.3 * T_THEORY, 2), 0.10);
     }
 }
 
@@ -142,7 +144,7 @@ fn oscillating_plate_keeps_its_energy_over_four_periods() {
     if std::env::var_os("SPH_VALIDATE_FULL").is_none() {
         return;
     }
-    let plate = run_plate(0.002, 4.6 * T_THEORY);
+    let plate = run_plate(0.002, 4.6 * T_THEORY, usize::MAX);
     let c = &plate.crossings;
     // each period from the crossing two before (the first from the release)
     let periods: Vec<String> = (1..c.len())
