@@ -125,6 +125,9 @@ fn machine() -> String {
     format!("{cpu}, {cores} logical cores{mem}")
 }
 
+/// The reference column of the solids' lines.
+const SOLID_TARGETS: &str = "target ≥ 5e5 at 10⁵; ≤ 600 B/particle at 10⁶";
+
 fn bench() -> Result<(), String> {
     let large = std::env::args().any(|a| a == "--large");
     cargo(&[
@@ -138,8 +141,11 @@ fn bench() -> Result<(), String> {
     let exe = root().join("target/release/examples/throughput");
     // (case, sizes, what it is compared with)
     let mut sizes = vec![10_000usize, 100_000];
+    // the solids' speed target is set at 10⁵ particles, their memory target at 10⁶
+    let mut solid_sizes = vec![100_000usize];
     if large {
         sizes.push(1_000_000);
+        solid_sizes.push(1_000_000);
     }
     let cases: Vec<(&str, Vec<usize>, &str)> = vec![
         ("fluid3d", sizes.clone(), "target ≥ 1.5e6 (1 thread)"),
@@ -148,9 +154,9 @@ fn bench() -> Result<(), String> {
             vec![20_000],
             "PySPH 1.0b2: 1.28e6; target ≥ 6.4e6",
         ),
-        ("taylor3d_iform0", vec![100_000], "target ≥ 5e5"),
-        ("taylor3d_iform1", vec![100_000], "target ≥ 5e5"),
-        ("taylor3d_jc", vec![100_000], "target ≥ 5e5"),
+        ("taylor3d_iform0", solid_sizes.clone(), SOLID_TARGETS),
+        ("taylor3d_iform1", solid_sizes.clone(), SOLID_TARGETS),
+        ("taylor3d_jc", solid_sizes, SOLID_TARGETS),
     ];
     let mut rows = Vec::new();
     // where each case's memory goes: the 1-thread line at its largest size
@@ -272,7 +278,8 @@ fn bench() -> Result<(), String> {
     md.push_str(&format!(
         "\n## Where the memory goes (1 thread, bytes per particle)\n\nHeap bytes each group of buffers \
          uses after the timed steps (`Simulation::memory`: lengths, ghosts included), against the peak \
-         resident memory (which also counts the set-up, the program and the allocator's slack).\n\n\
+         resident memory (which also counts the set-up, the program and the allocator's slack), at each \
+         case's largest size (with `--large` 10⁶ for the solids too, where their memory target is set).\n\n\
          | case | particles | peak RSS | in use | {} |\n|---|---|---|---|{}\n",
         MEMORY_GROUPS.join(" | "),
         "---|".repeat(MEMORY_GROUPS.len())
