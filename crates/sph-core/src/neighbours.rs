@@ -9,10 +9,13 @@
 //! Each block of 512 query particles writes into its own reused buffer; the buffers are joined in order.
 //!
 //! With a skin ([`CellList::set_skin`]) a build makes Verlet lists of the pairs within the range plus the
-//! skin, and [`CellList::refine`] turns them into the exact lists of the current positions with one distance
-//! test per listed pair, at every step until the particles have moved too far for the skin. A pass that is
-//! the only one to read the lists can instead apply the same test ([`Within`]) to each candidate as it reads
-//! it: the same pairs in the same order, without the exact lists.
+//! skin, and [`CellList::refine`] marks in them the exact lists of the current positions with one distance
+//! test per listed pair, at every step until the particles have moved too far for the skin. The exact lists
+//! are a bit per Verlet candidate, not a second copy of the indices: at a tenth of the support as skin a
+//! solid's exact half lists took about 120 bytes a particle, their bits take 5. A pass reads them as
+//! [`Exact`] rows, the marked candidates in the Verlet lists' order. A pass that is the only one to read the
+//! lists can instead apply the same test ([`Within`]) to each candidate as it reads it: the same pairs in
+//! the same order, without even the bits.
 //!
 //! The candidates of a row of 5 cells along the first axis are one contiguous range of the cell order. Their
 //! positions and smoothing lengths are read through that order, with no copy of them kept in it: the solver
@@ -87,7 +90,224 @@ impl NeighbourList {
     }
 }
 
+/// Neighbours a [`RowBuf`] holds: a row of [`Exact`] lists is decoded into it whole words (64 candidates)
+/// at a time, until fewer than 64 slots are left.
+pub const ROW_BUF: usize = 128;
+
+/// The buffer a row of [`Exact`] lists is decoded into, made once by a loop over many rows (a stack array:
+/// no allocation).
+#[derive(Debug, Clone)]
+pub struct RowBuf([u32; ROW_BUF]);
+
+impl Default for RowBuf {
+    fn default() -> Self {
+        Self([0; ROW_BUF])
+    }
+}
+
+/// Where a loop is in a row of [`Rows`]: the next entry of the lists and the row's end.
+#[derive(Debug, Clone, Copy)]
+pub struct Cursor {
+    next: usize,
+    end: usize,
+}
+
+impl Cursor {
+    /// The start of row `i` of lists with these offsets.
+    #[inline(always)]
+    fn of(offsets: &[usize], i: usize) -> Self {
+        Self {
+            next: offsets[i],
+            end: offsets[i + 1],
+        }
+    }
+
+    /// The rest of the row in `indices`, all at once; the cursor is then at the row's end.
+    #[inline(always)]
+    fn rest<'b>(&mut self, indices: &'b [u32]) -> &'b [u32] {
+        let row = &indices[self.next..self.end];
+        self.next = self.end;
+        row
+    }
+}
+
+/// Lists read row by row: the neighbours (or candidates) of query particle `i` in their order, in one or
+/// more slices, which a loop reads as it would a plain list:
+///
+/// ```text
+/// let mut cursor = list.start(i);
+/// while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
+///     for &j in row { … }
+/// }
+/// ```
+///
+/// (no closure: the pair loop is compiled in place). A pass written against it reads plain lists and
+/// [`Exact`] rows with one loop.
+pub trait Rows: Copy + Sync {
+    /// The start of the row of particle `i`.
+    fn start(self, i: usize) -> Cursor;
+    /// The next piece of the row (decoded into `buf` if need be), or none at its end.
+    fn next_chunk<'b>(self, cursor: &mut Cursor, buf: &'b mut RowBuf) -> Option<&'b [u32]>
+    where
+        Self: 'b;
+}
+
+impl Rows for &NeighbourList {
+    #[inline(always)]
+    fn start(self, i: usize) -> Cursor {
+        Cursor::of(&self.offsets, i)
+    }
+
+    #[inline(always)]
+    fn next_chunk<'b>(self, cursor: &mut Cursor, _: &'b mut RowBuf) -> Option<&'b [u32]>
+    where
+        Self: 'b,
+    {
+        (cursor.next < cursor.end).then(|| cursor.rest(&self.indices))
+    }
+}
+
+/// The exact lists of the current positions: the lists of the last build with, for lists with a skin, the
+/// bit of every listed pair that is within the support now ([`CellList::refine`]); without a skin every
+/// listed pair is. Rows keep the built lists' order.
+#[derive(Debug, Clone, Copy)]
+pub struct Exact<'a> {
+    offsets: &'a [usize],
+    indices: &'a [u32],
+    /// Bit k of word k / 64 marks `indices[k]`; none: every index is marked.
+    mask: Option<&'a [u64]>,
+}
+
+impl<'a> Exact<'a> {
+    /// Number of query particles.
+    pub fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// Whether there are no query particles.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The neighbours of `i`, in the built lists' order (a copy: the passes read them with
+    /// [`Rows::next_chunk`]).
+    pub fn of(&self, i: usize) -> Vec<u32> {
+        let (mut out, mut buf) = (Vec::new(), RowBuf::default());
+        let mut cursor = self.start(i);
+        while let Some(row) = self.next_chunk(&mut cursor, &mut buf) {
+            out.extend_from_slice(row);
+        }
+        out
+    }
+
+    /// Decodes into `buf` the marked entries of the words from entry `next` on, up to `end`, until fewer
+    /// than 64 slots are left: how many, and the entry to go on from.
+    #[inline(never)]
+    fn decode(
+        &self,
+        mask: &[u64],
+        mut next: usize,
+        end: usize,
+        buf: &mut RowBuf,
+    ) -> (usize, usize) {
+        let mut n = 0;
+        while next < end && n <= ROW_BUF - 64 {
+            let w = next / 64;
+            let stop = (w * 64 + 64).min(end);
+            // the word's bits of this row only
+            let mut word = mask[w] & (!0u64 << (next % 64));
+            if stop - w * 64 < 64 {
+                word &= (1u64 << (stop - w * 64)) - 1;
+            }
+            let entries = &self.indices[w * 64..stop];
+            while word != 0 {
+                let k = word.trailing_zeros() as usize;
+                word &= word - 1;
+                // (n < ROW_BUF: at most 64 are added to n ≤ ROW_BUF − 64)
+                buf.0[n % ROW_BUF] = entries[k];
+                n += 1;
+            }
+            next = stop;
+        }
+        (n, next)
+    }
+
+    /// Word `w` of the mask, cut to the entries before `end`.
+    #[inline(always)]
+    fn word_at(&self, w: usize, end: usize) -> u64 {
+        let word = match self.mask {
+            Some(mask) => mask[w],
+            None => !0,
+        };
+        let left = end - w * 64;
+        if left >= 64 {
+            word
+        } else {
+            word & ((1u64 << left) - 1)
+        }
+    }
+
+    /// Number of neighbours of `i`.
+    pub fn count(&self, i: usize) -> usize {
+        let (start, end) = (self.offsets[i], self.offsets[i + 1]);
+        match self.mask {
+            None => end - start,
+            Some(_) => {
+                let (first, last) = (start / 64, end.div_ceil(64));
+                let mut c = 0;
+                for w in first..last {
+                    let mut word = self.word_at(w, end);
+                    if w == first {
+                        word &= !0u64 << (start % 64);
+                    }
+                    c += word.count_ones() as usize;
+                }
+                c
+            }
+        }
+    }
+
+    /// Total number of (directed) pairs.
+    pub fn pairs(&self) -> usize {
+        let n = self.indices.len();
+        match self.mask {
+            None => n,
+            Some(_) => (0..n.div_ceil(64))
+                .map(|w| self.word_at(w, n).count_ones() as usize)
+                .sum(),
+        }
+    }
+}
+
+impl Rows for Exact<'_> {
+    #[inline(always)]
+    fn start(self, i: usize) -> Cursor {
+        Cursor::of(self.offsets, i)
+    }
+
+    #[inline(always)]
+    fn next_chunk<'b>(self, cursor: &mut Cursor, buf: &'b mut RowBuf) -> Option<&'b [u32]>
+    where
+        Self: 'b,
+    {
+        if cursor.next >= cursor.end {
+            return None;
+        }
+        Some(match self.mask {
+            None => cursor.rest(self.indices),
+            Some(mask) => {
+                let n;
+                (n, cursor.next) = self.decode(mask, cursor.next, cursor.end, buf);
+                &buf.0[..n]
+            }
+        })
+    }
+}
+
 const BLOCK: usize = 512;
+
+/// Words of the exact lists' bits that one task of a refinement fills (64 candidates each).
+const MASK_RUN: usize = 256;
 
 /// Blocks filled at once before they are appended to the lists (at least; more with many threads): the
 /// scratch then holds the lists of one wave of blocks, not a second copy of all of them.
@@ -209,6 +429,9 @@ pub struct CellList<const D: usize> {
     /// in the last build.
     half: bool,
     built_half: bool,
+    /// Whether the last build made Verlet lists (it had a skin), and whether they were refined since.
+    built_verlet: bool,
+    refined: bool,
     dims: [usize; D],
     /// The cell of every particle (fewer than 2³² cells: see [`Self::bin`]).
     cell_of: Vec<u32>,
@@ -216,10 +439,11 @@ pub struct CellList<const D: usize> {
     sorted: Vec<u32>,
     counts: Vec<usize>,
     scratch: Vec<Vec<u32>>,
-    /// The neighbour lists of the last build (or refinement).
+    /// The neighbour lists of the last build: the exact lists without a skin, the Verlet lists with one.
     pub list: NeighbourList,
-    /// The Verlet lists of the last build with a skin.
-    verlet: NeighbourList,
+    /// With a skin, the bits of the pairs in `list` within the support at the last refinement (see
+    /// [`Exact`]).
+    mask: Vec<u64>,
 }
 
 impl<const D: usize> Default for CellList<D> {
@@ -238,6 +462,8 @@ impl<const D: usize> CellList<D> {
             skin: 0.0,
             half: false,
             built_half: false,
+            built_verlet: false,
+            refined: false,
             dims: [1; D],
             cell_of: Vec::new(),
             cell_start: Vec::new(),
@@ -245,7 +471,7 @@ impl<const D: usize> CellList<D> {
             counts: Vec::new(),
             scratch: Vec::new(),
             list: NeighbourList::default(),
-            verlet: NeighbourList::default(),
+            mask: Vec::new(),
         }
     }
 
@@ -269,10 +495,29 @@ impl<const D: usize> CellList<D> {
 
     /// The lists of the last build: the Verlet lists with a skin, the exact lists without.
     pub fn built_lists(&self) -> &NeighbourList {
-        if self.skin > 0.0 {
-            &self.verlet
-        } else {
-            &self.list
+        &self.list
+    }
+
+    /// The exact lists: without a skin the last build's lists, with one the pairs the last
+    /// [`Self::refine`] found within the support (no rows before a refinement or after
+    /// [`Self::free_exact_lists`]).
+    pub fn exact(&self) -> Exact<'_> {
+        match (self.built_verlet, self.refined) {
+            (false, _) => Exact {
+                offsets: &self.list.offsets,
+                indices: &self.list.indices,
+                mask: None,
+            },
+            (true, true) => Exact {
+                offsets: &self.list.offsets,
+                indices: &self.list.indices,
+                mask: Some(&self.mask),
+            },
+            (true, false) => Exact {
+                offsets: &[],
+                indices: &[],
+                mask: None,
+            },
         }
     }
 
@@ -282,12 +527,12 @@ impl<const D: usize> CellList<D> {
         self.list.indices.reserve(n.saturating_mul(nnei.min(1024)));
     }
 
-    /// Heap bytes used: by the neighbour lists (the exact and the Verlet ones), and by the search (cells,
-    /// the cell order, per-block scratch).
+    /// Heap bytes used: by the neighbour lists (the built lists and the exact lists' bits), and by the
+    /// search (cells, the cell order, per-block scratch).
     pub fn heap_bytes(&self) -> (usize, usize) {
         use crate::memory::used;
         let list = |l: &NeighbourList| used(&l.offsets) + used(&l.indices);
-        let lists = list(&self.list) + list(&self.verlet);
+        let lists = list(&self.list) + used(&self.mask);
         let search = used(&self.cell_of)
             + used(&self.cell_start)
             + used(&self.sorted)
@@ -323,15 +568,13 @@ impl<const D: usize> CellList<D> {
     {
         self.bin(x, h, support);
         self.built_half = self.half;
+        // without a skin the lists are the exact ones; with one they are the Verlet lists, in which
+        // [`Self::refine`] marks the exact ones
+        self.built_verlet = self.skin > 0.0;
+        self.refined = false;
         let mut scratch = std::mem::take(&mut self.scratch);
         let mut counts = std::mem::take(&mut self.counts);
-        // without a skin the lists are the exact ones; with one they are the Verlet lists, which
-        // [`Self::refine`] turns into the exact ones
-        let mut out = if self.skin > 0.0 {
-            std::mem::take(&mut self.verlet)
-        } else {
-            std::mem::take(&mut self.list)
-        };
+        let mut out = std::mem::take(&mut self.list);
         {
             let this = &*self;
             gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
@@ -350,58 +593,64 @@ impl<const D: usize> CellList<D> {
                 }
             });
         }
-        if self.skin > 0.0 {
-            self.verlet = out;
-        } else {
-            self.list = out;
-        }
-        self.scratch = scratch;
-        self.counts = counts;
-    }
-
-    /// The lists of pairs within `support · (hᵢ + hⱼ)/2` now, from the Verlet lists of the last build with a
-    /// skin, keeping only neighbours j with `interacts[j]`, in the Verlet lists' order (half lists if those
-    /// are). Without a skin the last build's lists are exact already and are kept as they are.
-    pub fn refine(&mut self, x: &[Vector<D>], h: &[f64], support: f64, interacts: &[bool]) {
-        if self.skin <= 0.0 {
-            return;
-        }
-        let within = Within::new(support, interacts);
-        let n_query = self.verlet.len();
-        let mut scratch = std::mem::take(&mut self.scratch);
-        let mut counts = std::mem::take(&mut self.counts);
-        let mut out = std::mem::take(&mut self.list);
-        let verlet = &self.verlet;
-        gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
-            // (cut to one length: one bounds check on a candidate serves the three arrays)
-            let (h, within) = (&h[..x.len()], within.cut(x.len()));
-            let candidates = verlet.of(i);
-            let len = buf.len();
-            buf.resize(len + candidates.len(), 0);
-            let dst = &mut buf[len..];
-            let (xi, hi) = (x[i], h[i]);
-            let mut w = 0;
-            for &j in candidates {
-                dst[w] = j;
-                w += within.test((x, h), &xi, hi, j as usize).2 as usize;
-            }
-            buf.truncate(len + w);
-        });
         self.list = out;
         self.scratch = scratch;
         self.counts = counts;
     }
 
+    /// Marks in the Verlet lists of the last build with a skin the pairs within `support · (hᵢ + hⱼ)/2` now
+    /// whose neighbour j `interacts[j]`: the exact lists, read through [`Self::exact`] in the Verlet
+    /// lists' order (half lists if those are). Without a skin the last build's lists are exact already and
+    /// are kept as they are.
+    pub fn refine(&mut self, x: &[Vector<D>], h: &[f64], support: f64, interacts: &[bool]) {
+        if !self.built_verlet {
+            return;
+        }
+        let within = Within::new(support, interacts);
+        let list = &self.list;
+        let n_query = list.len();
+        let entries = list.indices.len();
+        let mut mask = std::mem::take(&mut self.mask);
+        mask.clear();
+        mask.resize(entries.div_ceil(64), 0);
+        // in parallel over runs of words, each of which finds the particle of its first entry: every
+        // word is written by one task, whatever rows it spans
+        mask.par_chunks_mut(MASK_RUN)
+            .enumerate()
+            .for_each(|(run, words)| {
+                // (cut to one length: one bounds check on a candidate serves the three arrays)
+                let (h, within) = (&h[..x.len()], within.cut(x.len()));
+                let first = run * MASK_RUN * 64;
+                let last = (first + words.len() * 64).min(entries);
+                // the row holding entry `first`: the last i with offsets[i] ≤ first
+                let mut i = list.offsets[..n_query].partition_point(|&o| o <= first) - 1;
+                let mut k = first;
+                while k < last {
+                    let end = list.offsets[i + 1].min(last);
+                    let (xi, hi) = (x[i], h[i]);
+                    for (e, &j) in (k..end).zip(&list.indices[k..end]) {
+                        let near = within.test((x, h), &xi, hi, j as usize).2;
+                        words[(e - first) / 64] |= (near as u64) << (e % 64);
+                    }
+                    k = end;
+                    i += 1;
+                }
+            });
+        self.mask = mask;
+        self.refined = true;
+    }
+
     /// The Verlet lists of the last build with a skin: the candidates that [`Within`] (or [`Self::refine`])
     /// narrows to the pairs within the support. None without a skin (the built lists are then exact).
     pub fn candidates(&self) -> Option<&NeighbourList> {
-        (self.skin > 0.0).then_some(&self.verlet)
+        self.built_verlet.then_some(&self.list)
     }
 
-    /// Frees the exact lists, for a solver that narrows the candidates pair by pair instead of refining
-    /// them (see [`Within`]).
+    /// Frees the exact lists' bits, for a solver that narrows the candidates pair by pair instead of
+    /// refining them (see [`Within`]).
     pub fn free_exact_lists(&mut self) {
-        self.list = NeighbourList::default();
+        self.mask = Vec::new();
+        self.refined = false;
     }
 
     /// Counting sort of all particles into cells.
@@ -779,7 +1028,7 @@ mod tests {
                 cl.refine(&moved, &h, 2.0, &interacts);
                 if skin > 0.0 {
                     for i in 0..n_query {
-                        let mut got = cl.list.of(i).to_vec();
+                        let mut got = cl.exact().of(i);
                         got.sort_unstable();
                         let want: Vec<u32> = brute_force(&moved, &h, 2.0, i)
                             .into_iter()
@@ -789,6 +1038,117 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// The exact lists' rows are the Verlet rows' candidates within the support, in the Verlet order, with
+    /// counts and a total to match: rows that start and end inside a word, span words, are empty, or lie
+    /// across the runs of words the refinement fills in parallel.
+    #[test]
+    fn exact_rows_are_the_verlet_rows_filtered_in_order() {
+        let mut s = 3;
+        // every 97th particle far from the others with a small h (empty rows), most with a few dozen
+        // candidates
+        let x: Vec<Vector<3>> = (0..3000)
+            .map(|k| {
+                let p = Vector::<3>::new(lcg(&mut s), lcg(&mut s), lcg(&mut s));
+                if k % 97 == 0 {
+                    p.add_scalar(10.0)
+                } else {
+                    p
+                }
+            })
+            .collect();
+        let h: Vec<f64> = (0..x.len())
+            .map(|k| {
+                if k % 97 == 0 {
+                    1e-4
+                } else {
+                    0.05 + 0.03 * lcg(&mut s)
+                }
+            })
+            .collect();
+        let interacts: Vec<bool> = (0..x.len()).map(|j| j % 11 != 5).collect();
+        let n_query = x.len() - 100;
+        for half in [false, true] {
+            let mut cl = CellList::<3>::new();
+            cl.set_skin(0.03);
+            cl.set_half(half);
+            cl.build_all(&x, &h, 2.0, n_query);
+            assert!(cl.exact().is_empty(), "no exact lists before a refinement");
+            let moved: Vec<Vector<3>> = x
+                .iter()
+                .map(|p| p + Vector::<3>::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 0.01)
+                .collect();
+            cl.refine(&moved, &h, 2.0, &interacts);
+            let verlet = cl.candidates().expect("lists with a skin");
+            assert!(
+                verlet.pairs() > 2 * MASK_RUN * 64,
+                "{} candidates",
+                verlet.pairs()
+            );
+            let exact = cl.exact();
+            assert_eq!(exact.len(), n_query);
+            let within = Within::new(2.0, &interacts);
+            let mut total = 0;
+            let mut empty = 0;
+            for i in 0..n_query {
+                let want: Vec<u32> = verlet
+                    .of(i)
+                    .iter()
+                    .copied()
+                    .filter(|&j| within.test((&moved, &h), &moved[i], h[i], j as usize).2)
+                    .collect();
+                assert_eq!(exact.of(i), want, "half {half}, particle {i}");
+                assert_eq!(exact.count(i), want.len(), "half {half}, particle {i}");
+                total += want.len();
+                empty += want.is_empty() as usize;
+            }
+            assert_eq!(exact.pairs(), total);
+            assert!(empty > 10 && total > 0, "{empty} empty rows");
+            // freeing the bits leaves no rows, as a build does until its refinement
+            cl.free_exact_lists();
+            assert!(cl.exact().is_empty());
+        }
+        // without a skin the built lists are the exact ones
+        let mut cl = CellList::<3>::new();
+        cl.build_all(&x, &h, 2.0, n_query);
+        let exact = cl.exact();
+        for i in 0..n_query {
+            let got = exact.of(i);
+            assert_eq!(got, cl.list.of(i), "particle {i}");
+            assert_eq!(exact.count(i), got.len());
+        }
+        assert_eq!(exact.pairs(), cl.list.pairs());
+    }
+
+    /// A row with more neighbours than a [`RowBuf`] holds comes in several pieces, which join to the row.
+    #[test]
+    fn long_exact_rows_come_in_pieces() {
+        let x: Vec<Vector<1>> = (0..1500).map(|k| Vector::<1>::new(k as f64)).collect();
+        let h = vec![500.0; x.len()];
+        let interacts: Vec<bool> = (0..x.len()).map(|j| j % 5 != 2).collect();
+        let mut cl = CellList::<1>::new();
+        cl.set_skin(40.0);
+        cl.build_all(&x, &h, 2.0, x.len());
+        cl.refine(&x, &h, 2.0, &interacts);
+        let exact = cl.exact();
+        let mut buf = RowBuf::default();
+        for i in [0, 1, 700, 1499] {
+            let want: Vec<u32> = brute_force(&x, &h, 2.0, i)
+                .into_iter()
+                .filter(|&j| interacts[j as usize])
+                .collect();
+            assert!(want.len() > 2 * ROW_BUF);
+            let mut pieces = Vec::new();
+            let mut cursor = exact.start(i);
+            while let Some(row) = exact.next_chunk(&mut cursor, &mut buf) {
+                pieces.push(row.to_vec());
+            }
+            assert!(pieces.len() >= 3, "{} pieces", pieces.len());
+            let mut got = pieces.concat();
+            got.sort_unstable();
+            assert_eq!(got, want, "particle {i}");
         }
     }
 

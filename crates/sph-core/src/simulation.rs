@@ -39,7 +39,7 @@ use crate::extrema::larger;
 use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
-use crate::neighbours::{CellList, Within};
+use crate::neighbours::{CellList, Exact, RowBuf, Rows, Within};
 use crate::packed::SymTensors;
 use crate::smoothing_length::HState;
 use crate::state::{Rates, State};
@@ -292,10 +292,10 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     ghost_live: Vec<bool>,
     /// Whether each particle and ghost takes part in the pairs (the reals and the ghosts in range).
     interacts: Vec<bool>,
-    /// Whether the pair loop may narrow the Verlet lists itself where it is the only pass that reads lists
-    /// (the plain-fluid half loop), instead of reading exact lists refined before it (see
-    /// [`Self::loop_narrows`]); the results are the same to the bit. On by default; off for the tests that
-    /// compare the two.
+    /// Whether an evaluation whose only pass over the lists is the plain-fluid half loop skips refining the
+    /// exact lists (see [`Self::loop_narrows`]). That loop narrows the Verlet lists itself either way (the
+    /// exact lists mark the same pairs in the same order), so the results are the same to the bit. On by
+    /// default; off for the tests that compare the two.
     narrow_in_loop: bool,
     /// Whether the current evaluation's pair loop narrows the Verlet lists (no exact lists refined).
     narrowing: bool,
@@ -746,7 +746,7 @@ struct GeneralPairs<'a, const D: usize, K: Kernel> {
     a: FluidArrays<'a, D>,
     /// Each particle's part.
     part: &'a [usize],
-    list: &'a crate::neighbours::NeighbourList,
+    list: Exact<'a>,
     corr: &'a [Tensor<D>],
     art: &'a [Tensor<D>],
     spacing: &'a [f64],
@@ -983,10 +983,14 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let me = this.side::<DEVIATORIC>(i);
         let mut sum = Rate::default();
         let mut l0 = Tensor::<D>::zeros();
-        for &j in this.list.of(i) {
-            let j = j as usize;
-            let t = this.pair::<DEVIATORIC>(&me, j);
-            this.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
+        let mut buf = RowBuf::default();
+        let mut cursor = this.list.start(i);
+        while let Some(row) = this.list.next_chunk(&mut cursor, &mut buf) {
+            for &j in row {
+                let j = j as usize;
+                let t = this.pair::<DEVIATORIC>(&me, j);
+                this.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
+            }
         }
         sum.a += gravity;
         *out = sum;
@@ -1063,35 +1067,40 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         (rates, counts, l): SlabOut<Rate<D>, u32, G>,
     ) {
         let (p, n) = (&self.a, self.n);
+        let mut buf = RowBuf::default();
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = self.side::<DEVIATORIC>(i);
             let vol_i = me.mass * me.inv_rho;
             let mut sum = Rate::default();
             let mut l0 = Tensor::<D>::zeros();
-            let neighbours = self.list.of(i);
-            for &j in neighbours {
-                let j = j as usize;
-                let t = self.pair::<DEVIATORIC>(&me, j);
-                self.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
-                if j < n {
-                    if G::SUMS {
-                        l[j - base].add(-(t.vij * (t.gj.transpose() * vol_i)));
+            let mut listed = 0;
+            let mut cursor = self.list.start(i);
+            while let Some(row) = self.list.next_chunk(&mut cursor, &mut buf) {
+                listed += row.len();
+                for &j in row {
+                    let j = j as usize;
+                    let t = self.pair::<DEVIATORIC>(&me, j);
+                    self.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
+                    if j < n {
+                        if G::SUMS {
+                            l[j - base].add(-(t.vij * (t.gj.transpose() * vol_i)));
+                        }
+                        // j sees xⱼᵢ = −xᵢⱼ, vⱼᵢ = −vᵢⱼ and its own gradient −tⱼ
+                        let rj = &mut rates[j - base];
+                        rj.a -= t.force * me.mass;
+                        rj.de += me.mass * t.wj;
+                        rj.drho += match self.form {
+                            Iform::Fluid => p.rho[j] * me.mass * me.inv_rho * t.vg_j,
+                            _ => me.mass * t.vg_j,
+                        };
+                        rj.div_v -= me.mass * me.inv_rho * t.vg_j;
+                        rj.mu_max = larger(rj.mu_max, t.mu);
+                        counts[j - base] += 1;
                     }
-                    // j sees xⱼᵢ = −xᵢⱼ, vⱼᵢ = −vᵢⱼ and its own gradient −tⱼ
-                    let rj = &mut rates[j - base];
-                    rj.a -= t.force * me.mass;
-                    rj.de += me.mass * t.wj;
-                    rj.drho += match self.form {
-                        Iform::Fluid => p.rho[j] * me.mass * me.inv_rho * t.vg_j,
-                        _ => me.mass * t.vg_j,
-                    };
-                    rj.div_v -= me.mass * me.inv_rho * t.vg_j;
-                    rj.mu_max = larger(rj.mu_max, t.mu);
-                    counts[j - base] += 1;
                 }
             }
             rates[i - base].accumulate(&sum);
-            counts[i - base] += neighbours.len() as u32;
+            counts[i - base] += listed as u32;
             l[i - base].add(l0);
         }
     }
@@ -2139,12 +2148,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             // the half-pair loop did not run to count them
             self.half_counts.clear();
             self.half_counts.resize(n, 0);
+            let mut buf = RowBuf::default();
             for i in 0..n {
-                let neighbours = self.cells.list.of(i);
-                self.half_counts[i] += neighbours.len() as u32;
-                for &j in neighbours {
-                    if (j as usize) < n {
-                        self.half_counts[j as usize] += 1;
+                let exact = self.cells.exact();
+                self.half_counts[i] += exact.count(i) as u32;
+                let mut cursor = exact.start(i);
+                while let Some(row) = exact.next_chunk(&mut cursor, &mut buf) {
+                    for &j in row {
+                        if (j as usize) < n {
+                            self.half_counts[j as usize] += 1;
+                        }
                     }
                 }
             }
@@ -2155,10 +2168,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             // (directed pairs, as the full lists count them)
             self.pairs = self.half_counts[..n].iter().map(|&c| c as usize).sum();
         } else {
-            self.pairs = self.cells.list.pairs();
+            let exact = self.cells.exact();
+            self.pairs = exact.pairs();
             for i in 0..n {
-                p.neighbours[i] =
-                    (self.cells.list.offsets[i + 1] - self.cells.list.offsets[i]) as u32;
+                p.neighbours[i] = exact.count(i) as u32;
             }
         }
         for i in 0..n {
@@ -2439,7 +2452,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p_bar = &self.p_bar;
         let symmetric = form.base() == Iform::Symmetric;
         let half = self.cells.is_half();
-        let list = &self.cells.list;
+        let list = self.cells.exact();
         let p = &self.model.particles;
         let parts = &self.model.parts;
         let inv = &self.inv;
@@ -2481,18 +2494,22 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let needs_l = needs_l_of(i);
             if renorm || needs_l {
                 let xi = p.x[i];
-                for &j in list.of(i) {
-                    let j = j as usize;
-                    let xij = xi - p.x[j];
-                    let r = xij.norm();
-                    let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
-                    let grad = xij * K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
-                    let gt = grad.transpose() * (p.mass[j] * inv_rho[j]);
-                    if renorm {
-                        m += (p.x[j] - xi) * gt;
-                    }
-                    if needs_l {
-                        l0 += (p.v[j] - p.v[i]) * gt;
+                let mut buf = RowBuf::default();
+                let mut cursor = list.start(i);
+                while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
+                    for &j in row {
+                        let j = j as usize;
+                        let xij = xi - p.x[j];
+                        let r = xij.norm();
+                        let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
+                        let grad = xij * K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
+                        let gt = grad.transpose() * (p.mass[j] * inv_rho[j]);
+                        if renorm {
+                            m += (p.x[j] - xi) * gt;
+                        }
+                        if needs_l {
+                            l0 += (p.v[j] - p.v[i]) * gt;
+                        }
                     }
                 }
             }
@@ -2507,35 +2524,39 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let slab =
                 |s: usize, base: usize, (out_m, out_l, _): SlabOut<Tensor<D>, Tensor<D>, ()>| {
                     let a = FluidArrays::of(p, inv);
+                    let mut buf = RowBuf::default();
                     for i in self.slabs[s]..self.slabs[s + 1] {
                         let (xi, vi) = (a.x[i], a.v[i]);
                         // i's 1/h and gradient scale (the pair's mean h instead for the symmetric form)
                         let (inv_hi, gi) = (a.inv_h[i], a.g[i]);
                         let vol_i = a.mass[i] * a.inv_rho[i];
                         let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
-                        for &j in list.of(i) {
-                            let j = j as usize;
-                            let xij = xi - a.x[j];
-                            let vij = vi - a.v[j];
-                            let r = xij.norm();
-                            let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
-                            let fi = if symmetric {
-                                K::dw_dr_over_r(r, inv_r, 1.0 / (0.5 * (a.h[i] + a.h[j])), D)
-                            } else {
-                                K::dw_dr_over_r_scaled(r, inv_r, inv_hi, gi)
-                            };
-                            let gt = (xij * fi).transpose() * (a.mass[j] * a.inv_rho[j]);
-                            m -= xij * gt;
-                            l0 -= vij * gt;
-                            if j < n && n_sums(j) {
-                                let fj = if symmetric {
-                                    fi
+                        let mut cursor = list.start(i);
+                        while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
+                            for &j in row {
+                                let j = j as usize;
+                                let xij = xi - a.x[j];
+                                let vij = vi - a.v[j];
+                                let r = xij.norm();
+                                let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
+                                let fi = if symmetric {
+                                    K::dw_dr_over_r(r, inv_r, 1.0 / (0.5 * (a.h[i] + a.h[j])), D)
                                 } else {
-                                    K::dw_dr_over_r_scaled(r, inv_r, a.inv_h[j], a.g[j])
+                                    K::dw_dr_over_r_scaled(r, inv_r, inv_hi, gi)
                                 };
-                                let gt_j = (xij * fj).transpose() * vol_i;
-                                out_m[j - base] -= xij * gt_j;
-                                out_l[j - base] -= vij * gt_j;
+                                let gt = (xij * fi).transpose() * (a.mass[j] * a.inv_rho[j]);
+                                m -= xij * gt;
+                                l0 -= vij * gt;
+                                if j < n && n_sums(j) {
+                                    let fj = if symmetric {
+                                        fi
+                                    } else {
+                                        K::dw_dr_over_r_scaled(r, inv_r, a.inv_h[j], a.g[j])
+                                    };
+                                    let gt_j = (xij * fj).transpose() * vol_i;
+                                    out_m[j - base] -= xij * gt_j;
+                                    out_l[j - base] -= vij * gt_j;
+                                }
                             }
                         }
                         out_m[i - base] += m;
@@ -2674,7 +2695,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn smoothed_pressure(&mut self) {
         let n = self.n_real;
         let p = &self.model.particles;
-        let (inv, list) = (&self.inv, &self.cells.list);
+        let (inv, list) = (&self.inv, self.cells.exact());
         let inv_rho = &inv.rho;
         let mut num = std::mem::take(&mut self.p_bar);
         let mut den = std::mem::take(&mut self.p_bar_weight);
@@ -2692,18 +2713,22 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let q = FluidArrays::of(p, inv);
                 let w_of =
                     |i: usize, j: usize| K::w((q.x[i] - q.x[j]).norm(), 0.5 * (q.h[i] + q.h[j]), D);
+                let mut buf = RowBuf::default();
                 for i in self.slabs[s]..self.slabs[s + 1] {
                     let vol_i = q.mass[i] * q.inv_rho[i];
                     let (mut a, mut b) = (0.0, 0.0);
-                    for &j in list.of(i) {
-                        let j = j as usize;
-                        let w = w_of(i, j);
-                        let vw = q.mass[j] * q.inv_rho[j] * w;
-                        a += vw * q.p[j];
-                        b += vw;
-                        if j < n {
-                            num[j - base] += vol_i * w * q.p[i];
-                            den[j - base] += vol_i * w;
+                    let mut cursor = list.start(i);
+                    while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
+                        for &j in row {
+                            let j = j as usize;
+                            let w = w_of(i, j);
+                            let vw = q.mass[j] * q.inv_rho[j] * w;
+                            a += vw * q.p[j];
+                            b += vw;
+                            if j < n {
+                                num[j - base] += vol_i * w * q.p[i];
+                                den[j - base] += vol_i * w;
+                            }
                         }
                     }
                     num[i - base] += a;
@@ -2717,12 +2742,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 .zip(den.par_iter_mut())
                 .with_min_len(256)
                 .enumerate()
-                .for_each(|(i, (a, b))| {
-                    for &j in list.of(i) {
-                        let j = j as usize;
-                        let vw = p.mass[j] * inv_rho[j] * w_of(i, j);
-                        *a += vw * p.p[j];
-                        *b += vw;
+                .for_each_init(RowBuf::default, |buf, (i, (a, b))| {
+                    let mut cursor = list.start(i);
+                    while let Some(row) = list.next_chunk(&mut cursor, buf) {
+                        for &j in row {
+                            let j = j as usize;
+                            let vw = p.mass[j] * inv_rho[j] * w_of(i, j);
+                            *a += vw * p.p[j];
+                            *b += vw;
+                        }
                     }
                 });
         }
@@ -2737,7 +2765,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// ρᵢ = Σⱼ mⱼ W(|xᵢ − xⱼ|, hᵢ) including i itself; then the EOS again, and the ghosts copy their sources.
     fn summation_density(&mut self) {
         let n = self.n_real;
-        let list = &self.cells.list;
+        let list = self.cells.exact();
         let p = &self.model.particles;
         let mut rho = std::mem::take(&mut self.summed);
         rho.clear();
@@ -2745,11 +2773,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         rho.par_iter_mut()
             .with_min_len(256)
             .enumerate()
-            .for_each(|(i, out)| {
+            .for_each_init(RowBuf::default, |buf, (i, out)| {
                 let mut s = p.mass[i] * K::w(0.0, p.h[i], D);
-                for &j in list.of(i) {
-                    let j = j as usize;
-                    s += p.mass[j] * K::w((p.x[i] - p.x[j]).norm(), p.h[i], D);
+                let mut cursor = list.start(i);
+                while let Some(row) = list.next_chunk(&mut cursor, buf) {
+                    for &j in row {
+                        let j = j as usize;
+                        s += p.mass[j] * K::w((p.x[i] - p.x[j]).norm(), p.h[i], D);
+                    }
                 }
                 *out = s;
             });
@@ -2862,7 +2893,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn interactions_plain_fluid(&mut self) {
         // the evaluation's inverses (filled before the gradient pass)
         let (particles, inv) = (&self.model.particles, &self.inv);
-        let list = &self.cells.list;
+        let list = self.cells.exact();
         let form = self.model.control.iform.base();
         let visc = self.model.control.viscosity;
         let gravity = self.model.gravity_at(self.time);
@@ -2873,7 +2904,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             .par_iter_mut()
             .with_min_len(256)
             .enumerate()
-            .for_each(|(i, out)| {
+            .for_each_init(RowBuf::default, |buf, (i, out)| {
                 let p = FluidArrays::of(particles, inv);
                 let me = FluidSide::of(&p, i);
                 let (rhoi, ci) = (p.rho[i], p.c[i]);
@@ -2883,38 +2914,41 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let mut de = 0.0;
                 let mut div_v = 0.0;
                 let mut mu_max: f64 = 0.0;
-                for &j in list.of(i) {
-                    let j = j as usize;
-                    let t = fluid_pair::<K, D>(form, &me, &p, j, None);
-                    let s = t.qi * t.fi + t.qj * t.fj;
-                    let pulls_to_wall = walls
-                        && j >= n
-                        && ghost_wall[j - n].is_some_and(|w| s * t.xij.dot(&w) < 0.0);
-                    let mut scale = 0.0;
-                    if !pulls_to_wall {
-                        scale = s * t.mj;
-                        de -= t.mj * t.qi * t.fi * t.vr;
+                let mut cursor = list.start(i);
+                while let Some(row) = list.next_chunk(&mut cursor, buf) {
+                    for &j in row {
+                        let j = j as usize;
+                        let t = fluid_pair::<K, D>(form, &me, &p, j, None);
+                        let s = t.qi * t.fi + t.qj * t.fj;
+                        let pulls_to_wall = walls
+                            && j >= n
+                            && ghost_wall[j - n].is_some_and(|w| s * t.xij.dot(&w) < 0.0);
+                        let mut scale = 0.0;
+                        if !pulls_to_wall {
+                            scale = s * t.mj;
+                            de -= t.mj * t.qi * t.fi * t.vr;
+                        }
+                        let vg = t.fi * t.vr;
+                        drho += match form {
+                            Iform::Fluid => rhoi * t.mj * t.inv_rhoj * vg,
+                            _ => t.mj * vg,
+                        };
+                        div_v -= t.mj * t.inv_rhoj * vg;
+                        if t.vr < 0.0 {
+                            let (pi, mu) = visc.pi(
+                                t.vr,
+                                t.r2,
+                                t.h_bar,
+                                0.5 * (ci + p.c[j]),
+                                0.5 * (rhoi + p.rho[j]),
+                            );
+                            let f_bar = 0.5 * (t.fi + t.fj);
+                            scale -= f_bar * t.mj * pi;
+                            de += 0.5 * t.mj * pi * f_bar * t.vr;
+                            mu_max = larger(mu_max, mu.abs());
+                        }
+                        a += t.xij * scale;
                     }
-                    let vg = t.fi * t.vr;
-                    drho += match form {
-                        Iform::Fluid => rhoi * t.mj * t.inv_rhoj * vg,
-                        _ => t.mj * vg,
-                    };
-                    div_v -= t.mj * t.inv_rhoj * vg;
-                    if t.vr < 0.0 {
-                        let (pi, mu) = visc.pi(
-                            t.vr,
-                            t.r2,
-                            t.h_bar,
-                            0.5 * (ci + p.c[j]),
-                            0.5 * (rhoi + p.rho[j]),
-                        );
-                        let f_bar = 0.5 * (t.fi + t.fj);
-                        scale -= f_bar * t.mj * pi;
-                        de += 0.5 * t.mj * pi * f_bar * t.vr;
-                        mu_max = larger(mu_max, mu.abs());
-                    }
-                    a += t.xij * scale;
                 }
                 out.a = a + gravity;
                 out.drho = drho;
@@ -2932,11 +2966,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.start_half_pass();
         let p = &self.model.particles;
         // the Verlet lists, narrowed pair by pair, or the exact lists
+        // the Verlet lists, narrowed pair by pair (also where exact lists were refined for other passes:
+        // the same pairs in the same order, and the loop then reads plain slices), or the built lists,
+        // which are exact without a skin
         let (list, within) = match self.cells.candidates() {
-            Some(candidates) if self.narrowing => {
-                (candidates, Some(Within::new(K::SUPPORT, &self.interacts)))
-            }
-            _ => (&self.cells.list, None),
+            Some(candidates) => (candidates, Some(Within::new(K::SUPPORT, &self.interacts))),
+            None => (self.cells.built_lists(), None),
         };
         let pass = HalfPairs::<D, K> {
             p,
@@ -3061,7 +3096,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             p,
             a: FluidArrays::of(p, &self.inv),
             part: &p.part,
-            list: &self.cells.list,
+            list: self.cells.exact(),
             corr: &self.corr,
             art: &self.art,
             spacing: &self.spacing,
@@ -3541,7 +3576,8 @@ mod tests {
         sim.build_lists(skin, false);
         sim.refine_lists();
         assert!(!sim.cells.is_half());
-        let full_counts: Vec<u32> = (0..n).map(|i| sim.cells.list.of(i).len() as u32).collect();
+        let exact = sim.cells.exact();
+        let full_counts: Vec<u32> = (0..n).map(|i| exact.count(i) as u32).collect();
         sim.gradients();
         let full_grads = (sim.corr.clone(), sim.art.clone());
         sim.pair_loop(PairLoop::General);
@@ -3742,9 +3778,10 @@ mod tests {
         }
     }
 
-    /// The plain-fluid half loop that narrows the Verlet lists pair by pair gives, to the bit, the run of
-    /// the loop that reads the exact lists refined from them: each form, a rigid wall's ghosts and a
-    /// symmetry plane's (some made for the skin only, out of range), lists reused and rebuilt.
+    /// A run of the plain-fluid half loop without exact lists is, to the bit, the run that refines them at
+    /// every step: each form, a rigid wall's ghosts and a symmetry plane's (some made for the skin only,
+    /// out of range), lists reused and rebuilt. (That the exact lists mark the pairs the loop's own test
+    /// keeps, in the same order, is the neighbour search's test.)
     #[test]
     fn narrowing_the_verlet_lists_in_the_loop_changes_no_bit() {
         fn run<const D: usize>(iform: Iform, wall: bool, steps: usize) {
@@ -3764,8 +3801,8 @@ mod tests {
                 refined.step().expect("step");
                 assert!(narrowed.narrowing && !refined.narrowing, "{iform:?}");
                 // no exact lists kept where the loop narrows
-                assert!(narrowed.cells.list.indices.is_empty() && narrowed.cells.list.is_empty());
-                assert!(!refined.cells.list.is_empty());
+                assert!(narrowed.cells.exact().is_empty());
+                assert!(!refined.cells.exact().is_empty());
                 skin_ghosts += narrowed.ghost_live.iter().filter(|&&live| !live).count();
                 let (a, b) = (narrowed.particles(), refined.particles());
                 assert_eq!(
