@@ -970,7 +970,8 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         sum.mu_max = larger(sum.mu_max, t.mu);
     }
 
-    /// Particle i's rates (and into `l`, its plain velocity gradient) gathered over its full list.
+    /// Particle i's rates (and into `l`, its plain velocity gradient) gathered over its full list (`buf`: the
+    /// row buffer of the caller's task).
     #[inline(always)]
     fn gather<const DEVIATORIC: bool, G: VelocityGradient<D>>(
         &self,
@@ -978,14 +979,14 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         gravity: Vector<D>,
         out: &mut Rate<D>,
         l: &mut G,
+        buf: &mut RowBuf,
     ) {
         let this = self.cut();
         let me = this.side::<DEVIATORIC>(i);
         let mut sum = Rate::default();
         let mut l0 = Tensor::<D>::zeros();
-        let mut buf = RowBuf::default();
         let mut cursor = this.list.start(i);
-        while let Some(row) = this.list.next_chunk(&mut cursor, &mut buf) {
+        while let Some(row) = this.list.next_chunk(&mut cursor, buf) {
             for &j in row {
                 let j = j as usize;
                 let t = this.pair::<DEVIATORIC>(&me, j);
@@ -3014,13 +3015,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 .zip(l[..n].par_iter_mut())
                 .with_min_len(256)
                 .enumerate()
-                .for_each(|(i, (out, l))| pass.gather::<DEVIATORIC, _>(i, gravity, out, l));
+                .for_each_init(RowBuf::default, |buf, (i, (out, l))| {
+                    pass.gather::<DEVIATORIC, _>(i, gravity, out, l, buf)
+                });
         } else {
             rates[..n]
                 .par_iter_mut()
                 .with_min_len(256)
                 .enumerate()
-                .for_each(|(i, out)| pass.gather::<DEVIATORIC, ()>(i, gravity, out, &mut ()));
+                .for_each_init(RowBuf::default, |buf, (i, out)| {
+                    pass.gather::<DEVIATORIC, ()>(i, gravity, out, &mut (), buf)
+                });
         }
         (self.rates, self.stress_rates) = (rates, l);
     }
