@@ -1,4 +1,5 @@
-//! Neighbour search: a cell-linked list built by counting sort, and neighbour lists in CSR form.
+//! Neighbour search: a cell-linked list built by counting sort, and neighbour lists in CSR form, each index
+//! coded as its difference from the one before it (16 bits for nearly all of them: see [`NeighbourList`]).
 //!
 //! Cells are cubes of edge `SUPPORT · h_max / 2` (h_max for the cubic spline; larger for sparse clouds), so
 //! every neighbour of a particle lies in the 5^D cells around its own. Particles j are neighbours of i when
@@ -21,27 +22,82 @@
 //! positions and smoothing lengths are read through that order, with no copy of them kept in it: the solver
 //! renumbers its particles in cell order before a rebuild (every NCBS steps), so these reads are close to
 //! contiguous. The distance test writes every candidate and advances the write position only for a
-//! neighbour, so it has no data-dependent branch.
+//! neighbour, so it has no data-dependent branch. The same numbering makes consecutive entries of a row
+//! close in index, which is what lets the lists store most of them in 16 bits; a row is decoded a piece
+//! at a time into a small stack buffer ([`RowBuf`]) that the pass then loops over.
 
 use rayon::prelude::*;
 
 use crate::Vector;
 
-/// Neighbour lists in compressed sparse row form: the neighbours of `i` are
-/// `indices[offsets[i]..offsets[i + 1]]`.
+/// The code that marks an index written out in full, in the two codes after it (low half first).
+const FAR: u16 = 0x8000;
+
+/// Neighbour lists in compressed sparse row form, each index coded as its difference from the one before it
+/// in the row (the first: from the query particle's own), in one 16-bit code when that difference is
+/// within ±32767, else as [`FAR`] and the index in two more codes. Particles are renumbered in cell order
+/// and a row lists its candidates cell by cell, so nearly all differences are small: a row takes a little
+/// more than half the memory of 32-bit indices. Rows are read with [`Rows`].
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
-    /// `n_query + 1` offsets into `indices`.
-    pub offsets: Vec<usize>,
-    /// Neighbour indices.
-    pub indices: Vec<u32>,
+    /// `n_query + 1` offsets into `codes`.
+    offsets: Vec<usize>,
+    codes: Vec<u16>,
+    /// Number of entries (pairs).
+    pairs: usize,
+}
+
+/// Appends row `i`'s neighbours `row` to `out`, coded.
+#[inline]
+fn encode(i: usize, row: &[u32], out: &mut Vec<u16>) {
+    let mut prev = i as u32;
+    for &j in row {
+        let d = j.wrapping_sub(prev) as i32;
+        if (-32767..=32767).contains(&d) {
+            out.push(d as i16 as u16);
+        } else {
+            out.extend_from_slice(&[FAR, j as u16, (j >> 16) as u16]);
+        }
+        prev = j;
+    }
+}
+
+/// Decodes the entry whose first code is at `next`, after the entry `prev`: the entry, and where the next
+/// one starts.
+#[inline(always)]
+fn decode_one(codes: &[u16], next: usize, prev: u32) -> (u32, usize) {
+    let c = codes[next];
+    if c == FAR {
+        (
+            codes[next + 1] as u32 | (codes[next + 2] as u32) << 16,
+            next + 3,
+        )
+    } else {
+        (prev.wrapping_add(c as i16 as i32 as u32), next + 1)
+    }
 }
 
 impl NeighbourList {
-    /// The neighbours of particle `i`.
-    #[inline(always)]
-    pub fn of(&self, i: usize) -> &[u32] {
-        &self.indices[self.offsets[i]..self.offsets[i + 1]]
+    /// The neighbours of particle `i`, in their order (a copy: the passes read them with
+    /// [`Rows::next_chunk`]).
+    pub fn of(&self, i: usize) -> Vec<u32> {
+        let (mut out, mut buf) = (Vec::new(), RowBuf::default());
+        let mut cursor = self.start(i);
+        while let Some(row) = self.next_chunk(&mut cursor, &mut buf) {
+            out.extend_from_slice(row);
+        }
+        out
+    }
+
+    /// Number of neighbours of `i`.
+    pub fn count(&self, i: usize) -> usize {
+        let mut cursor = self.start(i);
+        let mut c = 0;
+        while cursor.next < cursor.end {
+            (cursor.prev, cursor.next) = decode_one(&self.codes, cursor.next, cursor.prev);
+            c += 1;
+        }
+        c
     }
 
     /// Number of query particles.
@@ -56,7 +112,12 @@ impl NeighbourList {
 
     /// Total number of (directed) pairs.
     pub fn pairs(&self) -> usize {
-        self.indices.len()
+        self.pairs
+    }
+
+    /// Heap bytes of the lists.
+    fn heap_bytes(&self) -> usize {
+        crate::memory::used(&self.offsets) + crate::memory::used(&self.codes)
     }
 
     /// Splits the first `n_real` query particles into slabs, consecutive index ranges
@@ -73,14 +134,18 @@ impl NeighbourList {
         let mut start = 0;
         // the end every slab after the current one must reach: past the neighbours of the slab before
         let mut reach = 0;
+        let mut buf = RowBuf::default();
         while start < n {
             let end = (start + min_size).max(reach).min(n);
             reach = end;
             for i in start..end {
-                for &j in self.of(i) {
-                    let j = j as usize;
-                    if j < n {
-                        reach = reach.max(j + 1);
+                let mut cursor = self.start(i);
+                while let Some(row) = self.next_chunk(&mut cursor, &mut buf) {
+                    for &j in row {
+                        let j = j as usize;
+                        if j < n {
+                            reach = reach.max(j + 1);
+                        }
                     }
                 }
             }
@@ -90,12 +155,10 @@ impl NeighbourList {
     }
 }
 
-/// Neighbours a [`RowBuf`] holds: a row of [`Exact`] lists is decoded into it whole words (64 candidates)
-/// at a time, until fewer than 64 slots are left.
+/// Neighbours a [`RowBuf`] holds: a row is decoded into it a piece at a time.
 pub const ROW_BUF: usize = 128;
 
-/// The buffer a row of [`Exact`] lists is decoded into, made once by a loop over many rows (a stack array:
-/// no allocation).
+/// The buffer a row is decoded into, made once by a loop over many rows (a stack array: no allocation).
 #[derive(Debug, Clone)]
 pub struct RowBuf([u32; ROW_BUF]);
 
@@ -105,11 +168,13 @@ impl Default for RowBuf {
     }
 }
 
-/// Where a loop is in a row of [`Rows`]: the next entry of the lists and the row's end.
+/// Where a loop is in a row of [`Rows`]: the next code of the lists, the row's end, and the entry before
+/// the next (the query particle at the row's start).
 #[derive(Debug, Clone, Copy)]
 pub struct Cursor {
     next: usize,
     end: usize,
+    prev: u32,
 }
 
 impl Cursor {
@@ -119,15 +184,8 @@ impl Cursor {
         Self {
             next: offsets[i],
             end: offsets[i + 1],
+            prev: i as u32,
         }
-    }
-
-    /// The rest of the row in `indices`, all at once; the cursor is then at the row's end.
-    #[inline(always)]
-    fn rest<'b>(&mut self, indices: &'b [u32]) -> &'b [u32] {
-        let row = &indices[self.next..self.end];
-        self.next = self.end;
-        row
     }
 }
 
@@ -141,15 +199,103 @@ impl Cursor {
 /// }
 /// ```
 ///
-/// (no closure: the pair loop is compiled in place). A pass written against it reads plain lists and
+/// (no closure: the pair loop is compiled in place). A pass written against it reads the built lists and
 /// [`Exact`] rows with one loop.
 pub trait Rows: Copy + Sync {
     /// The start of the row of particle `i`.
     fn start(self, i: usize) -> Cursor;
-    /// The next piece of the row (decoded into `buf` if need be), or none at its end.
+    /// The next piece of the row, decoded into `buf`, or none at its end.
     fn next_chunk<'b>(self, cursor: &mut Cursor, buf: &'b mut RowBuf) -> Option<&'b [u32]>
     where
         Self: 'b;
+}
+
+/// Four consecutive near entries (no [`FAR`] code among `c`) after `prev`.
+#[inline(always)]
+fn near_four(c: [u16; 4], prev: u32) -> [u32; 4] {
+    let d = c.map(|c| c as i16 as i32 as u32);
+    let j0 = prev.wrapping_add(d[0]);
+    let j1 = j0.wrapping_add(d[1]);
+    let j2 = j1.wrapping_add(d[2]);
+    [j0, j1, j2, j2.wrapping_add(d[3])]
+}
+
+/// Whether one of four codes is [`FAR`]: a 16-bit lane of `c ^ FAR…` is zero.
+#[inline(always)]
+fn any_far(c: [u16; 4]) -> bool {
+    let x = c
+        .iter()
+        .rev()
+        .fold(0u64, |w, &c| (w << 16) | (c ^ FAR) as u64);
+    const LOW: u64 = 0x0001_0001_0001_0001;
+    x.wrapping_sub(LOW) & !x & (LOW << 15) != 0
+}
+
+/// Decodes into `buf` the entries from the cursor on, up to the row's end or the buffer's, keeping those
+/// whose first code's bit is set in `mask` (all of them without one): how many. Four near entries at a
+/// time where there are four, one at a time around a far one.
+#[inline(never)]
+fn decode(codes: &[u16], mask: Option<&[u64]>, cursor: &mut Cursor, buf: &mut RowBuf) -> usize {
+    let codes = &codes[..cursor.end];
+    let end = codes.len();
+    let (mut next, mut prev, mut n) = (cursor.next, cursor.prev, 0);
+    match mask {
+        None => loop {
+            for c in codes[next..].chunks_exact(4).take((ROW_BUF - n) / 4) {
+                let c = [c[0], c[1], c[2], c[3]];
+                if any_far(c) {
+                    break;
+                }
+                let j = near_four(c, prev);
+                if let Some(out) = buf.0.get_mut(n..n + 4) {
+                    out.copy_from_slice(&j);
+                }
+                (prev, next, n) = (j[3], next + 4, n + 4);
+            }
+            if next >= end || n >= ROW_BUF {
+                break;
+            }
+            (prev, next) = decode_one(codes, next, prev);
+            buf.0[n] = prev;
+            n += 1;
+        },
+        Some(mask) => loop {
+            for c in codes[next..].chunks_exact(4).take((ROW_BUF - n) / 4) {
+                let c = [c[0], c[1], c[2], c[3]];
+                if any_far(c) {
+                    break;
+                }
+                // the four codes' bits (the next word's too where they run into it: it exists, as the
+                // codes do)
+                let (w, shift) = (next / 64, next % 64);
+                let mut bits = mask[w] >> shift;
+                if shift > 60 {
+                    bits |= mask[w + 1] << (64 - shift);
+                }
+                let j = near_four(c, prev);
+                // (each written whether marked or not: no branch on the bits)
+                if let Some(out) = buf.0.get_mut(n..n + 4) {
+                    // (m ≤ 3 where it is written to: the mask only spares the bounds check)
+                    let mut m = 0;
+                    for (k, &jk) in j.iter().enumerate() {
+                        out[m & 3] = jk;
+                        m += ((bits >> k) & 1) as usize;
+                    }
+                    n += m;
+                }
+                (prev, next) = (j[3], next + 4);
+            }
+            if next >= end || n >= ROW_BUF {
+                break;
+            }
+            let bit = (mask[next / 64] >> (next % 64)) & 1;
+            (prev, next) = decode_one(codes, next, prev);
+            buf.0[n] = prev;
+            n += bit as usize;
+        },
+    }
+    (cursor.next, cursor.prev) = (next, prev);
+    n
 }
 
 impl Rows for &NeighbourList {
@@ -159,11 +305,15 @@ impl Rows for &NeighbourList {
     }
 
     #[inline(always)]
-    fn next_chunk<'b>(self, cursor: &mut Cursor, _: &'b mut RowBuf) -> Option<&'b [u32]>
+    fn next_chunk<'b>(self, cursor: &mut Cursor, buf: &'b mut RowBuf) -> Option<&'b [u32]>
     where
         Self: 'b,
     {
-        (cursor.next < cursor.end).then(|| cursor.rest(&self.indices))
+        if cursor.next >= cursor.end {
+            return None;
+        }
+        let n = decode(&self.codes, None, cursor, buf);
+        Some(&buf.0[..n])
     }
 }
 
@@ -172,16 +322,21 @@ impl Rows for &NeighbourList {
 /// listed pair is. Rows keep the built lists' order.
 #[derive(Debug, Clone, Copy)]
 pub struct Exact<'a> {
-    offsets: &'a [usize],
-    indices: &'a [u32],
-    /// Bit k of word k / 64 marks `indices[k]`; none: every index is marked.
+    list: &'a NeighbourList,
+    /// Whether there are rows (none before a refinement of lists with a skin).
+    rows: bool,
+    /// The bit of entry k is bit c % 64 of word c / 64, c its first code; none: every entry is marked.
     mask: Option<&'a [u64]>,
 }
 
 impl<'a> Exact<'a> {
     /// Number of query particles.
     pub fn len(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        if self.rows {
+            self.list.len()
+        } else {
+            0
+        }
     }
 
     /// Whether there are no query particles.
@@ -200,45 +355,10 @@ impl<'a> Exact<'a> {
         out
     }
 
-    /// Decodes into `buf` the marked entries of the words from entry `next` on, up to `end`, until fewer
-    /// than 64 slots are left: how many, and the entry to go on from.
-    #[inline(never)]
-    fn decode(
-        &self,
-        mask: &[u64],
-        mut next: usize,
-        end: usize,
-        buf: &mut RowBuf,
-    ) -> (usize, usize) {
-        let mut n = 0;
-        while next < end && n <= ROW_BUF - 64 {
-            let w = next / 64;
-            let stop = (w * 64 + 64).min(end);
-            // the word's bits of this row only
-            let mut word = mask[w] & (!0u64 << (next % 64));
-            if stop - w * 64 < 64 {
-                word &= (1u64 << (stop - w * 64)) - 1;
-            }
-            let entries = &self.indices[w * 64..stop];
-            while word != 0 {
-                let k = word.trailing_zeros() as usize;
-                word &= word - 1;
-                // (n < ROW_BUF: at most 64 are added to n ≤ ROW_BUF − 64)
-                buf.0[n % ROW_BUF] = entries[k];
-                n += 1;
-            }
-            next = stop;
-        }
-        (n, next)
-    }
-
-    /// Word `w` of the mask, cut to the entries before `end`.
+    /// Word `w` of the mask, cut to the codes before `end` (the codes after an entry's first have no bit).
     #[inline(always)]
-    fn word_at(&self, w: usize, end: usize) -> u64 {
-        let word = match self.mask {
-            Some(mask) => mask[w],
-            None => !0,
-        };
+    fn word_at(mask: &[u64], w: usize, end: usize) -> u64 {
+        let word = mask[w];
         let left = end - w * 64;
         if left >= 64 {
             word
@@ -249,14 +369,15 @@ impl<'a> Exact<'a> {
 
     /// Number of neighbours of `i`.
     pub fn count(&self, i: usize) -> usize {
-        let (start, end) = (self.offsets[i], self.offsets[i + 1]);
         match self.mask {
-            None => end - start,
-            Some(_) => {
+            None if self.rows => self.list.count(i),
+            None => panic!("no exact lists before a refinement"),
+            Some(mask) => {
+                let (start, end) = (self.list.offsets[i], self.list.offsets[i + 1]);
                 let (first, last) = (start / 64, end.div_ceil(64));
                 let mut c = 0;
                 for w in first..last {
-                    let mut word = self.word_at(w, end);
+                    let mut word = Self::word_at(mask, w, end);
                     if w == first {
                         word &= !0u64 << (start % 64);
                     }
@@ -269,12 +390,15 @@ impl<'a> Exact<'a> {
 
     /// Total number of (directed) pairs.
     pub fn pairs(&self) -> usize {
-        let n = self.indices.len();
-        match self.mask {
-            None => n,
-            Some(_) => (0..n.div_ceil(64))
-                .map(|w| self.word_at(w, n).count_ones() as usize)
-                .sum(),
+        match (self.rows, self.mask) {
+            (false, _) => 0,
+            (true, None) => self.list.pairs(),
+            (true, Some(mask)) => {
+                let n = self.list.codes.len();
+                (0..n.div_ceil(64))
+                    .map(|w| Self::word_at(mask, w, n).count_ones() as usize)
+                    .sum()
+            }
         }
     }
 }
@@ -282,7 +406,8 @@ impl<'a> Exact<'a> {
 impl Rows for Exact<'_> {
     #[inline(always)]
     fn start(self, i: usize) -> Cursor {
-        Cursor::of(self.offsets, i)
+        let offsets: &[usize] = if self.rows { &self.list.offsets } else { &[] };
+        Cursor::of(offsets, i)
     }
 
     #[inline(always)]
@@ -293,14 +418,8 @@ impl Rows for Exact<'_> {
         if cursor.next >= cursor.end {
             return None;
         }
-        Some(match self.mask {
-            None => cursor.rest(self.indices),
-            Some(mask) => {
-                let n;
-                (n, cursor.next) = self.decode(mask, cursor.next, cursor.end, buf);
-                &buf.0[..n]
-            }
-        })
+        let n = decode(&self.list.codes, self.mask, cursor, buf);
+        Some(&buf.0[..n])
     }
 }
 
@@ -313,11 +432,20 @@ const MASK_RUN: usize = 256;
 /// scratch then holds the lists of one wave of blocks, not a second copy of all of them.
 const WAVE: usize = 32;
 
-/// Fills `out` with the lists of `n_query` particles, `fill(i, buf)` appending the neighbours of i: in parallel
-/// over blocks of particles, each block into its own reused buffer, a wave of blocks at a time, each wave
-/// appended in block order (so the lists do not depend on the number of threads).
+/// One block's share of a build: the row being filled and the block's coded rows.
+#[derive(Debug, Default)]
+struct BlockRows {
+    row: Vec<u32>,
+    codes: Vec<u16>,
+    pairs: usize,
+}
+
+/// Fills `out` with the lists of `n_query` particles, `fill(i, row)` appending the neighbours of i to an
+/// empty `row`: in parallel over blocks of particles, each block coding its rows into its own reused buffer,
+/// a wave of blocks at a time, each wave appended in block order (so the lists do not depend on the number
+/// of threads).
 fn gather<F>(
-    scratch: &mut Vec<Vec<u32>>,
+    scratch: &mut Vec<BlockRows>,
     counts: &mut Vec<usize>,
     n_query: usize,
     out: &mut NeighbourList,
@@ -327,13 +455,14 @@ fn gather<F>(
 {
     let n_blocks = n_query.div_ceil(BLOCK);
     let wave = WAVE.max(4 * rayon::current_num_threads()).min(n_blocks);
-    scratch.resize_with(wave.max(scratch.len()), Vec::new);
+    scratch.resize_with(wave.max(scratch.len()), BlockRows::default);
     counts.clear();
     counts.resize((wave * BLOCK).min(n_query), 0);
     out.offsets.clear();
     out.offsets.reserve(n_query + 1);
     out.offsets.push(0);
-    out.indices.clear();
+    out.codes.clear();
+    out.pairs = 0;
     // the waves run inside the pool: a parallel loop started from outside it queues its work through
     // rayon's injector, which allocates a block every few dozen loops
     rayon::scope(|_| {
@@ -346,21 +475,26 @@ fn gather<F>(
                 .par_iter_mut()
                 .zip(counts[..last - first].par_chunks_mut(BLOCK))
                 .enumerate()
-                .for_each(|(b, (buf, cnt))| {
-                    buf.clear();
+                .for_each(|(b, (block, cnt))| {
+                    block.codes.clear();
+                    block.pairs = 0;
                     let start = (first_block + b) * BLOCK;
                     for (k, c) in cnt.iter_mut().enumerate() {
-                        let before = buf.len();
-                        fill(start + k, buf);
-                        *c = buf.len() - before;
+                        block.row.clear();
+                        fill(start + k, &mut block.row);
+                        let before = block.codes.len();
+                        encode(start + k, &block.row, &mut block.codes);
+                        *c = block.codes.len() - before;
+                        block.pairs += block.row.len();
                     }
                 });
             for &c in &counts[..last - first] {
                 total += c;
                 out.offsets.push(total);
             }
-            for buf in &scratch[..blocks] {
-                out.indices.extend_from_slice(buf);
+            for block in &scratch[..blocks] {
+                out.codes.extend_from_slice(&block.codes);
+                out.pairs += block.pairs;
             }
         }
     });
@@ -438,7 +572,7 @@ pub struct CellList<const D: usize> {
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
     counts: Vec<usize>,
-    scratch: Vec<Vec<u32>>,
+    scratch: Vec<BlockRows>,
     /// The neighbour lists of the last build: the exact lists without a skin, the Verlet lists with one.
     pub list: NeighbourList,
     /// With a skin, the bits of the pairs in `list` within the support at the last refinement (see
@@ -502,43 +636,39 @@ impl<const D: usize> CellList<D> {
     /// [`Self::refine`] found within the support (no rows before a refinement or after
     /// [`Self::free_exact_lists`]).
     pub fn exact(&self) -> Exact<'_> {
-        match (self.built_verlet, self.refined) {
-            (false, _) => Exact {
-                offsets: &self.list.offsets,
-                indices: &self.list.indices,
-                mask: None,
-            },
-            (true, true) => Exact {
-                offsets: &self.list.offsets,
-                indices: &self.list.indices,
-                mask: Some(&self.mask),
-            },
-            (true, false) => Exact {
-                offsets: &[],
-                indices: &[],
-                mask: None,
-            },
+        let (rows, mask) = match (self.built_verlet, self.refined) {
+            (false, _) => (true, None),
+            (true, true) => (true, Some(&self.mask[..])),
+            (true, false) => (false, None),
+        };
+        Exact {
+            list: &self.list,
+            rows,
+            mask,
         }
     }
 
     /// Reserves room for `n` particles with about `nnei` neighbours each (at most 1024 each: it is a hint,
     /// the lists grow as needed, and a mistyped NNEI must not reserve all memory).
     pub fn reserve(&mut self, n: usize, nnei: usize) {
-        self.list.indices.reserve(n.saturating_mul(nnei.min(1024)));
+        self.list.codes.reserve(n.saturating_mul(nnei.min(1024)));
     }
 
     /// Heap bytes used: by the neighbour lists (the built lists and the exact lists' bits), and by the
     /// search (cells, the cell order, per-block scratch).
     pub fn heap_bytes(&self) -> (usize, usize) {
         use crate::memory::used;
-        let list = |l: &NeighbourList| used(&l.offsets) + used(&l.indices);
-        let lists = list(&self.list) + used(&self.mask);
+        let lists = self.list.heap_bytes() + used(&self.mask);
         let search = used(&self.cell_of)
             + used(&self.cell_start)
             + used(&self.sorted)
             + used(&self.counts)
             + used(&self.scratch)
-            + self.scratch.iter().map(used).sum::<usize>();
+            + self
+                .scratch
+                .iter()
+                .map(|b| used(&b.row) + used(&b.codes))
+                .sum::<usize>();
         (lists, search)
     }
 
@@ -609,30 +739,38 @@ impl<const D: usize> CellList<D> {
         let within = Within::new(support, interacts);
         let list = &self.list;
         let n_query = list.len();
-        let entries = list.indices.len();
+        let codes = &list.codes[..];
         let mut mask = std::mem::take(&mut self.mask);
         mask.clear();
-        mask.resize(entries.div_ceil(64), 0);
-        // in parallel over runs of words, each of which finds the particle of its first entry: every
-        // word is written by one task, whatever rows it spans
+        mask.resize(codes.len().div_ceil(64), 0);
+        // in parallel over runs of words, each of which finds the particle of its first code: every word is
+        // written by one task, whatever rows it spans
         mask.par_chunks_mut(MASK_RUN)
             .enumerate()
             .for_each(|(run, words)| {
                 // (cut to one length: one bounds check on a candidate serves the three arrays)
                 let (h, within) = (&h[..x.len()], within.cut(x.len()));
                 let first = run * MASK_RUN * 64;
-                let last = (first + words.len() * 64).min(entries);
-                // the row holding entry `first`: the last i with offsets[i] ≤ first
+                let last = (first + words.len() * 64).min(codes.len());
+                // the row holding code `first`: the last i with offsets[i] ≤ first
                 let mut i = list.offsets[..n_query].partition_point(|&o| o <= first) - 1;
-                let mut k = first;
-                while k < last {
-                    let end = list.offsets[i + 1].min(last);
+                // (the row is decoded from its start; its entries before `first` are the run before's)
+                let mut next = list.offsets[i];
+                while next < last {
+                    let end = list.offsets[i + 1];
                     let (xi, hi) = (x[i], h[i]);
-                    for (e, &j) in (k..end).zip(&list.indices[k..end]) {
-                        let near = within.test((x, h), &xi, hi, j as usize).2;
-                        words[(e - first) / 64] |= (near as u64) << (e % 64);
+                    let mut prev = i as u32;
+                    while next < end {
+                        let at = next;
+                        (prev, next) = decode_one(codes, next, prev);
+                        if at >= last {
+                            break;
+                        }
+                        if at >= first {
+                            let near = within.test((x, h), &xi, hi, prev as usize).2;
+                            words[(at - first) / 64] |= (near as u64) << (at % 64);
+                        }
                     }
-                    k = end;
                     i += 1;
                 }
             });
@@ -865,6 +1003,11 @@ mod tests {
         }
     }
 
+    /// The rows of `list`, decoded.
+    fn rows_of(list: &NeighbourList) -> Vec<Vec<u32>> {
+        (0..list.len()).map(|i| list.of(i)).collect()
+    }
+
     /// The lists joined wave by wave equal the lists appended one particle after another, for sizes of one
     /// partial block up to several waves with a partial last block, and reused scratch of another size.
     #[test]
@@ -886,16 +1029,53 @@ mod tests {
         ] {
             let mut out = NeighbourList::default();
             gather(&mut scratch, &mut counts, n, &mut out, fill);
-            let mut expected = NeighbourList {
-                offsets: vec![0],
-                indices: Vec::new(),
-            };
-            for i in 0..n {
-                fill(i, &mut expected.indices);
-                expected.offsets.push(expected.indices.len());
+            let expected: Vec<Vec<u32>> = (0..n)
+                .map(|i| {
+                    let mut row = Vec::new();
+                    fill(i, &mut row);
+                    row
+                })
+                .collect();
+            assert_eq!(out.len(), n);
+            assert_eq!(rows_of(&out), expected, "{n} particles");
+            assert_eq!(out.pairs(), expected.iter().map(Vec::len).sum::<usize>());
+            for (i, row) in expected.iter().enumerate() {
+                assert_eq!(out.count(i), row.len(), "{n} particles, row {i}");
             }
-            assert_eq!(out.offsets, expected.offsets, "{n} particles");
-            assert_eq!(out.indices, expected.indices, "{n} particles");
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Any indices come back as they went in: differences of every size either way, indices whose
+        /// halves look like the code of a far index, the largest indices, rows longer than a buffer.
+        #[test]
+        fn coded_rows_decode_to_their_indices(
+            rows in proptest::collection::vec(
+                proptest::collection::vec(
+                    prop_oneof![
+                        0u32..70_000,
+                        any::<u32>(),
+                        Just(0x8000u32),
+                        Just(0x8000_8000u32),
+                        Just(u32::MAX),
+                    ],
+                    0..300,
+                ),
+                1..40,
+            )
+        ) {
+            let mut scratch = Vec::new();
+            let mut counts = Vec::new();
+            let mut out = NeighbourList::default();
+            gather(&mut scratch, &mut counts, rows.len(), &mut out, |i, buf| {
+                buf.extend_from_slice(&rows[i]);
+            });
+            prop_assert_eq!(rows_of(&out), rows.clone());
+            for (i, row) in rows.iter().enumerate() {
+                prop_assert_eq!(out.count(i), row.len());
+            }
+            prop_assert_eq!(out.pairs(), rows.iter().map(Vec::len).sum::<usize>());
         }
     }
 
@@ -929,7 +1109,7 @@ mod tests {
                     assert!(out[s + 1] - out[s] >= min_size || out[s + 1] == n);
                 }
                 for i in 0..n {
-                    for &j in cl.list.of(i) {
+                    for j in cl.list.of(i) {
                         let j = j as usize;
                         if j > i && j < n {
                             let (si, sj) = (slab_of(i), slab_of(j));
@@ -1120,6 +1300,69 @@ mod tests {
             assert_eq!(exact.count(i), got.len());
         }
         assert_eq!(exact.pairs(), cl.list.pairs());
+    }
+
+    /// Particles numbered in no spatial order list neighbours tens of thousands of indices away (coded in
+    /// full): the exact rows are still the Verlet rows filtered in order, across the refinement's runs.
+    #[test]
+    fn exact_rows_of_far_indices_are_the_verlet_rows_filtered_in_order() {
+        let (side, mut s) = (300, 17);
+        let n = side * side;
+        // the lattice sites shuffled: neighbours in space are far apart in index
+        let mut sites: Vec<usize> = (0..n).collect();
+        for k in (1..n).rev() {
+            sites.swap(k, (lcg(&mut s) * (k + 1) as f64) as usize);
+        }
+        let x: Vec<Vector<2>> = sites
+            .iter()
+            .map(|&site| {
+                Vector::<2>::new(
+                    (site % side) as f64 + 0.2 * lcg(&mut s),
+                    (site / side) as f64 + 0.2 * lcg(&mut s),
+                )
+            })
+            .collect();
+        let h = vec![1.2; n];
+        let interacts: Vec<bool> = (0..n).map(|j| j % 13 != 4).collect();
+        for half in [false, true] {
+            let mut cl = CellList::<2>::new();
+            cl.set_skin(0.3);
+            cl.set_half(half);
+            cl.build_all(&x, &h, 2.0, n);
+            let moved: Vec<Vector<2>> = x
+                .iter()
+                .map(|p| p + Vector::<2>::new(lcg(&mut s) - 0.5, lcg(&mut s) - 0.5) * 0.1)
+                .collect();
+            cl.refine(&moved, &h, 2.0, &interacts);
+            let verlet = cl.candidates().expect("lists with a skin");
+            assert!(
+                verlet.codes.len() > verlet.pairs() + verlet.pairs() / 4,
+                "many indices are coded in full"
+            );
+            assert!(verlet.codes.len() > 8 * MASK_RUN * 64);
+            let (exact, within) = (cl.exact(), Within::new(2.0, &interacts));
+            let mut total = 0;
+            for i in 0..n {
+                let want: Vec<u32> = verlet
+                    .of(i)
+                    .into_iter()
+                    .filter(|&j| within.test((&moved, &h), &moved[i], h[i], j as usize).2)
+                    .collect();
+                assert_eq!(exact.of(i), want, "half {half}, particle {i}");
+                assert_eq!(exact.count(i), want.len());
+                total += want.len();
+                if i % 997 == 0 {
+                    let mut all = verlet.of(i);
+                    all.sort_unstable();
+                    let listed: Vec<u32> = brute_force_with_skin(&x, &h, 2.0, 0.3, i)
+                        .into_iter()
+                        .filter(|&j| !half || j as usize > i)
+                        .collect();
+                    assert_eq!(all, listed, "half {half}, particle {i}");
+                }
+            }
+            assert_eq!(exact.pairs(), total);
+        }
     }
 
     /// A row with more neighbours than a [`RowBuf`] holds comes in several pieces, which join to the row.

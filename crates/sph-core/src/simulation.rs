@@ -656,6 +656,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
         let p = FluidArrays::of(self.p, self.inv);
         let within = if TESTS { within.cut(p.x.len()) } else { within };
         let (form, visc, n) = (self.form, self.visc, self.n);
+        let mut buf = RowBuf::default();
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = FluidSide::of(&p, i);
             let (mi, rhoi, ci) = (p.mass[i], p.rho[i], p.c[i]);
@@ -665,65 +666,68 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
             let mut div_v = 0.0;
             let mut mu_max: f64 = 0.0;
             let mut count = 0;
-            for &j in self.list.of(i) {
-                let j = j as usize;
-                let geometry = if TESTS {
-                    let (d, r2, within) = within.test((p.x, p.h), &me.x, me.h, j);
-                    if !within {
-                        continue;
-                    }
-                    Some((-d, r2))
-                } else {
-                    None
-                };
-                count += 1;
-                let t = fluid_pair::<K, D>(form, &me, &p, j, geometry);
-                // the pressure scalar, the same for both particles (each times the other's mass)
-                let sp = t.qi * t.fi + t.qj * t.fj;
-                let (mut visc_term, mut mu) = (0.0, 0.0);
-                if t.vr < 0.0 {
-                    let (pi, m) = visc.pi(
-                        t.vr,
-                        t.r2,
-                        t.h_bar,
-                        0.5 * (ci + p.c[j]),
-                        0.5 * (rhoi + p.rho[j]),
-                    );
-                    visc_term = 0.5 * (t.fi + t.fj) * pi;
-                    mu = m.abs();
-                }
-                mu_max = larger(mu_max, mu);
-                // a ghost is one-sided, with the rigid wall's rule
-                let pulls_to_wall = self.walls
-                    && j >= n
-                    && self.ghost_wall[j - n].is_some_and(|w| sp * t.xij.dot(&w) < 0.0);
-                let mut scale = 0.0;
-                if !pulls_to_wall {
-                    scale = sp * t.mj;
-                    de -= t.mj * t.qi * t.fi * t.vr;
-                }
-                drho += match form {
-                    Iform::Fluid => rhoi * t.mj * t.inv_rhoj * (t.fi * t.vr),
-                    _ => t.mj * (t.fi * t.vr),
-                };
-                div_v -= t.mj * t.inv_rhoj * (t.fi * t.vr);
-                scale -= visc_term * t.mj;
-                de += 0.5 * t.mj * visc_term * t.vr;
-                a += t.xij * scale;
-                if j < n {
-                    // j sees xⱼᵢ = −xᵢⱼ and the same vᵢⱼ · xᵢⱼ
-                    let inv_rhoi = me.inv_rho;
-                    let rj = &mut rates[j - base];
-                    let scale_j = sp * mi - visc_term * mi;
-                    rj.a -= t.xij * scale_j;
-                    rj.de += 0.5 * mi * visc_term * t.vr - mi * t.qj * t.fj * t.vr;
-                    rj.drho += match form {
-                        Iform::Fluid => p.rho[j] * mi * inv_rhoi * (t.fj * t.vr),
-                        _ => mi * (t.fj * t.vr),
+            let mut cursor = self.list.start(i);
+            while let Some(row) = self.list.next_chunk(&mut cursor, &mut buf) {
+                for &j in row {
+                    let j = j as usize;
+                    let geometry = if TESTS {
+                        let (d, r2, within) = within.test((p.x, p.h), &me.x, me.h, j);
+                        if !within {
+                            continue;
+                        }
+                        Some((-d, r2))
+                    } else {
+                        None
                     };
-                    rj.div_v -= mi * inv_rhoi * (t.fj * t.vr);
-                    rj.mu_max = larger(rj.mu_max, mu);
-                    counts[j - base] += 1;
+                    count += 1;
+                    let t = fluid_pair::<K, D>(form, &me, &p, j, geometry);
+                    // the pressure scalar, the same for both particles (each times the other's mass)
+                    let sp = t.qi * t.fi + t.qj * t.fj;
+                    let (mut visc_term, mut mu) = (0.0, 0.0);
+                    if t.vr < 0.0 {
+                        let (pi, m) = visc.pi(
+                            t.vr,
+                            t.r2,
+                            t.h_bar,
+                            0.5 * (ci + p.c[j]),
+                            0.5 * (rhoi + p.rho[j]),
+                        );
+                        visc_term = 0.5 * (t.fi + t.fj) * pi;
+                        mu = m.abs();
+                    }
+                    mu_max = larger(mu_max, mu);
+                    // a ghost is one-sided, with the rigid wall's rule
+                    let pulls_to_wall = self.walls
+                        && j >= n
+                        && self.ghost_wall[j - n].is_some_and(|w| sp * t.xij.dot(&w) < 0.0);
+                    let mut scale = 0.0;
+                    if !pulls_to_wall {
+                        scale = sp * t.mj;
+                        de -= t.mj * t.qi * t.fi * t.vr;
+                    }
+                    drho += match form {
+                        Iform::Fluid => rhoi * t.mj * t.inv_rhoj * (t.fi * t.vr),
+                        _ => t.mj * (t.fi * t.vr),
+                    };
+                    div_v -= t.mj * t.inv_rhoj * (t.fi * t.vr);
+                    scale -= visc_term * t.mj;
+                    de += 0.5 * t.mj * visc_term * t.vr;
+                    a += t.xij * scale;
+                    if j < n {
+                        // j sees xⱼᵢ = −xᵢⱼ and the same vᵢⱼ · xᵢⱼ
+                        let inv_rhoi = me.inv_rho;
+                        let rj = &mut rates[j - base];
+                        let scale_j = sp * mi - visc_term * mi;
+                        rj.a -= t.xij * scale_j;
+                        rj.de += 0.5 * mi * visc_term * t.vr - mi * t.qj * t.fj * t.vr;
+                        rj.drho += match form {
+                            Iform::Fluid => p.rho[j] * mi * inv_rhoi * (t.fj * t.vr),
+                            _ => mi * (t.fj * t.vr),
+                        };
+                        rj.div_v -= mi * inv_rhoi * (t.fj * t.vr);
+                        rj.mu_max = larger(rj.mu_max, mu);
+                        counts[j - base] += 1;
+                    }
                 }
             }
             rates[i - base].accumulate(&Rate {
@@ -1516,16 +1520,20 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.cells.set_half(true);
         let p = &self.model.particles;
         self.cells.build_all(&p.x, &p.h, K::SUPPORT, self.n_real);
+        let (list, mut buf) = (&self.cells.list, RowBuf::default());
         for i in 0..self.n_real {
-            for &j in self.cells.list.of(i) {
-                let j = j as usize;
-                let r = (p.x[i] - p.x[j]).norm();
-                if r < 1e-6 * 0.5 * (p.h[i] + p.h[j]) {
-                    return Err(CoreError::Coincident {
-                        a: p.id[i],
-                        b: p.id[j],
-                        distance: r,
-                    });
+            let mut cursor = list.start(i);
+            while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
+                for &j in row {
+                    let j = j as usize;
+                    let r = (p.x[i] - p.x[j]).norm();
+                    if r < 1e-6 * 0.5 * (p.h[i] + p.h[j]) {
+                        return Err(CoreError::Coincident {
+                            a: p.id[i],
+                            b: p.id[j],
+                            distance: r,
+                        });
+                    }
                 }
             }
         }
@@ -3325,8 +3333,8 @@ mod tests {
         let m = gas.memory();
         assert!(gas.n_ghosts() > 0);
         assert_eq!(m.of("particles"), all(&gas) * per_particle);
-        // (the lists hold each pair once or twice, besides the Verlet lists)
-        assert!(m.of("neighbour lists") >= 4 * gas.pairs() / 2);
+        // (the lists hold each pair once or twice, in 16 bits at least, besides the Verlet lists)
+        assert!(m.of("neighbour lists") >= 2 * gas.pairs() / 2);
         assert_eq!(m.of("stress rates") + m.of("gradients"), 0);
         assert!(m.total() > m.of("particles") + m.of("neighbour lists"));
         // the artificial stress Rᵢ and the initial spacings, no Cᵢ; the real particles' averaged pressure and

@@ -121,7 +121,7 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
         let h = vec![radius; n];
         cells.build_all(&x, &h, 1.0, n);
         for i in 0..n {
-            for &j in cells.list.of(i) {
+            for j in cells.list.of(i) {
                 let r = (x[i] - x[j as usize]).norm();
                 nn[i] = nn[i].min(r);
             }
@@ -215,7 +215,7 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
         nb[2] = nb[2].max(c);
         let mut s = vol[i] * CubicSpline::w(0.0, h[i], D);
         let mut moment = Vector::<D>::zeros();
-        for &j in list {
+        for &j in &list {
             let j = j as usize;
             let d = x[j] - x[i];
             let w = vol[j] * CubicSpline::w(d.norm(), h[i], D);
