@@ -236,10 +236,9 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     art: Vec<Tensor<D>>,
     /// Initial particle spacing Δp = h₀ / CSLH of every particle (ghosts included), for the artificial stress.
     spacing: Vec<f64>,
-    /// The kernel-averaged pressure p̄ of every real particle and its weight Σⱼ Vⱼ Wᵢⱼ, for the artificial
-    /// stress (empty without one; see [`Self::smoothed_pressure`]).
+    /// The kernel-averaged pressure p̄ of every real particle, for the artificial stress (empty without one;
+    /// see [`Self::smoothed_pressure`]).
     p_bar: Vec<f64>,
-    p_bar_weight: Vec<f64>,
     /// Whether any part is a solid / has artificial stress / the form is renormalised.
     solid: bool,
     artificial: bool,
@@ -270,7 +269,8 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// order and the in-place permutation's scratch.
     order: Vec<usize>,
     permuted: Vec<bool>,
-    /// Reused output of the summation density.
+    /// Reused scratch, empty in meaning between evaluations: the summation density's output, or the smoothed
+    /// pressure's weights Σⱼ Vⱼ Wᵢⱼ.
     summed: Vec<f64>,
     /// The inverses the pair loops read.
     inv: Inverses,
@@ -1274,7 +1274,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             art: Vec::new(),
             spacing: Vec::new(),
             p_bar: Vec::new(),
-            p_bar_weight: Vec::new(),
             solid: false,
             artificial: false,
             fallbacks: 0,
@@ -1453,11 +1452,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ("stress rates", used(&self.stress_rates)),
             (
                 "gradients",
-                used(&self.corr)
-                    + used(&self.art)
-                    + used(&self.spacing)
-                    + used(&self.p_bar)
-                    + used(&self.p_bar_weight),
+                used(&self.corr) + used(&self.art) + used(&self.spacing) + used(&self.p_bar),
             ),
             (
                 "pair inputs",
@@ -2707,7 +2702,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let (inv, list) = (&self.inv, self.cells.exact());
         let inv_rho = &inv.rho;
         let mut num = std::mem::take(&mut self.p_bar);
-        let mut den = std::mem::take(&mut self.p_bar_weight);
+        // (the weights in the summation density's scratch, which holds nothing between evaluations)
+        let mut den = std::mem::take(&mut self.summed);
         let self_weight = |i: usize| p.mass[i] * inv_rho[i] * K::w(0.0, p.h[i], D);
         num.clear();
         num.extend((0..n).map(|i| self_weight(i) * p.p[i]));
@@ -2768,7 +2764,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             *a /= b;
         }
         self.p_bar = num;
-        self.p_bar_weight = den;
+        self.summed = den;
     }
 
     /// ρᵢ = Σⱼ mⱼ W(|xᵢ − xⱼ|, hᵢ) including i itself; then the EOS again, and the ghosts copy their sources.
@@ -3337,8 +3333,8 @@ mod tests {
         assert!(m.of("neighbour lists") >= 2 * gas.pairs() / 2);
         assert_eq!(m.of("stress rates") + m.of("gradients"), 0);
         assert!(m.total() > m.of("particles") + m.of("neighbour lists"));
-        // the artificial stress Rᵢ and the initial spacings, no Cᵢ; the real particles' averaged pressure and
-        // its weight
+        // the artificial stress Rᵢ and the initial spacings, no Cᵢ; the real particles' averaged pressure (its
+        // weights in the summation density's scratch, counted with the pair inputs)
         let solid = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Solid);
         // a kinematically hardening solid carries S and α, each packed
         assert_eq!(
@@ -3353,14 +3349,14 @@ mod tests {
         );
         assert_eq!(
             solid.memory().of("gradients"),
-            all(&solid) * (tensor + 8) + solid.n_particles() * 16
+            all(&solid) * (tensor + 8) + solid.n_particles() * 8
         );
         // Cᵢ too
         let mut renormalised = colliding_blocks_at::<2>(Iform::FluidRenormalised, 1.0, Fill::Solid);
         renormalised.step().expect("step");
         assert_eq!(
             renormalised.memory().of("gradients"),
-            all(&renormalised) * (2 * tensor + 8) + renormalised.n_particles() * 16
+            all(&renormalised) * (2 * tensor + 8) + renormalised.n_particles() * 8
         );
     }
 
