@@ -10,7 +10,11 @@
 //! vⁿ⁺¹ = v½ + dt/2 aⁿ⁺¹,  ρⁿ⁺¹ = ρ½ + dt/2 ρ̇ⁿ⁺¹,  eⁿ⁺¹ = e½ + dt/2 ėⁿ⁺¹
 //! ```
 //!
-//! one force evaluation per step, second order, time-reversible for pressure forces. The time step is the
+//! one force evaluation per step, second order, time-reversible for pressure forces. The half-step v½, ρ½
+//! and e½ are not stored: the start of the step is kept anyway (a failed step is rolled back to it), and
+//! since the prediction adds the same dt/2 × old rates twice, v½ = (vⁿ + predicted vⁿ⁺¹)/2 (equal to
+//! round-off; likewise ρ½ and e½). Only a particle that a rigid wall reflected in the prediction keeps its
+//! reflected v½. The time step is the
 //! CFL condition of LS-DYNA with Monaghan's viscous correction and a force criterion:
 //! `dt = TSSFAC · minᵢ min( hᵢ / (cᵢ + |vᵢ| + 0.6 (α cᵢ + β max|μᵢⱼ|)), √(hᵢ/|aᵢ|) )`.
 //!
@@ -253,9 +257,9 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     damages: bool,
     dalpha: SymTensors<D>,
     alpha_half: SymTensors<D>,
-    v_half: Vec<Vector<D>>,
-    rho_half: Vec<f64>,
-    e_half: Vec<f64>,
+    /// The particles a rigid wall reflected in the current step, in order, with their reflected half-step
+    /// velocities.
+    reflected: Vec<(usize, Vector<D>)>,
     saved: Saved<D>,
     time: f64,
     step: u64,
@@ -1283,9 +1287,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             damages: false,
             dalpha: SymTensors::new(),
             alpha_half: SymTensors::new(),
-            v_half: vec![Vector::<D>::zeros(); n],
-            rho_half: vec![0.0; n],
-            e_half: vec![0.0; n],
+            reflected: Vec::new(),
             saved: Saved {
                 time: 0.0,
                 x: Vec::new(),
@@ -1426,7 +1428,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     /// The heap bytes the simulation's buffers use (their lengths), by group: the particles (reals and
     /// ghosts), the neighbour lists, the neighbour search, the pair loops' rates and per-particle inputs, the
-    /// leapfrog's half-step state, the copy of the step's start state that a failed step is rolled back to,
+    /// leapfrog's half-step state (the solids' stresses, the reflected velocities), the copy of the step's start state that a failed step is rolled back to,
     /// the Verlet lists' reference positions, and the ghosts' bookkeeping.
     pub fn memory(&self) -> crate::memory::MemoryUse {
         use crate::memory::used;
@@ -1467,9 +1469,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 self.s_half.bytes()
                     + self.alpha_half.bytes()
                     + self.dalpha.bytes()
-                    + used(&self.v_half)
-                    + used(&self.rho_half)
-                    + used(&self.e_half),
+                    + used(&self.reflected),
             ),
             ("saved step", saved),
             ("list positions", used(&self.list_x) + used(&self.list_h)),
@@ -1620,20 +1620,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 (&h0[..n], &part[..n], &active[..n], &constraint[..n]);
             let (eps_p, temperature, failed) = (&eps_p[..n], &temperature[..n], &failed[..n]);
             let rates = &self.rates[..n];
-            let v_half = &mut self.v_half[..n];
-            let rho_half = &mut self.rho_half[..n];
-            let e_half = &mut self.e_half[..n];
             let parts = &self.model.parts;
             for i in 0..n {
                 if !active[i] {
                     continue;
                 }
                 let r = &rates[i];
-                v_half[i] = v[i] + r.a * (0.5 * dt);
-                constrain(&mut v_half[i], constraint[i]);
-                rho_half[i] = rho[i] + 0.5 * dt * r.drho;
-                e_half[i] = e[i] + 0.5 * dt * r.de;
-                x[i] += v_half[i] * dt;
+                // (the half-step velocity, density and energy are not kept: the corrector takes them as the
+                // means of the start's, kept for a rollback, and the predicted end's)
+                let mut v_half = v[i] + r.a * (0.5 * dt);
+                constrain(&mut v_half, constraint[i]);
+                let rho_half = rho[i] + 0.5 * dt * r.drho;
+                let e_half = e[i] + 0.5 * dt * r.de;
+                x[i] += v_half * dt;
                 let part = &parts[part[i]];
                 let section = &part.section;
                 let hs = HState {
@@ -1647,12 +1646,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 };
                 let h_new = section.law.advance(&hs, dt);
                 h[i] = h_new.clamp(section.hmin * h0[i], section.hmax * h0[i]);
-                v[i] = v_half[i] + r.a * (0.5 * dt);
+                v[i] = v_half + r.a * (0.5 * dt);
                 constrain(&mut v[i], constraint[i]);
                 if !summation {
-                    rho[i] = rho_half[i] + 0.5 * dt * r.drho;
+                    rho[i] = rho_half + 0.5 * dt * r.drho;
                 }
-                e[i] = e_half[i] + 0.5 * dt * r.de;
+                e[i] = e_half + 0.5 * dt * r.de;
                 let material = &part.material;
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];
@@ -1676,13 +1675,29 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     }
                 }
             }
-            // rigid walls: particles that crossed a plane are reflected back
-            for plane in &self.model.planes {
+            // rigid walls: particles that crossed a plane are reflected back, each plane in turn; the
+            // corrector cannot take a reflected half-step velocity from the start's, so it is kept
+            self.reflected.clear();
+            let planes = &self.model.planes;
+            if !planes.is_empty() {
+                let saved_v = &self.saved.v[..n];
                 for i in 0..n {
-                    if plane.distance(&x[i]) < 0.0 {
-                        x[i] = plane.reflect_point(&x[i]);
-                        v[i] = plane.reflect_vector(&v[i]);
-                        v_half[i] = plane.reflect_vector(&v_half[i]);
+                    let mut v_half = None;
+                    for plane in planes {
+                        if plane.distance(&x[i]) < 0.0 {
+                            x[i] = plane.reflect_point(&x[i]);
+                            v[i] = plane.reflect_vector(&v[i]);
+                            // (the predictor's, as it computed it from the same start)
+                            let vh = v_half.unwrap_or_else(|| {
+                                let mut vh = saved_v[i] + rates[i].a * (0.5 * dt);
+                                constrain(&mut vh, constraint[i]);
+                                vh
+                            });
+                            v_half = Some(plane.reflect_vector(&vh));
+                        }
+                    }
+                    if let Some(vh) = v_half {
+                        self.reflected.push((i, vh));
                     }
                 }
             }
@@ -1716,9 +1731,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let (eps_p, temperature) = (&mut eps_p[..n], &mut temperature[..n]);
             let (damage, failed) = (&mut damage[..n], &mut failed[..n]);
             let rates = &self.rates[..n];
-            let v_half = &self.v_half[..n];
-            let rho_half = &self.rho_half[..n];
-            let e_half = &self.e_half[..n];
+            let saved = &self.saved;
+            let (v0, rho0, e0) = (&saved.v[..n], &saved.rho[..n], &saved.e[..n]);
+            let mut reflected = self.reflected.iter().peekable();
             let parts = &self.model.parts;
             let maxvel = self.model.control.maxvel;
             let mut deactivated = false;
@@ -1727,12 +1742,23 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     continue;
                 }
                 let r = &rates[i];
-                v[i] = v_half[i] + r.a * (0.5 * dt);
+                // the half step's values, the means of the start's and the predicted end's (vₙ + Δt/2 aₙ =
+                // (vₙ + ṽₙ₊₁)/2 with ṽₙ₊₁ = vₙ + Δt aₙ), but where a wall reflected the particle
+                while reflected.next_if(|&&(k, _)| k < i).is_some() {}
+                let v_half = match reflected.next_if(|&&(k, _)| k == i) {
+                    Some(&(_, vh)) => vh,
+                    None => {
+                        let mut vh = (v0[i] + v[i]) * 0.5;
+                        constrain(&mut vh, constraint[i]);
+                        vh
+                    }
+                };
+                v[i] = v_half + r.a * (0.5 * dt);
                 constrain(&mut v[i], constraint[i]);
                 if !summation {
-                    rho[i] = rho_half[i] + 0.5 * dt * r.drho;
+                    rho[i] = 0.5 * (rho0[i] + rho[i]) + 0.5 * dt * r.drho;
                 }
-                e[i] = e_half[i] + 0.5 * dt * r.de;
+                e[i] = 0.5 * (e0[i] + e[i]) + 0.5 * dt * r.de;
                 let material = &parts[part[i]].material;
                 if material.is_solid() {
                     let sr = &self.stress_rates[i];

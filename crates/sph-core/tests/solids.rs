@@ -229,3 +229,47 @@ fn bar_impact(wall: bool) -> (f64, f64, Option<f64>, f64) {
     let mean = stresses.iter().sum::<f64>() / stresses.len() as f64;
     (mean, -rho * c * v0, left_at, t_contact)
 }
+
+/// A particle that crosses a rigid wall within a step is put back at its mirror image with its velocity
+/// mirrored too, whole: the half-step velocity the corrector starts from is the reflected one, not the
+/// mean of the start's and the reflected prediction (which would leave it no normal velocity). With no
+/// forces (the particles interact only from a time after the run) the velocity is mirrored to the bit,
+/// and stays so on the way out.
+#[test]
+fn a_particle_through_a_rigid_wall_comes_back_with_its_velocity_mirrored() {
+    let mut p = Particles::<2>::new();
+    p.push(1, 0, Vector::<2>::new(0.01, 0.3), 1e-3, 1000.0, 0.05);
+    p.v[0] = Vector::<2>::new(-1.0, 0.5);
+    p.push(2, 0, Vector::<2>::new(0.5, 0.3), 1e-3, 1000.0, 0.05);
+    p.v[1] = Vector::<2>::new(-1.0, 0.5);
+    let mut m = model(
+        p,
+        vec![part(1, elastic(1000.0, 1e-3, 0.3))],
+        Iform::Standard,
+    );
+    m.control.start = 1e9;
+    m.planes =
+        vec![
+            SymmetryPlane::<2>::rigid_wall(Vector::<2>::zeros(), Vector::<2>::new(1.0, 0.0))
+                .expect("wall"),
+        ];
+    let mut sim = Simulation::<2>::new(m).expect("valid model");
+    let dt = sim.dt();
+    assert!(
+        dt > 0.01 && dt < 0.5,
+        "the first step crosses the wall: dt {dt}"
+    );
+    sim.step().expect("step");
+    let p = sim.particles();
+    assert_eq!(p.v[0], Vector::<2>::new(1.0, 0.5), "mirrored velocity");
+    let x = Vector::<2>::new(dt - 0.01, 0.3 + 0.5 * dt);
+    assert!(
+        (p.x[0] - x).norm() < 1e-15,
+        "mirrored position {:?}",
+        p.x[0]
+    );
+    // the particle that did not reach the wall keeps its velocity
+    assert_eq!(p.v[1], Vector::<2>::new(-1.0, 0.5));
+    sim.step().expect("step");
+    assert_eq!(sim.particles().v[0], Vector::<2>::new(1.0, 0.5));
+}
