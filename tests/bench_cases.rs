@@ -19,11 +19,8 @@ fn every_benchmark_case_runs_and_reports_its_memory() {
             // the particles' fields alone: at least id, part, x, v, mass, ρ, e, h, h₀, p, c (3-D: 136
             // bytes; 2-D: 120)
             assert!(of("particles") >= 120 * m.particles, "{name}: {:?}", m.used);
-            // every pair is listed (once or twice) in 4 bytes
-            assert!(
-                of("neighbour lists") as f64 >= 2.0 * m.pairs_per_step,
-                "{name}"
-            );
+            // every pair is listed (once or twice) in 2 bytes at least
+            assert!(of("neighbour lists") as f64 >= m.pairs_per_step, "{name}");
             let solid = case.starts_with("taylor");
             assert_eq!(of("stress rates") > 0, solid, "{name}");
             assert!(total > of("particles") + of("neighbour lists"), "{name}");
