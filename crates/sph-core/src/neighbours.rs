@@ -47,6 +47,16 @@ pub struct NeighbourList {
     pairs: usize,
 }
 
+/// Row `i` of `rows`, collected.
+fn row_of<R: Rows>(rows: R, i: usize) -> Vec<u32> {
+    let (mut out, mut buf) = (Vec::new(), RowBuf::default());
+    let mut cursor = rows.start(i);
+    while let Some(row) = rows.next_chunk(&mut cursor, &mut buf) {
+        out.extend_from_slice(row);
+    }
+    out
+}
+
 /// Appends row `i`'s neighbours `row` to `out`, coded.
 #[inline]
 fn encode(i: usize, row: &[u32], out: &mut Vec<u16>) {
@@ -81,12 +91,7 @@ impl NeighbourList {
     /// The neighbours of particle `i`, in their order (a copy: the passes read them with
     /// [`Rows::next_chunk`]).
     pub fn of(&self, i: usize) -> Vec<u32> {
-        let (mut out, mut buf) = (Vec::new(), RowBuf::default());
-        let mut cursor = self.start(i);
-        while let Some(row) = self.next_chunk(&mut cursor, &mut buf) {
-            out.extend_from_slice(row);
-        }
-        out
+        row_of(self, i)
     }
 
     /// Number of neighbours of `i`.
@@ -347,12 +352,7 @@ impl<'a> Exact<'a> {
     /// The neighbours of `i`, in the built lists' order (a copy: the passes read them with
     /// [`Rows::next_chunk`]).
     pub fn of(&self, i: usize) -> Vec<u32> {
-        let (mut out, mut buf) = (Vec::new(), RowBuf::default());
-        let mut cursor = self.start(i);
-        while let Some(row) = self.next_chunk(&mut cursor, &mut buf) {
-            out.extend_from_slice(row);
-        }
-        out
+        row_of(*self, i)
     }
 
     /// Word `w` of the mask, cut to the codes before `end` (the codes after an entry's first have no bit).
@@ -432,6 +432,9 @@ const MASK_RUN: usize = 256;
 /// scratch then holds the lists of one wave of blocks, not a second copy of all of them.
 const WAVE: usize = 32;
 
+/// Neighbours a block's row buffer has room for before it grows.
+const ROW_RESERVE: usize = 1024;
+
 /// One block's share of a build: the row being filled and the block's coded rows.
 #[derive(Debug, Default)]
 struct BlockRows {
@@ -455,7 +458,12 @@ fn gather<F>(
 {
     let n_blocks = n_query.div_ceil(BLOCK);
     let wave = WAVE.max(4 * rayon::current_num_threads()).min(n_blocks);
-    scratch.resize_with(wave.max(scratch.len()), BlockRows::default);
+    // (room for a long row from the start: a block's row buffer would otherwise grow in the first steps in
+    // which its particles gain neighbours)
+    scratch.resize_with(wave.max(scratch.len()), || BlockRows {
+        row: Vec::with_capacity(ROW_RESERVE),
+        ..BlockRows::default()
+    });
     counts.clear();
     counts.resize((wave * BLOCK).min(n_query), 0);
     out.offsets.clear();
