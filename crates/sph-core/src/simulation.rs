@@ -1428,8 +1428,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     /// The heap bytes the simulation's buffers use (their lengths), by group: the particles (reals and
     /// ghosts), the neighbour lists, the neighbour search, the pair loops' rates and per-particle inputs, the
-    /// leapfrog's half-step state (the solids' stresses, the reflected velocities), the copy of the step's start state that a failed step is rolled back to,
-    /// the Verlet lists' reference positions, and the ghosts' bookkeeping.
+    /// leapfrog's half-step state (the solids' stresses, the reflected velocities), the copy of the step's
+    /// start state that a failed step is rolled back to, the Verlet lists' reference positions, and the
+    /// ghosts' bookkeeping.
     pub fn memory(&self) -> crate::memory::MemoryUse {
         use crate::memory::used;
         let (lists, search) = self.cells.heap_bytes();
