@@ -314,11 +314,13 @@ impl Rows for &NeighbourList {
     where
         Self: 'b,
     {
-        if cursor.next >= cursor.end {
-            return None;
-        }
-        let n = decode(&self.codes, None, cursor, buf);
-        Some(&buf.0[..n])
+        // (as the exact rows of lists without a skin: every entry)
+        let all = Exact {
+            list: self,
+            rows: true,
+            mask: None,
+        };
+        all.next_chunk(cursor, buf)
     }
 }
 

@@ -188,6 +188,14 @@ fn stress_at_end<const D: usize>(
     )
 }
 
+/// The half-step velocity v + dt/2 a, constrained (bit a of `mask`).
+#[inline]
+fn half_kick<const D: usize>(v: &Vector<D>, a: &Vector<D>, dt: f64, mask: u8) -> Vector<D> {
+    let mut v_half = v + a * (0.5 * dt);
+    constrain(&mut v_half, mask);
+    v_half
+}
+
 /// Zeroes the constrained components (bit a of `mask`) of a vector.
 #[inline]
 fn constrain<const D: usize>(v: &mut Vector<D>, mask: u8) {
@@ -1629,8 +1637,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let r = &rates[i];
                 // (the half-step velocity, density and energy are not kept: the corrector takes them as the
                 // means of the start's, kept for a rollback, and the predicted end's)
-                let mut v_half = v[i] + r.a * (0.5 * dt);
-                constrain(&mut v_half, constraint[i]);
+                let v_half = half_kick(&v[i], &r.a, dt, constraint[i]);
                 let rho_half = rho[i] + 0.5 * dt * r.drho;
                 let e_half = e[i] + 0.5 * dt * r.de;
                 x[i] += v_half * dt;
@@ -1690,9 +1697,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                             v[i] = plane.reflect_vector(&v[i]);
                             // (the predictor's, as it computed it from the same start)
                             let vh = v_half.unwrap_or_else(|| {
-                                let mut vh = saved_v[i] + rates[i].a * (0.5 * dt);
-                                constrain(&mut vh, constraint[i]);
-                                vh
+                                half_kick(&saved_v[i], &rates[i].a, dt, constraint[i])
                             });
                             v_half = Some(plane.reflect_vector(&vh));
                         }
