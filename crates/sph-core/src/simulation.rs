@@ -114,25 +114,23 @@ impl<const D: usize> Default for StressRate<D> {
     }
 }
 
-/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel, each output slice either
-/// of length `len` or empty (then its slot is `None`), and returns the sum of what `f` returns.
+/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel, each output either of
+/// length `len` or empty (then its slot is `None`; Rᵢ is packed, [`SymTensors::STRIDE`] numbers a particle),
+/// and returns the sum of what `f` returns.
 fn for_each_slot<const D: usize, F>(
     base: usize,
     len: usize,
-    (corr, art, rates): (&mut [Tensor<D>], &mut [Tensor<D>], &mut [StressRate<D>]),
+    (corr, art, rates): (&mut [Tensor<D>], &mut [f64], &mut [StressRate<D>]),
     f: &F,
 ) -> usize
 where
-    F: Fn(
-            usize,
-            Option<&mut Tensor<D>>,
-            Option<&mut Tensor<D>>,
-            Option<&mut StressRate<D>>,
-        ) -> usize
+    F: Fn(usize, Option<&mut Tensor<D>>, Option<&mut [f64]>, Option<&mut StressRate<D>>) -> usize
         + Sync,
 {
+    let stride = SymTensors::<D>::STRIDE;
     if len <= 512 {
-        let (mut corr, mut art, mut rates) = (corr.iter_mut(), art.iter_mut(), rates.iter_mut());
+        let (mut corr, mut rates) = (corr.iter_mut(), rates.iter_mut());
+        let mut art = art.chunks_exact_mut(stride);
         return (base..base + len)
             .map(|i| f(i, corr.next(), art.next(), rates.next()))
             .sum();
@@ -146,7 +144,7 @@ where
     }
     let mid = len / 2;
     let (c0, c1) = split(corr, mid);
-    let (a0, a1) = split(art, mid);
+    let (a0, a1) = split(art, mid * stride);
     let (r0, r1) = split(rates, mid);
     let (s0, s1) = rayon::join(
         || for_each_slot(base, mid, (c0, a0, r0), f),
@@ -239,18 +237,14 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     viscous: bool,
     cells: CellList<D>,
     rates: Vec<Rate<D>>,
-    /// The gradient pass's rates (empty unless a part is solid or viscous).
+    /// The gradient pass's rates of the real particles (empty unless a part is solid or viscous or the form
+    /// is renormalised: the half lists' pass sums L₀ in them first).
     stress_rates: Vec<StressRate<D>>,
     /// The gradient pass's Cᵢ, the renormalisation of the kernel gradient (empty for the plain forms, unless
-    /// the half lists' pass sums M in it), and Monaghan's artificial stress Rᵢ (empty without one, unless
-    /// that pass sums L₀ in it), for every particle and ghost (ghosts take their source's, reflected).
+    /// the half lists' pass sums M in it), and Monaghan's artificial stress Rᵢ, packed (empty without one),
+    /// for every particle and ghost (ghosts take their source's, reflected).
     corr: Vec<Tensor<D>>,
-    art: Vec<Tensor<D>>,
-    /// Initial particle spacing Δp = h₀ / CSLH of every particle (ghosts included), for the artificial stress.
-    spacing: Vec<f64>,
-    /// The kernel-averaged pressure p̄ of every real particle, for the artificial stress (empty without one;
-    /// see [`Self::smoothed_pressure`]).
-    p_bar: Vec<f64>,
+    art: SymTensors<D>,
     /// Whether any part is a solid / has artificial stress / the form is renormalised.
     solid: bool,
     artificial: bool,
@@ -281,8 +275,7 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// order and the in-place permutation's scratch.
     order: Vec<usize>,
     permuted: Vec<bool>,
-    /// Reused scratch, empty in meaning between evaluations: the summation density's output, or the smoothed
-    /// pressure's weights Σⱼ Vⱼ Wᵢⱼ.
+    /// Reused scratch, empty in meaning between evaluations: the summation density's output.
     summed: Vec<f64>,
     /// The inverses the pair loops read.
     inv: Inverses,
@@ -764,8 +757,12 @@ struct GeneralPairs<'a, const D: usize, K: Kernel> {
     part: &'a [usize],
     list: Exact<'a>,
     corr: &'a [Tensor<D>],
-    art: &'a [Tensor<D>],
-    spacing: &'a [f64],
+    /// The Rᵢ, packed.
+    art: &'a SymTensors<D>,
+    /// Every particle's h₀ and, when every part has the same, the CSLH (at least 1e-300): the initial
+    /// spacing Δp = h₀ / CSLH of the artificial stress (see [`Self::spacing`]).
+    h0: &'a [f64],
+    cslh: Option<f64>,
     parts: &'a [crate::Part],
     /// The artificial stress's exponent n when every part has the same one (the mean of a pair's is then
     /// n itself, to the bit), so that no pair looks up its neighbour's part.
@@ -852,16 +849,26 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             },
             art_n: self.parts[self.part[i]].section.artificial_stress_n,
             art: if self.artificial {
-                self.art[i]
+                self.art.get(i)
             } else {
                 Tensor::<D>::zeros()
             },
             spacing: if self.artificial {
-                self.spacing[i]
+                self.spacing(i)
             } else {
                 0.0
             },
         }
+    }
+
+    /// Particle j's initial spacing Δp = h₀ / CSLH (its part's), for the artificial stress.
+    #[inline(always)]
+    fn spacing(&self, j: usize) -> f64 {
+        let cslh = match self.cslh {
+            Some(c) => c,
+            None => self.parts[self.part[j]].section.cslh.max(1e-300),
+        };
+        self.h0[j] / cslh
     }
 
     /// The terms of pair i, j ([`PairTerms`]); `me` is i's side.
@@ -924,9 +931,9 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let g_bar = (gi + gj) * 0.5;
         if self.artificial {
             // Monaghan (2000): (Rᵢ + Rⱼ) fⁿ, f = W(r)/W(Δp), with Δp the initial spacing
-            let rsum = me.art + self.art[j];
+            let rsum = me.art + self.art.get(j);
             if rsum != Tensor::<D>::zeros() {
-                let dp = 0.5 * (me.spacing + self.spacing[j]);
+                let dp = 0.5 * (me.spacing + self.spacing(j));
                 let f = K::w_ratio(r, dp, h_bar, D);
                 let nn = match self.art_n {
                     Some(n) => n,
@@ -1028,16 +1035,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             } else {
                 self.corr
             },
-            art: if self.artificial {
-                &self.art[..n]
-            } else {
-                self.art
-            },
-            spacing: if self.artificial {
-                &self.spacing[..n]
-            } else {
-                self.spacing
-            },
+            h0: &self.h0[..n],
             ..*self
         }
     }
@@ -1283,9 +1281,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             rates: vec![Rate::default(); n],
             stress_rates: Vec::new(),
             corr: Vec::new(),
-            art: Vec::new(),
-            spacing: Vec::new(),
-            p_bar: Vec::new(),
+            art: SymTensors::new(),
             solid: false,
             artificial: false,
             fallbacks: 0,
@@ -1340,7 +1336,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
         sim.solid = sim.model.parts.iter().any(|p| p.material.is_solid());
-        if sim.solid || sim.viscous {
+        // (and with the renormalised forms: the half lists' gradient pass sums L₀ in them)
+        if sim.solid || sim.viscous || sim.model.control.iform.is_renormalised() {
             sim.stress_rates = vec![StressRate::default(); n];
         }
         if sim.solid {
@@ -1461,10 +1458,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ("neighbour search", search),
             ("rates", used(&self.rates) + used(&self.half_counts)),
             ("stress rates", used(&self.stress_rates)),
-            (
-                "gradients",
-                used(&self.corr) + used(&self.art) + used(&self.spacing) + used(&self.p_bar),
-            ),
+            ("gradients", used(&self.corr) + self.art.bytes()),
             (
                 "pair inputs",
                 used(&self.inv.h)
@@ -2485,7 +2479,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if self.artificial {
             self.smoothed_pressure();
         }
-        let p_bar = &self.p_bar;
+        let rates = &self.rates;
         let symmetric = form.base() == Iform::Symmetric;
         let half = self.cells.is_half();
         let list = self.cells.exact();
@@ -2494,15 +2488,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let inv = &self.inv;
         let (inv_h, inv_rho) = (&inv.h, &inv.rho);
         let total = p.len();
-        // the half lists' pass below sums M into `corr` and L₀ into `art`
+        // the half lists' pass below sums M into `corr` and L₀ into the stress rates
         let accumulate = half && (renorm || self.viscous);
         self.corr.clear();
         if renorm || accumulate {
             self.corr.resize(total, Tensor::<D>::identity());
         }
         self.art.clear();
-        if self.artificial || accumulate {
-            self.art.resize(total, Tensor::<D>::zeros());
+        if self.artificial {
+            self.art.resize(total);
         }
         // 1/h of the kernel gradient of pair i, j as i sees it
         let inv_h_of = |i: usize, j: usize| {
@@ -2552,13 +2546,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             (m, l0)
         };
         if accumulate {
-            // half lists: each pair once, added to both, M into `corr` and L₀ into `art` until the
-            // per-particle pass below turns them into Cᵢ and Rᵢ (j sees xⱼᵢ = −xᵢⱼ, vⱼᵢ = −vᵢⱼ and its
-            // own gradient, ∇ⱼW = −xᵢⱼ W′(r, hⱼ)/r)
+            // half lists: each pair once, added to both, M into `corr` and L₀ into the stress rates' `ds`
+            // until the per-particle pass below turns them into Cᵢ and the rates (j sees xⱼᵢ = −xᵢⱼ,
+            // vⱼᵢ = −vᵢⱼ and its own gradient, ∇ⱼW = −xᵢⱼ W′(r, hⱼ)/r)
             // (both sums for every pair: a branch per sum in this loop costs more than the sum)
             let n_sums = |i: usize| renorm || needs_l_of(i);
             let slab =
-                |s: usize, base: usize, (out_m, out_l, _): SlabOut<Tensor<D>, Tensor<D>, ()>| {
+                |s: usize,
+                 base: usize,
+                 (out_m, out_l, _): SlabOut<Tensor<D>, StressRate<D>, ()>| {
                     let a = FluidArrays::of(p, inv);
                     let mut buf = RowBuf::default();
                     for i in self.slabs[s]..self.slabs[s + 1] {
@@ -2591,21 +2587,23 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                                     };
                                     let gt_j = (xij * fj).transpose() * vol_i;
                                     out_m[j - base] -= xij * gt_j;
-                                    out_l[j - base] -= vij * gt_j;
+                                    out_l[j - base].ds -= vij * gt_j;
                                 }
                             }
                         }
                         out_m[i - base] += m;
-                        out_l[i - base] += l0;
+                        out_l[i - base].ds += l0;
                     }
                 };
             self.corr[..n].fill(Tensor::<D>::zeros());
-            self.art[..n].fill(Tensor::<D>::zeros());
+            for r in self.stress_rates[..n].iter_mut() {
+                r.ds = Tensor::<D>::zeros();
+            }
             let mut none = vec![(); n];
             slab_waves(
                 &self.slabs,
                 n,
-                (&mut self.corr, &mut self.art, &mut none),
+                (&mut self.corr, &mut self.stress_rates, &mut none),
                 &slab,
             );
         }
@@ -2639,7 +2637,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let eps = part.section.artificial_stress;
             let art = if eps > 0.0 {
                 // with the neighbourhood's pressure: see [`Self::smoothed_pressure`]
-                let sigma = p.deviatoric_stress(i) - Tensor::<D>::identity() * p_bar[i];
+                let sigma =
+                    p.deviatoric_stress(i) - Tensor::<D>::identity() * Self::p_bar(rates, i);
                 crate::solid::artificial_stress(&sigma, p.rho[i], eps)
             } else {
                 Tensor::<D>::zeros()
@@ -2657,10 +2656,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         // written in place, into the outputs the model has (the half lists' sums are read from them first)
         let write = |i: usize,
                      c: Option<&mut Tensor<D>>,
-                     a: Option<&mut Tensor<D>>,
+                     a: Option<&mut [f64]>,
                      r: Option<&mut StressRate<D>>| {
-            let summed = match (accumulate, c.as_deref(), a.as_deref()) {
-                (true, Some(&m), Some(&l0)) => (m, l0),
+            let summed = match (accumulate, c.as_deref(), r.as_deref()) {
+                (true, Some(&m), Some(r)) => (m, r.ds),
                 _ => sums(i),
             };
             let (corr, art, rate, fallback) = eval(i, summed);
@@ -2668,7 +2667,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 *c = corr;
             }
             if let Some(a) = a {
-                *a = art;
+                crate::packed::pack(&art, a);
             }
             if let Some(r) = r {
                 *r = rate;
@@ -2677,13 +2676,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         };
         let rates_len = self.stress_rates.len().min(n);
         let corr_len = self.corr.len().min(n);
-        let art_len = self.art.len().min(n);
+        let art_len = self.art.len().min(n) * SymTensors::<D>::STRIDE;
         self.fallbacks = for_each_slot(
             0,
             n,
             (
                 &mut self.corr[..corr_len],
-                &mut self.art[..art_len],
+                &mut self.art.as_mut_slice()[..art_len],
                 &mut self.stress_rates[..rates_len],
             ),
             &write,
@@ -2704,22 +2703,18 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 self.corr[k] = r * self.corr[src] * r.transpose();
             }
             if !self.art.is_empty() {
-                self.art[k] = r * self.art[src] * r.transpose();
+                self.art.set(k, &(r * self.art.get(src) * r.transpose()));
             }
             if parts[p.part[src]].material.viscosity() > 0.0 {
                 p.s.set(k, &(r * p.s.get(src) * r.transpose()));
             }
         }
-        if self.artificial {
-            self.spacing.clear();
-            self.spacing
-                .extend((0..total).map(|k| p.h0[k] / parts[p.part[k]].section.cslh.max(1e-300)));
-        }
     }
 
     /// The pressure the artificial stress of particle i is computed with: the Shepard average over i and its
     /// neighbours (ghosts included), p̄ᵢ = Σⱼ Vⱼ pⱼ Wᵢⱼ / Σⱼ Vⱼ Wᵢⱼ, with W at the pair's mean smoothing
-    /// length (so that a pair weighs the same both ways), into `p_bar`.
+    /// length (so that a pair weighs the same both ways), kept until the pair loop in the rates (see
+    /// [`Self::p_bar`]).
     ///
     /// Monaghan's Rᵢ acts on the tensile principal stresses of σᵢ = −pᵢ I + Sᵢ. In a dense solid under
     /// impact the particle pressures scatter about their mean (a 1 % scatter of the density is 1.4 GPa in
@@ -2733,19 +2728,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p = &self.model.particles;
         let (inv, list) = (&self.inv, self.cells.exact());
         let inv_rho = &inv.rho;
-        let mut num = std::mem::take(&mut self.p_bar);
-        // (the weights in the summation density's scratch, which holds nothing between evaluations)
-        let mut den = std::mem::take(&mut self.summed);
+        // the sums in the rates' `drho` (Σⱼ Vⱼ pⱼ Wᵢⱼ) and `de` (Σⱼ Vⱼ Wᵢⱼ), which hold nothing until the pair
+        // loop writes them: see [`Self::p_bar`]
+        let mut sums = std::mem::take(&mut self.rates);
         let self_weight = |i: usize| p.mass[i] * inv_rho[i] * K::w(0.0, p.h[i], D);
-        num.clear();
-        num.extend((0..n).map(|i| self_weight(i) * p.p[i]));
-        den.clear();
-        den.extend((0..n).map(self_weight));
+        for (i, r) in sums[..n].iter_mut().enumerate() {
+            r.drho = self_weight(i) * p.p[i];
+            r.de = self_weight(i);
+        }
         // W of pair i, j
         let w_of = |i: usize, j: usize| K::w((p.x[i] - p.x[j]).norm(), 0.5 * (p.h[i] + p.h[j]), D);
         if self.cells.is_half() {
             // each pair once, added to both (a ghost's sums are not needed)
-            let slab = |s: usize, base: usize, (num, den, _): SlabOut<f64, f64, ()>| {
+            let slab = |s: usize, base: usize, (sums, _, _): SlabOut<Rate<D>, (), ()>| {
                 // (cut to one length: one bounds check on j for every array)
                 let q = FluidArrays::of(p, inv);
                 let w_of =
@@ -2763,40 +2758,47 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                             a += vw * q.p[j];
                             b += vw;
                             if j < n {
-                                num[j - base] += vol_i * w * q.p[i];
-                                den[j - base] += vol_i * w;
+                                let sj = &mut sums[j - base];
+                                sj.drho += vol_i * w * q.p[i];
+                                sj.de += vol_i * w;
                             }
                         }
                     }
-                    num[i - base] += a;
-                    den[i - base] += b;
+                    sums[i - base].drho += a;
+                    sums[i - base].de += b;
                 }
             };
-            let mut none = vec![(); n];
-            slab_waves(&self.slabs, n, (&mut num, &mut den, &mut none), &slab);
+            let (mut none_b, mut none_c) = (vec![(); n], vec![(); n]);
+            slab_waves(&self.slabs, n, (&mut sums, &mut none_b, &mut none_c), &slab);
         } else {
-            num.par_iter_mut()
-                .zip(den.par_iter_mut())
+            sums[..n]
+                .par_iter_mut()
                 .with_min_len(256)
                 .enumerate()
-                .for_each_init(RowBuf::default, |buf, (i, (a, b))| {
+                .for_each_init(RowBuf::default, |buf, (i, r)| {
                     let mut cursor = list.start(i);
                     while let Some(row) = list.next_chunk(&mut cursor, buf) {
                         for &j in row {
                             let j = j as usize;
                             let vw = p.mass[j] * inv_rho[j] * w_of(i, j);
-                            *a += vw * p.p[j];
-                            *b += vw;
+                            r.drho += vw * p.p[j];
+                            r.de += vw;
                         }
                     }
                 });
         }
         // (the weight includes i's own, which is positive)
-        for (a, &b) in num.iter_mut().zip(&den) {
-            *a /= b;
+        for r in sums[..n].iter_mut() {
+            r.drho /= r.de;
         }
-        self.p_bar = num;
-        self.summed = den;
+        self.rates = sums;
+    }
+
+    /// p̄ᵢ of [`Self::smoothed_pressure`], between it and the pair loop (which overwrites the rates it is
+    /// kept in).
+    #[inline]
+    fn p_bar(rates: &[Rate<D>], i: usize) -> f64 {
+        rates[i].drho
     }
 
     /// ρᵢ = Σⱼ mⱼ W(|xᵢ − xⱼ|, hᵢ) including i itself; then the EOS again, and the ghosts copy their sources.
@@ -3130,6 +3132,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         (exponents.all(|m| m.to_bits() == n.to_bits()) && 0.5 * (n + n) == n).then_some(n)
     }
 
+    /// The CSLH of every part if all have the same (at least 1e-300, as [`GeneralPairs::spacing`] takes it).
+    fn uniform_cslh(&self) -> Option<f64> {
+        let mut cslh = self.model.parts.iter().map(|part| part.section.cslh);
+        let c = cslh.next()?;
+        cslh.all(|d| d.to_bits() == c.to_bits())
+            .then_some(c.max(1e-300))
+    }
+
     /// What the general pair loops read (the inverses filled before the gradient pass).
     fn general_pairs(&self) -> GeneralPairs<'_, D, K> {
         let p = &self.model.particles;
@@ -3140,7 +3150,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             list: self.cells.exact(),
             corr: &self.corr,
             art: &self.art,
-            spacing: &self.spacing,
+            h0: &p.h0,
+            cslh: self.uniform_cslh(),
             parts: &self.model.parts,
             art_n: self.uniform_artificial_stress_n(),
             form: self.model.control.iform.base(),
@@ -3365,8 +3376,8 @@ mod tests {
         assert!(m.of("neighbour lists") >= 2 * gas.pairs() / 2);
         assert_eq!(m.of("stress rates") + m.of("gradients"), 0);
         assert!(m.total() > m.of("particles") + m.of("neighbour lists"));
-        // the artificial stress Rᵢ and the initial spacings, no Cᵢ; the real particles' averaged pressure (its
-        // weights in the summation density's scratch, counted with the pair inputs)
+        // the artificial stress Rᵢ, packed, and no Cᵢ (the initial spacings are h₀ / CSLH, and the averaged
+        // pressure is kept in the rates until the pair loop)
         let solid = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Solid);
         // a kinematically hardening solid carries S and α, each packed
         assert_eq!(
@@ -3379,16 +3390,13 @@ mod tests {
             jc.memory().of("particles"),
             all(&jc) * (per_particle + packed)
         );
-        assert_eq!(
-            solid.memory().of("gradients"),
-            all(&solid) * (tensor + 8) + solid.n_particles() * 8
-        );
+        assert_eq!(solid.memory().of("gradients"), all(&solid) * packed);
         // Cᵢ too
         let mut renormalised = colliding_blocks_at::<2>(Iform::FluidRenormalised, 1.0, Fill::Solid);
         renormalised.step().expect("step");
         assert_eq!(
             renormalised.memory().of("gradients"),
-            all(&renormalised) * (2 * tensor + 8) + renormalised.n_particles() * 8
+            all(&renormalised) * (tensor + packed)
         );
     }
 
@@ -3448,7 +3456,10 @@ mod tests {
                 gravity: Vector::<2>::zeros(),
                 gravity_curve: vec![],
             };
-            Simulation::<2>::new(model).expect("valid model")
+            let mut sim = Simulation::<2>::new(model).expect("valid model");
+            // p̄ again, as the evaluation computed it before the pair loop took its place
+            sim.smoothed_pressure();
+            sim
         };
         let inside = |sim: &Simulation<2>, i: usize| {
             let x = sim.particles().x[i];
@@ -3466,8 +3477,9 @@ mod tests {
                 tensile += 1;
             }
             // ...its neighbourhood's is compressive
-            assert!(scattered.p_bar[i] > 0.0, "{}", scattered.p_bar[i]);
-            assert_eq!(scattered.art[i], Tensor::<2>::zeros(), "particle {i}");
+            let p_bar = Simulation::<2>::p_bar(&scattered.rates, i);
+            assert!(p_bar > 0.0, "{p_bar}");
+            assert_eq!(scattered.art.get(i), Tensor::<2>::zeros(), "particle {i}");
         }
         assert!(2 * tensile >= count && count > 0, "{tensile} of {count}");
         // uniform tension: the averaged pressure is the particles' own to round-off, and so is Rᵢ
@@ -3475,14 +3487,14 @@ mod tests {
         let p = stretched.particles();
         for i in (0..stretched.n_particles()).filter(|&i| inside(&stretched, i)) {
             assert!(p.p[i] < 0.0);
-            assert!((stretched.p_bar[i] / p.p[i] - 1.0).abs() < 1e-12);
+            assert!((Simulation::<2>::p_bar(&stretched.rates, i) / p.p[i] - 1.0).abs() < 1e-12);
             let own = crate::solid::artificial_stress(
                 &(Tensor::<2>::identity() * -p.p[i]),
                 p.rho[i],
                 0.3,
             );
             assert!(
-                (stretched.art[i] - own).norm() < 1e-12 * own.norm(),
+                (stretched.art.get(i) - own).norm() < 1e-12 * own.norm(),
                 "particle {i}"
             );
         }
@@ -3638,7 +3650,7 @@ mod tests {
         sim.pair_loop(PairLoop::Fastest);
         compare_gradients(
             iform,
-            n,
+            (n, sim.solid),
             ((&full_grads.0, &full_grads.1), &full_stress_rates),
             ((&sim.corr, &sim.art), &sim.stress_rates),
         );
@@ -3650,14 +3662,14 @@ mod tests {
     }
 
     /// The gradient pass's Cᵢ and Rᵢ.
-    type GradientSlices<'a, const D: usize> = (&'a [Tensor<D>], &'a [Tensor<D>]);
+    type GradientSlices<'a, const D: usize> = (&'a [Tensor<D>], &'a SymTensors<D>);
 
     /// Asserts that the gradient pass and the pair loop over half lists give the full lists' corrections,
     /// artificial stresses and stress rates to 1e-13 of each one's largest value (skipping those the model
     /// does not have).
     fn compare_gradients<const D: usize>(
         iform: Iform,
-        n: usize,
+        (n, solid): (usize, bool),
         full: (GradientSlices<D>, &[StressRate<D>]),
         half: (GradientSlices<D>, &[StressRate<D>]),
     ) {
@@ -3665,17 +3677,14 @@ mod tests {
         let rates = |r: &[StressRate<D>], f: &dyn Fn(&StressRate<D>) -> Tensor<D>| {
             r.iter().take(n).map(f).collect::<Vec<_>>()
         };
+        let unpacked = |t: &SymTensors<D>| (0..t.len().min(n)).map(|i| t.get(i)).collect();
         let fields: [Field<D>; 4] = [
             (
                 "C",
                 full.0 .0.iter().take(n).copied().collect(),
                 half.0 .0.iter().take(n).copied().collect(),
             ),
-            (
-                "R",
-                full.0 .1.iter().take(n).copied().collect(),
-                half.0 .1.iter().take(n).copied().collect(),
-            ),
+            ("R", unpacked(full.0 .1), unpacked(half.0 .1)),
             ("dS", rates(full.1, &|r| r.ds), rates(half.1, &|r| r.ds)),
             (
                 "eps rate",
@@ -3684,7 +3693,6 @@ mod tests {
             ),
         ];
         // (the solids of these tests have the artificial stress)
-        let solid = !full.1.is_empty();
         // (the plain forms have no Cᵢ, the renormalised ones must)
         assert_eq!(
             fields[0].1.is_empty(),
