@@ -305,9 +305,9 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// Whether the current evaluation's pair loop narrows the Verlet lists (no exact lists refined).
     narrowing: bool,
     /// Half-pair evaluation (the lists hold each pair of reals once when `cells.is_half()`): the slabs of
-    /// the last build's lists (empty for full lists), and the neighbour counts the half-pair loops find.
+    /// the last build's lists (empty for full lists). The half-pair loops count the neighbours straight into
+    /// the particles' counts.
     slabs: Vec<usize>,
-    half_counts: Vec<u32>,
     _kernel: PhantomData<K>,
 }
 
@@ -1331,7 +1331,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             narrow_in_loop: true,
             narrowing: false,
             slabs: Vec::new(),
-            half_counts: Vec::new(),
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
@@ -1456,7 +1455,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ("particles", self.model.particles.heap_bytes()),
             ("neighbour lists", lists),
             ("neighbour search", search),
-            ("rates", used(&self.rates) + used(&self.half_counts)),
+            ("rates", used(&self.rates)),
             ("stress rates", used(&self.stress_rates)),
             ("gradients", used(&self.corr) + self.art.bytes()),
             (
@@ -2174,29 +2173,28 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
             self.dalpha.fill_zero();
         }
+        let p = &mut self.model.particles;
         if self.cells.is_half() && !interacting {
             // the half-pair loop did not run to count them
-            self.half_counts.clear();
-            self.half_counts.resize(n, 0);
+            let counts = &mut p.neighbours[..n];
+            counts.fill(0);
             let mut buf = RowBuf::default();
             for i in 0..n {
                 let exact = self.cells.exact();
-                self.half_counts[i] += exact.count(i) as u32;
+                counts[i] += exact.count(i) as u32;
                 let mut cursor = exact.start(i);
                 while let Some(row) = exact.next_chunk(&mut cursor, &mut buf) {
                     for &j in row {
                         if (j as usize) < n {
-                            self.half_counts[j as usize] += 1;
+                            counts[j as usize] += 1;
                         }
                     }
                 }
             }
         }
-        let p = &mut self.model.particles;
         if self.cells.is_half() {
-            p.neighbours[..n].copy_from_slice(&self.half_counts[..n]);
-            // (directed pairs, as the full lists count them)
-            self.pairs = self.half_counts[..n].iter().map(|&c| c as usize).sum();
+            // (the half-pair loops counted them; directed pairs, as the full lists count them)
+            self.pairs = p.neighbours[..n].iter().map(|&c| c as usize).sum();
         } else {
             let exact = self.cells.exact();
             self.pairs = exact.pairs();
@@ -3003,8 +3001,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn interactions_plain_fluid_half(&mut self) {
         let n = self.n_real;
         self.start_half_pass();
+        let mut counts = std::mem::take(&mut self.model.particles.neighbours);
         let p = &self.model.particles;
-        // the Verlet lists, narrowed pair by pair, or the exact lists
         // the Verlet lists, narrowed pair by pair (also where exact lists were refined for other passes:
         // the same pairs in the same order, and the loop then reads plain slices), or the built lists,
         // which are exact without a skin
@@ -3029,9 +3027,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         slab_waves(
             &self.slabs,
             n,
-            (&mut self.rates, &mut self.half_counts, &mut none),
+            (&mut self.rates, &mut counts, &mut none),
             &|s, base, (rates, counts, _)| pass.slab(s, base, rates, counts),
         );
+        self.model.particles.neighbours = counts;
         self.add_gravity();
     }
 
@@ -3068,14 +3067,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         (self.rates, self.stress_rates) = (rates, l);
     }
 
-    /// The half-pair passes add into the rates and neighbour counts: both start at zero.
+    /// The half-pair passes add into the rates and the real particles' neighbour counts: both start at zero.
     fn start_half_pass(&mut self) {
         let n = self.n_real;
         for r in self.rates[..n].iter_mut() {
             *r = Rate::default();
         }
-        self.half_counts.clear();
-        self.half_counts.resize(n, 0);
+        self.model.particles.neighbours[..n].fill(0);
     }
 
     /// Adds the body force to the rates the half-pair passes summed.
@@ -3093,7 +3091,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.start_half_pass();
         let (mut rates, mut counts, mut l) = (
             std::mem::take(&mut self.rates),
-            std::mem::take(&mut self.half_counts),
+            std::mem::take(&mut self.model.particles.neighbours),
             std::mem::take(&mut self.stress_rates),
         );
         let sums_l = self.pair_loop_sums_l();
@@ -3117,7 +3115,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 &|s, base, out| pass.slab::<DEVIATORIC, ()>(s, base, out),
             );
         }
-        (self.rates, self.half_counts, self.stress_rates) = (rates, counts, l);
+        (
+            self.rates,
+            self.model.particles.neighbours,
+            self.stress_rates,
+        ) = (rates, counts, l);
         self.add_gravity();
     }
 
@@ -3655,7 +3657,11 @@ mod tests {
             ((&sim.corr, &sim.art), &sim.stress_rates),
         );
         let half = sim.rates.clone();
-        assert_eq!(sim.half_counts, full_counts, "{iform:?}: neighbour counts");
+        assert_eq!(
+            sim.model.particles.neighbours[..n],
+            full_counts,
+            "{iform:?}: neighbour counts"
+        );
         for (name, fastest) in [("scalar", scalar), ("half pairs", half)] {
             compare_rates(iform, name, n, &general, &fastest);
         }
