@@ -3125,21 +3125,22 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     /// The artificial stress's exponent n if every part has the same one and the mean of n and n is n.
     fn uniform_artificial_stress_n(&self) -> Option<f64> {
-        let mut exponents = self
-            .model
-            .parts
-            .iter()
-            .map(|part| part.section.artificial_stress_n);
-        let n = exponents.next()?;
-        (exponents.all(|m| m.to_bits() == n.to_bits()) && 0.5 * (n + n) == n).then_some(n)
+        self.shared_by_every_part(|s| s.artificial_stress_n)
+            .filter(|&n| 0.5 * (n + n) == n)
     }
 
     /// The CSLH of every part if all have the same (at least 1e-300, as [`GeneralPairs::spacing`] takes it).
     fn uniform_cslh(&self) -> Option<f64> {
-        let mut cslh = self.model.parts.iter().map(|part| part.section.cslh);
-        let c = cslh.next()?;
-        cslh.all(|d| d.to_bits() == c.to_bits())
-            .then_some(c.max(1e-300))
+        self.shared_by_every_part(|s| s.cslh).map(|c| c.max(1e-300))
+    }
+
+    /// A section value if every part has it, to the bit.
+    fn shared_by_every_part(&self, of: impl Fn(&crate::Section) -> f64) -> Option<f64> {
+        let mut values = self.model.parts.iter().map(|part| of(&part.section));
+        let first = values.next()?;
+        values
+            .all(|v| v.to_bits() == first.to_bits())
+            .then_some(first)
     }
 
     /// What the general pair loops read (the inverses filled before the gradient pass).
