@@ -1579,6 +1579,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     /// Advances one time step. On error the state of the last good step is restored.
     pub fn step(&mut self) -> Result<Diagnostics> {
+        // the whole step on one of rayon's threads: its parallel passes then start from inside the pool,
+        // instead of each handing its work to the pool and sleeping until it is done (a wake-up of two
+        // threads per pass, which is time a small model notices)
+        rayon::scope(|_| self.step_in_pool())
+    }
+
+    /// [`Self::step`], on a thread of the pool.
+    fn step_in_pool(&mut self) -> Result<Diagnostics> {
         let t0 = Instant::now();
         let ncbs = self.model.control.ncbs.max(1) as u64;
         let pending = self.pending_order.take();
