@@ -125,6 +125,9 @@ fn machine() -> String {
     format!("{cpu}, {cores} logical cores{mem}")
 }
 
+/// Rounds of the bench's runs below 10⁶ particles; each line is the fastest of its case's.
+const REPEATS: usize = 3;
+
 /// The reference column of the solids' lines.
 const SOLID_TARGETS: &str = "target ≥ 5e5 at 10⁵; ≤ 600 B/particle at 10⁶";
 
@@ -158,52 +161,89 @@ fn bench() -> Result<(), String> {
         ("taylor3d_iform1", solid_sizes.clone(), SOLID_TARGETS),
         ("taylor3d_jc", solid_sizes, SOLID_TARGETS),
     ];
-    let mut rows = Vec::new();
-    // where each case's memory goes: the 1-thread line at its largest size
-    let mut memory = Vec::new();
+    // every run (case, variant, size, threads), in the tables' order
+    let mut runs_of = Vec::new();
     for (case, ns, reference) in &cases {
         for &n in ns {
-            let steps = (2_000_000 / n).clamp(5, 50);
             // with the lists' skin on 1 and 2 threads, and on 1 thread with lists rebuilt every step (the
             // timed steps start near rest, where the lists are rarely rebuilt: the second line bounds a
             // developed flow's neighbour cost)
             for (threads, variant) in [("1", ""), ("2", ""), ("1", "+rebuild")] {
-                let case = format!("{case}{variant}");
-                eprintln!("$ RAYON_NUM_THREADS={threads} throughput {case} {n} {steps}");
-                let out = Command::new(&exe)
-                    .args([case.to_string(), n.to_string(), steps.to_string()])
-                    .env("RAYON_NUM_THREADS", threads)
-                    .current_dir(root())
-                    .output()
-                    .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-                let line = String::from_utf8_lossy(&out.stdout).trim().to_string();
-                if !out.status.success() {
-                    return Err(format!(
-                        "{case} {n}: {}",
-                        String::from_utf8_lossy(&out.stderr)
-                    ));
-                }
-                let f = |k: &str| json_field(&line, k);
-                let phases = ["neighbours", "interactions", "update", "eos_ghosts"].map(&f);
-                let total: f64 = phases.iter().sum::<f64>().max(1e-300);
-                rows.push(format!(
-                    "| {case} | {} | {threads} | {} | {:.3e} | {:.3e} | {:.0} | {:.2} | {:.2} | {:.0} / {:.0} / {:.0} / {:.0} | {reference} |",
-                    f("particles"),
-                    f("steps"),
-                    f("particle_steps_per_second"),
-                    f("pairs_per_second"),
-                    f("bytes_per_particle"),
-                    f("allocations_per_step"),
-                    f("list_builds_per_step"),
-                    100.0 * phases[0] / total,
-                    100.0 * phases[1] / total,
-                    100.0 * phases[2] / total,
-                    100.0 * phases[3] / total,
+                runs_of.push((*case, variant, n, threads, *reference));
+            }
+        }
+    }
+    // the fastest of REPEATS rounds over all the runs (one round at 10⁶, whose runs are long): this host's
+    // speed wanders by 15–25 % over minutes, and rounds interleave the sizes so that a slow spell does not
+    // fall on one of them only
+    let mut best: Vec<Option<String>> = vec![None; runs_of.len()];
+    for round in 0..REPEATS {
+        for (k, &(case, variant, n, threads, _)) in runs_of.iter().enumerate() {
+            if round > 0 && n >= 1_000_000 {
+                continue;
+            }
+            let steps = (2_000_000 / n).clamp(5, 50);
+            let case = format!("{case}{variant}");
+            eprintln!("$ RAYON_NUM_THREADS={threads} throughput {case} {n} {steps}");
+            let out = Command::new(&exe)
+                .args([case.to_string(), n.to_string(), steps.to_string()])
+                .env("RAYON_NUM_THREADS", threads)
+                .current_dir(root())
+                .output()
+                .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+            let line = String::from_utf8_lossy(&out.stdout).trim().to_string();
+            if !out.status.success() {
+                return Err(format!(
+                    "{case} {n}: {}",
+                    String::from_utf8_lossy(&out.stderr)
                 ));
-                if threads == "1" && variant.is_empty() && Some(&n) == ns.last() {
-                    memory.push(memory_row(&case, &line));
+            }
+            eprintln!("{line}");
+            let speed = |l: &str| json_field(l, "particle_steps_per_second");
+            if best[k].as_deref().is_none_or(|b| speed(&line) > speed(b)) {
+                best[k] = Some(line);
+            }
+        }
+    }
+    let mut rows = Vec::new();
+    // where each case's memory goes: the 1-thread line at its largest size
+    let mut memory = Vec::new();
+    // the 1-thread speeds of each case at each size, for the scaling table
+    let mut scaling: Vec<(&str, Vec<(f64, f64)>)> = Vec::new();
+    for (&(case, variant, n, threads, reference), line) in runs_of.iter().zip(&best) {
+        let line = line.as_deref().unwrap_or("");
+        let f = |k: &str| json_field(line, k);
+        let phases = ["neighbours", "interactions", "update", "eos_ghosts"].map(&f);
+        let total: f64 = phases.iter().sum::<f64>().max(1e-300);
+        let name = format!("{case}{variant}");
+        rows.push(format!(
+            "| {name} | {} | {threads} | {} | {:.3e} | {:.3e} | {:.0} | {:.2} | {:.2} | {:.0} / {:.0} / {:.0} / {:.0} | {reference} |",
+            f("particles"),
+            f("steps"),
+            f("particle_steps_per_second"),
+            f("pairs_per_second"),
+            f("bytes_per_particle"),
+            f("allocations_per_step"),
+            f("list_builds_per_step"),
+            100.0 * phases[0] / total,
+            100.0 * phases[1] / total,
+            100.0 * phases[2] / total,
+            100.0 * phases[3] / total,
+        ));
+        let sizes = cases
+            .iter()
+            .find(|c| c.0 == case)
+            .map_or(&[][..], |c| &c.1[..]);
+        if threads == "1" && variant.is_empty() {
+            if Some(&n) == sizes.last() {
+                memory.push(memory_row(&name, line));
+            }
+            if sizes.len() > 1 {
+                let point = (f("particles"), f("particle_steps_per_second"));
+                match scaling.iter_mut().find(|s| s.0 == case) {
+                    Some(s) => s.1.push(point),
+                    None => scaling.push((case, vec![point])),
                 }
-                eprintln!("{line}");
             }
         }
     }
@@ -258,7 +298,9 @@ fn bench() -> Result<(), String> {
          break (h = 1.3 dx), a `*MAT_PLASTIC_KINEMATIC` Taylor bar at 300 m/s on a rigid wall (IFORM 0 and 1), \
          the Johnson–Cook copper bar of `examples/taylor_bar_copper.json` whole (IFORM 0). \
          Counted: every phase of a step (neighbour search, ghosts, interactions, integration, checks, \
-         diagnostics) after two warm-up steps. Bytes per particle: the process's peak resident memory over the \
+         diagnostics) after two warm-up steps. Each line is the fastest of {REPEATS} rounds of all the runs \
+         below 10⁶ particles (one round at 10⁶), so that a slow spell of the host does not fall on one size \
+         only. Bytes per particle: the process's peak resident memory over the \
          particle count (at 10⁴ particles the program itself dominates). Allocations per step: heap \
          allocations and reallocations counted by the benchmark binary's global allocator (`stats_alloc`) \
          over the timed steps; a step allocates only when a buffer must grow past every earlier step's size \
@@ -274,6 +316,20 @@ fn bench() -> Result<(), String> {
     for r in rows {
         md.push_str(&r);
         md.push('\n');
+    }
+    md.push_str(
+        "\n## Scaling (1 thread)\n\nThe cost of a particle-step at each size against its cost at the case's \
+         largest (target: within 1.3× from 10⁴ to 10⁶ particles).\n\n\
+         | case | particles | particle-steps/s | cost against the largest size |\n|---|---|---|---|\n",
+    );
+    for (case, points) in &scaling {
+        let largest = points.last().map_or(f64::NAN, |p| p.1);
+        for (n, speed) in points {
+            md.push_str(&format!(
+                "| {case} | {n} | {speed:.3e} | {:.2}× |\n",
+                largest / speed
+            ));
+        }
     }
     md.push_str(&format!(
         "\n## Where the memory goes (1 thread, bytes per particle)\n\nHeap bytes each group of buffers \
