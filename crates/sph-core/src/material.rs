@@ -117,7 +117,7 @@ impl Material {
 
     /// Pressure and sound speed at (ρ, e). For solids the sound speed is the longitudinal wave speed
     /// √((K + 4G/3)/ρ), K the bulk response (the EOS's ρc² for Johnson–Cook).
-    #[inline]
+    #[inline(always)]
     pub fn pressure(&self, rho: f64, e: f64) -> (f64, f64) {
         match self {
             Material::Null(m) => {

@@ -57,7 +57,7 @@ impl EosState {
 
 impl Eos {
     /// p, ∂p/∂ρ and ∂p/∂e at density `rho` and specific internal energy `e`; `rho0` is the reference density.
-    #[inline]
+    #[inline(always)]
     pub fn evaluate(&self, rho: f64, e: f64, rho0: f64) -> EosState {
         match self {
             Eos::IdealGas(g) => g.evaluate(rho, e),
