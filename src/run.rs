@@ -100,13 +100,7 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
     if args.threads == Some(0) {
         return Err(bad_input(anyhow!("--threads must be at least 1")));
     }
-    // this thread is one of the pool's (with --threads 1 the only one), so that a step's parallel passes
-    // start here instead of handing their work to another thread and waiting for it to wake up
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .use_current_thread()
-        .build_global();
-    if let (Err(e), Some(n)) = (pool, args.threads) {
+    if let (Err(e), Some(n)) = (sph::join_thread_pool(args.threads), args.threads) {
         return Err(run_failed(anyhow!("cannot start {n} threads: {e}")));
     }
     match loaded.case.control.idim {

@@ -164,11 +164,9 @@ pub fn measure(
     steps: usize,
     allocations: &dyn Fn() -> u64,
 ) -> Result<Measured, String> {
-    // the thread that steps the model is one of the pool's, as `sph run` makes it (on the threads
+    // the thread that steps the model is one of the pool's, as in `sph run` (on the threads
     // RAYON_NUM_THREADS gives; a pool made earlier in the process stays)
-    let _ = rayon::ThreadPoolBuilder::new()
-        .use_current_thread()
-        .build_global();
+    let _ = sph::join_thread_pool(None);
     let base = name.strip_suffix("+rebuild").unwrap_or(name);
     let text = case_json(base, n).ok_or_else(|| format!("no benchmark case `{name}`"))?;
     let loaded = saved_case(&text, Path::new("bench.json")).map_err(|e| e.to_string())?;
