@@ -25,6 +25,13 @@ pub trait Kernel: Send + Sync + 'static {
     /// W(r, h) in `dim` dimensions.
     fn w(r: f64, h: f64, dim: usize) -> f64;
 
+    /// W(r, h) from 1/h, for loops that hold the inverse already: equal to `w(r, h)` up to round-off, with
+    /// no division.
+    #[inline(always)]
+    fn w_of_inv_h(r: f64, inv_h: f64, dim: usize) -> f64 {
+        Self::w(r, 1.0 / inv_h, dim)
+    }
+
     /// ∂W/∂r (r, h) in `dim` dimensions (≤ 0 on the support).
     fn dw_dr(r: f64, h: f64, dim: usize) -> f64;
 
@@ -122,6 +129,11 @@ impl Kernel for CubicSpline {
     }
 
     #[inline(always)]
+    fn w_of_inv_h(r: f64, inv_h: f64, dim: usize) -> f64 {
+        Self::normalisation(dim) * cubic_theta(r * inv_h) * powi_dim(inv_h, dim)
+    }
+
+    #[inline(always)]
     fn w_ratio(r: f64, s: f64, h: f64, _dim: usize) -> f64 {
         let inv_h = 1.0 / h;
         cubic_theta(r * inv_h) / cubic_theta(s * inv_h)
@@ -179,6 +191,30 @@ mod tests {
             }
         }
         sum
+    }
+
+    /// W from 1/h is W from h to round-off, across the support and beyond it, in every dimension.
+    #[test]
+    fn w_from_the_inverse_of_h_is_w() {
+        for dim in 1..=3 {
+            for h in [1e-3, 0.37, 2.0, 45.0] {
+                let peak = CubicSpline::w(0.0, h, dim);
+                for k in 0..=50 {
+                    let r = 0.05 * k as f64 * h;
+                    let (fast, slow) = (
+                        CubicSpline::w_of_inv_h(r, 1.0 / h, dim),
+                        CubicSpline::w(r, h, dim),
+                    );
+                    assert!(
+                        (fast - slow).abs() <= 1e-14 * peak,
+                        "dim {dim}, h {h}, r {r}: {fast} vs {slow}"
+                    );
+                    if r >= 2.0 * h {
+                        assert_eq!(fast, 0.0);
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -555,6 +555,14 @@ impl<'a> Within<'a> {
         let rmax = self.half * (hi + h[k]);
         (d, r2, r2 < rmax * rmax && self.interacts[k])
     }
+
+    /// [`Self::test`]'s answer for candidate k (among particles with smoothing lengths `h`) of particle i
+    /// with `hi`, from their distance squared `r2`.
+    #[inline(always)]
+    pub fn admits(&self, h: &[f64], hi: f64, k: usize, r2: f64) -> bool {
+        let rmax = self.half * (hi + h[k]);
+        r2 < rmax * rmax && self.interacts[k]
+    }
 }
 
 /// Cells per support length.

@@ -43,7 +43,7 @@ use crate::extrema::larger;
 use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
-use crate::neighbours::{CellList, Exact, RowBuf, Rows, Within};
+use crate::neighbours::{CellList, Exact, RowBuf, Rows, Within, ROW_BUF};
 use crate::packed::SymTensors;
 use crate::smoothing_length::HState;
 use crate::state::{Rates, State};
@@ -432,11 +432,89 @@ impl<const D: usize> FluidSide<D> {
     }
 }
 
+/// The distances of a row of pairs i, j: r², r and 1/r of every entry, computed for the whole row before the
+/// pairs' terms are. A pair's square root and the division after it take some 30 cycles, one after the
+/// other; in a loop that does a hundred cycles of other work on every pair, the next pair's cannot start
+/// early enough to hide them (about a third of the plain-fluid half loop's time waited on them), while
+/// over a row of independent entries they overlap, two to a register. Each value is the one the pair
+/// would have computed itself, to the bit.
+struct RowDistances {
+    r2: [f64; ROW_BUF],
+    r: [f64; ROW_BUF],
+    inv_r: [f64; ROW_BUF],
+}
+
+impl Default for RowDistances {
+    fn default() -> Self {
+        Self {
+            r2: [0.0; ROW_BUF],
+            r: [0.0; ROW_BUF],
+            inv_r: [0.0; ROW_BUF],
+        }
+    }
+}
+
+impl RowDistances {
+    /// Fills the first `row.len()` entries with the distances from `xi` of the particles of `row` (at `x`),
+    /// and returns r², r and 1/r of the row, each `row.len()` long.
+    #[inline(always)]
+    fn fill<const D: usize>(
+        &mut self,
+        row: &[u32],
+        x: &[Vector<D>],
+        xi: &Vector<D>,
+    ) -> (&[f64], &[f64], &[f64]) {
+        let m = row.len().min(ROW_BUF);
+        for (r2, &j) in self.r2[..m].iter_mut().zip(row) {
+            *r2 = (xi - x[j as usize]).norm_squared();
+        }
+        for ((&r2, r), inv_r) in self.r2[..m]
+            .iter()
+            .zip(&mut self.r[..m])
+            .zip(&mut self.inv_r[..m])
+        {
+            (*r, *inv_r) = distance(r2);
+        }
+        (&self.r2[..m], &self.r[..m], &self.inv_r[..m])
+    }
+
+    /// For a kernel at the pairs' mean smoothing length, as [`Self::fill`] with the smoothing lengths `h`
+    /// and i's `hi`: r and 1/h̄ = 2/(hᵢ + hⱼ) of the row (1/r is not computed).
+    #[inline(always)]
+    fn fill_mean_h<const D: usize>(
+        &mut self,
+        row: &[u32],
+        (x, h): (&[Vector<D>], &[f64]),
+        (xi, hi): (&Vector<D>, f64),
+    ) -> (&[f64], &[f64]) {
+        let m = row.len().min(ROW_BUF);
+        for ((r2, h_sum), &j) in self.r2[..m].iter_mut().zip(&mut self.inv_r[..m]).zip(row) {
+            let j = j as usize;
+            *r2 = (xi - x[j]).norm_squared();
+            *h_sum = hi + h[j];
+        }
+        for ((&r2, r), h_sum) in self.r2[..m]
+            .iter()
+            .zip(&mut self.r[..m])
+            .zip(&mut self.inv_r[..m])
+        {
+            *r = r2.sqrt();
+            *h_sum = 2.0 / *h_sum;
+        }
+        (&self.r[..m], &self.inv_r[..m])
+    }
+}
+
+/// r and 1/r (zero for coincident particles) of a pair from r².
+#[inline(always)]
+fn distance(r2: f64) -> (f64, f64) {
+    let r = r2.sqrt();
+    (r, if r > 0.0 { 1.0 / r } else { 0.0 })
+}
+
 /// What both plain-fluid pair loops compute first for a pair i, j: the separation xᵢⱼ, r², vᵢⱼ · xᵢⱼ, h̄,
 /// the gradient factors Fᵢ, Fⱼ (∇ᵢW = xᵢⱼ F), the pressure factors qᵢ = −pᵢ/ρᵢ² and qⱼ (or −p/(ρᵢρⱼ) for
-/// IFORM 5), mⱼ and 1/ρⱼ.
-/// `geometry` is xᵢⱼ and r² where the caller has them already (from [`Within::test`], whose xⱼ − xᵢ is −xᵢⱼ
-/// to the bit: a difference rounds the same either way round).
+/// IFORM 5), mⱼ and 1/ρⱼ, from the pair's r², r and 1/r (see [`RowDistances`]).
 struct FluidPair<const D: usize> {
     xij: Vector<D>,
     r2: f64,
@@ -456,14 +534,9 @@ fn fluid_pair<K: Kernel, const D: usize>(
     me: &FluidSide<D>,
     p: &FluidArrays<D>,
     j: usize,
-    geometry: Option<(Vector<D>, f64)>,
+    (r2, r, inv_r): (f64, f64, f64),
 ) -> FluidPair<D> {
-    let (xij, r2) = geometry.unwrap_or_else(|| {
-        let xij = me.x - p.x[j];
-        (xij, xij.norm_squared())
-    });
-    let r = r2.sqrt();
-    let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
+    let xij = me.x - p.x[j];
     let vij = me.v - p.v[j];
     let vr = vij.dot(&xij);
     let h_bar = 0.5 * (me.h + p.h[j]);
@@ -662,6 +735,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
         let within = if TESTS { within.cut(p.x.len()) } else { within };
         let (form, visc, n) = (self.form, self.visc, self.n);
         let mut buf = RowBuf::default();
+        let mut dist = RowDistances::default();
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = FluidSide::of(&p, i);
             let (mi, rhoi, ci) = (p.mass[i], p.rho[i], p.c[i]);
@@ -673,19 +747,14 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
             let mut count = 0;
             let mut cursor = self.list.start(i);
             while let Some(row) = self.list.next_chunk(&mut cursor, &mut buf) {
-                for &j in row {
+                let (r2s, rs, inv_rs) = dist.fill(row, p.x, &me.x);
+                for (&j, ((&r2, &r), &inv_r)) in row.iter().zip(r2s.iter().zip(rs).zip(inv_rs)) {
                     let j = j as usize;
-                    let geometry = if TESTS {
-                        let (d, r2, within) = within.test((p.x, p.h), &me.x, me.h, j);
-                        if !within {
-                            continue;
-                        }
-                        Some((-d, r2))
-                    } else {
-                        None
-                    };
+                    if TESTS && !within.admits(p.h, me.h, j, r2) {
+                        continue;
+                    }
                     count += 1;
-                    let t = fluid_pair::<K, D>(form, &me, &p, j, geometry);
+                    let t = fluid_pair::<K, D>(form, &me, &p, j, (r2, r, inv_r));
                     // the pressure scalar, the same for both particles (each times the other's mass)
                     let sp = t.qi * t.fi + t.qj * t.fj;
                     let (mut visc_term, mut mu) = (0.0, 0.0);
@@ -873,12 +942,14 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
 
     /// The terms of pair i, j ([`PairTerms`]); `me` is i's side.
     #[inline(always)]
-    fn pair<const DEVIATORIC: bool>(&self, me: &GeneralSide<D>, j: usize) -> PairTerms<D> {
+    fn pair<const DEVIATORIC: bool>(
+        &self,
+        me: &GeneralSide<D>,
+        j: usize,
+        (r2, r, inv_r): (f64, f64, f64),
+    ) -> PairTerms<D> {
         let p = &self.a;
         let xij = me.x - p.x[j];
-        let r2 = xij.norm_squared();
-        let r = r2.sqrt();
-        let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
         let vij = me.v - p.v[j];
         let h_bar = 0.5 * (me.h + p.h[j]);
         let inv_rhoj = p.inv_rho[j];
@@ -993,8 +1064,8 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         sum.mu_max = larger(sum.mu_max, t.mu);
     }
 
-    /// Particle i's rates (and into `l`, its plain velocity gradient) gathered over its full list (`buf`: the
-    /// row buffer of the caller's task).
+    /// Particle i's rates (and into `l`, its plain velocity gradient) gathered over its full list (`buf` and
+    /// `dist`: the row buffers of the caller's task).
     #[inline(always)]
     fn gather<const DEVIATORIC: bool, G: VelocityGradient<D>>(
         &self,
@@ -1002,7 +1073,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         gravity: Vector<D>,
         out: &mut Rate<D>,
         l: &mut G,
-        buf: &mut RowBuf,
+        (buf, dist): &mut (RowBuf, RowDistances),
     ) {
         let this = self.cut();
         let me = this.side::<DEVIATORIC>(i);
@@ -1010,9 +1081,10 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let mut l0 = Tensor::<D>::zeros();
         let mut cursor = this.list.start(i);
         while let Some(row) = this.list.next_chunk(&mut cursor, buf) {
-            for &j in row {
+            let (r2s, rs, inv_rs) = dist.fill(row, this.a.x, &me.x);
+            for (&j, ((&r2, &r), &inv_r)) in row.iter().zip(r2s.iter().zip(rs).zip(inv_rs)) {
                 let j = j as usize;
-                let t = this.pair::<DEVIATORIC>(&me, j);
+                let t = this.pair::<DEVIATORIC>(&me, j, (r2, r, inv_r));
                 this.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
             }
         }
@@ -1083,6 +1155,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
     ) {
         let (p, n) = (&self.a, self.n);
         let mut buf = RowBuf::default();
+        let mut dist = RowDistances::default();
         for i in self.slabs[s]..self.slabs[s + 1] {
             let me = self.side::<DEVIATORIC>(i);
             let vol_i = me.mass * me.inv_rho;
@@ -1092,9 +1165,10 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             let mut cursor = self.list.start(i);
             while let Some(row) = self.list.next_chunk(&mut cursor, &mut buf) {
                 listed += row.len();
-                for &j in row {
+                let (r2s, rs, inv_rs) = dist.fill(row, p.x, &me.x);
+                for (&j, ((&r2, &r), &inv_r)) in row.iter().zip(r2s.iter().zip(rs).zip(inv_rs)) {
                     let j = j as usize;
-                    let t = self.pair::<DEVIATORIC>(&me, j);
+                    let t = self.pair::<DEVIATORIC>(&me, j, (r2, r, inv_r));
                     self.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
                     if j < n {
                         if G::SUMS {
@@ -2531,13 +2605,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             if renorm || needs_l {
                 let xi = p.x[i];
                 let mut buf = RowBuf::default();
+                let mut dist = RowDistances::default();
                 let mut cursor = list.start(i);
                 while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
-                    for &j in row {
+                    let (_, rs, inv_rs) = dist.fill(row, &p.x, &xi);
+                    for (&j, (&r, &inv_r)) in row.iter().zip(rs.iter().zip(inv_rs)) {
                         let j = j as usize;
                         let xij = xi - p.x[j];
-                        let r = xij.norm();
-                        let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
                         let grad = xij * K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
                         let gt = grad.transpose() * (p.mass[j] * inv_rho[j]);
                         if renorm {
@@ -2563,6 +2637,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                  (out_m, out_l, _): SlabOut<Tensor<D>, StressRate<D>, ()>| {
                     let a = FluidArrays::of(p, inv);
                     let mut buf = RowBuf::default();
+                    let mut dist = RowDistances::default();
                     for i in self.slabs[s]..self.slabs[s + 1] {
                         let (xi, vi) = (a.x[i], a.v[i]);
                         // i's 1/h and gradient scale (the pair's mean h instead for the symmetric form)
@@ -2571,12 +2646,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
                         let mut cursor = list.start(i);
                         while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
-                            for &j in row {
+                            let (_, rs, inv_rs) = dist.fill(row, a.x, &xi);
+                            for (&j, (&r, &inv_r)) in row.iter().zip(rs.iter().zip(inv_rs)) {
                                 let j = j as usize;
                                 let xij = xi - a.x[j];
                                 let vij = vi - a.v[j];
-                                let r = xij.norm();
-                                let inv_r = if r > 0.0 { 1.0 / r } else { 0.0 };
                                 let fi = if symmetric {
                                     K::dw_dr_over_r(r, inv_r, 1.0 / (0.5 * (a.h[i] + a.h[j])), D)
                                 } else {
@@ -2742,24 +2816,24 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             r.drho = self_weight(i) * p.p[i];
             r.de = self_weight(i);
         }
-        // W of pair i, j
-        let w_of = |i: usize, j: usize| K::w((p.x[i] - p.x[j]).norm(), 0.5 * (p.h[i] + p.h[j]), D);
+        // W of each pair at the mean smoothing length, from r and 1/h̄ (the row's, see
+        // [`RowDistances::fill_mean_h`]: no division in the pair's own chain)
         if self.cells.is_half() {
             // each pair once, added to both (a ghost's sums are not needed)
             let slab = |s: usize, base: usize, (sums, _, _): SlabOut<Rate<D>, (), ()>| {
                 // (cut to one length: one bounds check on j for every array)
                 let q = FluidArrays::of(p, inv);
-                let w_of =
-                    |i: usize, j: usize| K::w((q.x[i] - q.x[j]).norm(), 0.5 * (q.h[i] + q.h[j]), D);
                 let mut buf = RowBuf::default();
+                let mut dist = RowDistances::default();
                 for i in self.slabs[s]..self.slabs[s + 1] {
                     let vol_i = q.mass[i] * q.inv_rho[i];
                     let (mut a, mut b) = (0.0, 0.0);
                     let mut cursor = list.start(i);
                     while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
-                        for &j in row {
+                        let (rs, inv_hs) = dist.fill_mean_h(row, (q.x, q.h), (&q.x[i], q.h[i]));
+                        for (&j, (&r, &inv_h)) in row.iter().zip(rs.iter().zip(inv_hs)) {
                             let j = j as usize;
-                            let w = w_of(i, j);
+                            let w = K::w_of_inv_h(r, inv_h, D);
                             let vw = q.mass[j] * q.inv_rho[j] * w;
                             a += vw * q.p[j];
                             b += vw;
@@ -2781,12 +2855,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 .par_iter_mut()
                 .with_min_len(256)
                 .enumerate()
-                .for_each_init(RowBuf::default, |buf, (i, r)| {
+                .for_each_init(Default::default, |(buf, dist), (i, r)| {
                     let mut cursor = list.start(i);
                     while let Some(row) = list.next_chunk(&mut cursor, buf) {
-                        for &j in row {
+                        let dist: &mut RowDistances = dist;
+                        let (rs, inv_hs) = dist.fill_mean_h(row, (&p.x, &p.h), (&p.x[i], p.h[i]));
+                        for (&j, (&rij, &inv_h)) in row.iter().zip(rs.iter().zip(inv_hs)) {
                             let j = j as usize;
-                            let vw = p.mass[j] * inv_rho[j] * w_of(i, j);
+                            let vw = p.mass[j] * inv_rho[j] * K::w_of_inv_h(rij, inv_h, D);
                             r.drho += vw * p.p[j];
                             r.de += vw;
                         }
@@ -2818,13 +2894,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         rho.par_iter_mut()
             .with_min_len(256)
             .enumerate()
-            .for_each_init(RowBuf::default, |buf, (i, out)| {
+            .for_each_init(Default::default, |(buf, dist), (i, out)| {
+                let dist: &mut RowDistances = dist;
                 let mut s = p.mass[i] * K::w(0.0, p.h[i], D);
+                // (W from 1/hᵢ: no division per pair)
+                let inv_h = 1.0 / p.h[i];
                 let mut cursor = list.start(i);
                 while let Some(row) = list.next_chunk(&mut cursor, buf) {
-                    for &j in row {
-                        let j = j as usize;
-                        s += p.mass[j] * K::w((p.x[i] - p.x[j]).norm(), p.h[i], D);
+                    let (_, rs, _) = dist.fill(row, &p.x, &p.x[i]);
+                    for (&j, &r) in row.iter().zip(rs) {
+                        s += p.mass[j as usize] * K::w_of_inv_h(r, inv_h, D);
                     }
                 }
                 *out = s;
@@ -2963,7 +3042,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 while let Some(row) = list.next_chunk(&mut cursor, buf) {
                     for &j in row {
                         let j = j as usize;
-                        let t = fluid_pair::<K, D>(form, &me, &p, j, None);
+                        let r2 = (me.x - p.x[j]).norm_squared();
+                        let (r, inv_r) = distance(r2);
+                        let t = fluid_pair::<K, D>(form, &me, &p, j, (r2, r, inv_r));
                         let s = t.qi * t.fi + t.qj * t.fj;
                         let pulls_to_wall = walls
                             && j >= n
@@ -3060,16 +3141,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 .zip(l[..n].par_iter_mut())
                 .with_min_len(256)
                 .enumerate()
-                .for_each_init(RowBuf::default, |buf, (i, (out, l))| {
-                    pass.gather::<DEVIATORIC, _>(i, gravity, out, l, buf)
+                .for_each_init(Default::default, |bufs, (i, (out, l))| {
+                    pass.gather::<DEVIATORIC, _>(i, gravity, out, l, bufs)
                 });
         } else {
             rates[..n]
                 .par_iter_mut()
                 .with_min_len(256)
                 .enumerate()
-                .for_each_init(RowBuf::default, |buf, (i, out)| {
-                    pass.gather::<DEVIATORIC, ()>(i, gravity, out, &mut (), buf)
+                .for_each_init(Default::default, |bufs, (i, out)| {
+                    pass.gather::<DEVIATORIC, ()>(i, gravity, out, &mut (), bufs)
                 });
         }
         (self.rates, self.stress_rates) = (rates, l);
