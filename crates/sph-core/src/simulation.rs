@@ -1886,7 +1886,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let (mut pr, c) = eos_of(material, rho[i], e[i], failed[i]);
                 if let crate::Material::JohnsonCook(m) = material {
                     let spalls = match m.spall {
-                        2 => crate::solid::max_principal(&s.get(i), pr) >= -m.pc,
+                        2 => crate::solid::max_principal_reaches(&s.get(i), pr, -m.pc),
                         3 => pr < m.pc,
                         _ => false,
                     };

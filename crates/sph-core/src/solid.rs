@@ -103,6 +103,28 @@ pub fn max_principal<const D: usize>(s: &Tensor<D>, p: f64) -> f64 {
     t.symmetric_eigenvalues().max()
 }
 
+/// Whether the largest principal value of the 3-D stress −p I + S is at least `threshold`: the test of
+/// [`max_principal`] without its eigen-decomposition wherever a bound decides it. The largest principal
+/// value is at least every diagonal entry (its Rayleigh quotient on an axis) and at most the largest
+/// σₐₐ + Σ_{b≠a} |σₐᵦ| (Gershgorin); only a threshold between the two needs the eigenvalues.
+pub fn max_principal_reaches<const D: usize>(s: &Tensor<D>, p: f64, threshold: f64) -> bool {
+    let m = stress3(s, p);
+    let mut lower = f64::NEG_INFINITY;
+    let mut upper = f64::NEG_INFINITY;
+    for (a, row) in m.iter().enumerate() {
+        let off: f64 = (0..3).filter(|&b| b != a).map(|b| row[b].abs()).sum();
+        lower = lower.max(row[a]);
+        upper = upper.max(row[a] + off);
+    }
+    if lower >= threshold {
+        true
+    } else if upper < threshold {
+        false
+    } else {
+        max_principal(s, p) >= threshold
+    }
+}
+
 /// Monaghan's (2000) artificial stress of one particle: in the principal frame of σ, Rₐ = −ε σₐ / ρ² for
 /// tensile principal stresses σₐ > 0, zero otherwise; rotated back to the particle's axes. (The solver
 /// passes σ = −p̄ I + S with the neighbourhood's averaged pressure p̄.)
@@ -425,6 +447,47 @@ mod tests {
         let st = stress3(&s2, 1.0);
         assert_eq!(st[2][2], -1.0 - 1.0);
         assert!((max_principal(&s2, 1.0) - 1.0).abs() < 1e-12);
+    }
+
+    /// The bounded test answers as the eigenvalues do, for thresholds below, between and above its bounds,
+    /// in 1-D, 2-D and 3-D.
+    #[test]
+    fn principal_threshold_matches_the_eigenvalues() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut decided_by_eigenvalues = 0;
+        for _ in 0..2000 {
+            let a = Matrix3::from_fn(|_, _| next());
+            let s3 = deviator(&(a + a.transpose()));
+            let p = 0.5 * next();
+            let exact = max_principal(&s3, p);
+            for threshold in [exact - 0.3, exact - 1e-9, exact + 1e-9, exact + 0.3, 0.0] {
+                assert_eq!(
+                    max_principal_reaches(&s3, p, threshold),
+                    exact >= threshold,
+                    "{s3} p {p} threshold {threshold}"
+                );
+            }
+            let m = stress3(&s3, p);
+            let lower = (0..3).map(|k| m[k][k]).fold(f64::NEG_INFINITY, f64::max);
+            if lower < exact - 1e-9 {
+                decided_by_eigenvalues += 1;
+            }
+            let s2 = Matrix2::new(s3[(0, 0)], s3[(0, 1)], s3[(0, 1)], s3[(1, 1)]);
+            let e2 = max_principal(&s2, p);
+            assert!(max_principal_reaches(&s2, p, e2 - 1e-9));
+            assert!(!max_principal_reaches(&s2, p, e2 + 1e-9));
+            let s1 = nalgebra::Matrix1::new(s3[(0, 0)]);
+            let e1 = max_principal(&s1, p);
+            assert!(!max_principal_reaches(&s1, p, e1 + 1e-9));
+        }
+        // (most random stresses are not diagonal: the test reaches the eigen-decomposition)
+        assert!(decided_by_eigenvalues > 1000);
     }
 
     fn pk(beta: f64) -> PlasticKinematic {
