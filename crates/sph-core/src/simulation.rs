@@ -2605,13 +2605,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             if renorm || needs_l {
                 let xi = p.x[i];
                 let mut buf = RowBuf::default();
-                let mut dist = RowDistances::default();
                 let mut cursor = list.start(i);
                 while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
-                    let (_, rs, inv_rs) = dist.fill(row, &p.x, &xi);
-                    for (&j, (&r, &inv_r)) in row.iter().zip(rs.iter().zip(inv_rs)) {
+                    for &j in row {
                         let j = j as usize;
                         let xij = xi - p.x[j];
+                        let (r, inv_r) = distance(xij.norm_squared());
                         let grad = xij * K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
                         let gt = grad.transpose() * (p.mass[j] * inv_rho[j]);
                         if renorm {
