@@ -125,7 +125,8 @@ fn machine() -> String {
     format!("{cpu}, {cores} logical cores{mem}")
 }
 
-/// Rounds of the bench's runs below 10⁶ particles; each line is the fastest of its case's.
+/// Rounds of the bench's runs below 10⁶ particles and of its whole runs; each line is the fastest of its
+/// case's.
 const REPEATS: usize = 3;
 
 /// The reference column of the solids' lines.
@@ -247,14 +248,19 @@ fn bench() -> Result<(), String> {
             }
         }
     }
-    // end-to-end runs of shipped examples, output included
+    // end-to-end runs of shipped examples, output included: the fastest of REPEATS interleaved rounds, as
+    // above (a single run of a couple of seconds is at the host's mercy)
     let sph = root().join("target/release/sph");
-    let mut runs = Vec::new();
-    for case in [
-        "examples/dam_break_2d.json",
-        "examples/taylor_bar_copper.json",
-    ] {
-        for threads in ["1", "2"] {
+    let whole = [
+        ("examples/dam_break_2d.json", "1"),
+        ("examples/dam_break_2d.json", "2"),
+        ("examples/taylor_bar_copper.json", "1"),
+        ("examples/taylor_bar_copper.json", "2"),
+    ];
+    // per run: the fastest wall time and its line
+    let mut best: Vec<Option<(f64, String)>> = vec![None; whole.len()];
+    for _ in 0..REPEATS {
+        for (k, &(case, threads)) in whole.iter().enumerate() {
             let out = std::env::temp_dir().join(format!("sph-bench-{}", std::process::id()));
             let t0 = Instant::now();
             let status = Command::new(&sph)
@@ -277,7 +283,7 @@ fn bench() -> Result<(), String> {
                     .map(|v| v.trim().trim_end_matches(',').to_string())
                     .unwrap_or_default()
             };
-            runs.push(format!(
+            let line = format!(
                 "| {case} | {} | {threads} | {} | {} | {wall:.2} |",
                 field("particles"),
                 field("steps"),
@@ -285,10 +291,14 @@ fn bench() -> Result<(), String> {
                     .split('.')
                     .next()
                     .unwrap_or("")
-            ));
+            );
+            if best[k].as_ref().is_none_or(|(w, _)| wall < *w) {
+                best[k] = Some((wall, line));
+            }
             let _ = std::fs::remove_dir_all(&out);
         }
     }
+    let runs: Vec<String> = best.into_iter().flatten().map(|(_, line)| line).collect();
     let mut md = format!(
         "# Benchmarks\n\nWritten by `cargo xtask bench{}` on {} (release build). Compare the 1-thread \
          lines: the two vCPUs of this machine class share one core's throughput unevenly, so the second \
@@ -344,7 +354,8 @@ fn bench() -> Result<(), String> {
         md.push_str(&r);
         md.push('\n');
     }
-    md.push_str("\n## Whole runs of shipped examples (output included)\n\n| case | particles | threads | steps | particle-steps/s | wall s |\n|---|---|---|---|---|---|\n");
+    md.push_str(&format!("\n## Whole runs of shipped examples (output included)\n\n`sph run CASE --threads N`, wall time, the fastest of {REPEATS} interleaved rounds.\n\n"));
+    md.push_str("| case | particles | threads | steps | particle-steps/s | wall s |\n|---|---|---|---|---|---|\n");
     for r in runs {
         md.push_str(&r);
         md.push('\n');
