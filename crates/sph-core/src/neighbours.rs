@@ -552,8 +552,7 @@ impl<'a> Within<'a> {
     ) -> (Vector<D>, f64, bool) {
         let d = x[k] - xi;
         let r2 = d.norm_squared();
-        let rmax = self.half * (hi + h[k]);
-        (d, r2, r2 < rmax * rmax && self.interacts[k])
+        (d, r2, self.admits(h, hi, k, r2))
     }
 
     /// [`Self::test`]'s answer for candidate k (among particles with smoothing lengths `h`) of particle i

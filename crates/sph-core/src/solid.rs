@@ -103,19 +103,28 @@ pub fn max_principal<const D: usize>(s: &Tensor<D>, p: f64) -> f64 {
     t.symmetric_eigenvalues().max()
 }
 
+/// Gershgorin's bound on the eigenvalues of the symmetric n × n matrix `m(a, b)`: every one is at most the
+/// largest σₐₐ + Σ_{b≠a} |σₐᵦ|.
+fn gershgorin_max(n: usize, m: impl Fn(usize, usize) -> f64) -> f64 {
+    (0..n)
+        .map(|a| {
+            m(a, a)
+                + (0..n)
+                    .filter(|&b| b != a)
+                    .map(|b| m(a, b).abs())
+                    .sum::<f64>()
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Whether the largest principal value of the 3-D stress −p I + S is at least `threshold`: the test of
 /// [`max_principal`] without its eigen-decomposition wherever a bound decides it. The largest principal
 /// value is at least every diagonal entry (its Rayleigh quotient on an axis) and at most the largest
 /// σₐₐ + Σ_{b≠a} |σₐᵦ| (Gershgorin); only a threshold between the two needs the eigenvalues.
 pub fn max_principal_reaches<const D: usize>(s: &Tensor<D>, p: f64, threshold: f64) -> bool {
     let m = stress3(s, p);
-    let mut lower = f64::NEG_INFINITY;
-    let mut upper = f64::NEG_INFINITY;
-    for (a, row) in m.iter().enumerate() {
-        let off: f64 = (0..3).filter(|&b| b != a).map(|b| row[b].abs()).sum();
-        lower = lower.max(row[a]);
-        upper = upper.max(row[a] + off);
-    }
+    let lower = (0..3).map(|a| m[a][a]).fold(f64::NEG_INFINITY, f64::max);
+    let upper = gershgorin_max(3, |a, b| m[a][b]);
     if lower >= threshold {
         true
     } else if upper < threshold {
@@ -132,18 +141,9 @@ pub fn artificial_stress<const D: usize>(sigma: &Tensor<D>, rho: f64, epsilon: f
     if epsilon == 0.0 {
         return Tensor::<D>::zeros();
     }
-    // no eigen-decomposition where no principal stress can be tensile: by Gershgorin's theorem every
-    // eigenvalue is at most the largest σₐₐ + Σ_{b≠a} |σₐᵦ| (a body under compression, or at rest)
-    let bound = (0..D)
-        .map(|a| {
-            sigma[(a, a)]
-                + (0..D)
-                    .filter(|&b| b != a)
-                    .map(|b| sigma[(a, b)].abs())
-                    .sum::<f64>()
-        })
-        .fold(f64::NEG_INFINITY, f64::max);
-    if bound <= 0.0 {
+    // no eigen-decomposition where no principal stress can be tensile (a body under compression, or at
+    // rest)
+    if gershgorin_max(D, |a, b| sigma[(a, b)]) <= 0.0 {
         return Tensor::<D>::zeros();
     }
     // in a zero-padded 3×3 (nalgebra's eigen solver needs a fixed size); the padding adds zero
