@@ -448,11 +448,11 @@ struct BlockRows {
 /// Fills `out` with the lists of `n_query` particles, `fill(i, row)` appending the neighbours of i to an
 /// empty `row`: in parallel over blocks of particles, each block coding its rows into its own reused buffer,
 /// a wave of blocks at a time, each wave appended in block order (so the lists do not depend on the number
-/// of threads).
+/// of threads); `serial`: the blocks one after the other on the calling thread.
 fn gather<F>(
     scratch: &mut Vec<BlockRows>,
     counts: &mut Vec<usize>,
-    n_query: usize,
+    (n_query, serial): (usize, bool),
     out: &mut NeighbourList,
     fill: F,
 ) where
@@ -473,9 +473,7 @@ fn gather<F>(
     out.offsets.push(0);
     out.codes.clear();
     out.pairs = 0;
-    // the waves run inside the pool: a parallel loop started from outside it queues its work through
-    // rayon's injector, which allocates a block every few dozen loops
-    rayon::scope(|_| {
+    let mut waves = || {
         let mut total = 0;
         for first_block in (0..n_blocks).step_by(wave.max(1)) {
             let blocks = wave.min(n_blocks - first_block);
@@ -484,6 +482,7 @@ fn gather<F>(
             scratch[..blocks]
                 .par_iter_mut()
                 .zip(counts[..last - first].par_chunks_mut(BLOCK))
+                .with_min_len(if serial { usize::MAX } else { 1 })
                 .enumerate()
                 .for_each(|(b, (block, cnt))| {
                     block.codes.clear();
@@ -507,7 +506,14 @@ fn gather<F>(
                 out.pairs += block.pairs;
             }
         }
-    });
+    };
+    if serial {
+        waves();
+    } else {
+        // the waves run inside the pool: a parallel loop started from outside it queues its work through
+        // rayon's injector, which allocates a block every few dozen loops
+        rayon::scope(|_| waves());
+    }
 }
 
 /// The test that narrows a Verlet list's candidates to the pairs within the support now, `support · (hᵢ +
@@ -580,6 +586,8 @@ pub struct CellList<const D: usize> {
     /// in the last build.
     half: bool,
     built_half: bool,
+    /// Builds and refines on the calling thread alone (see [`Self::set_serial`]).
+    serial: bool,
     /// Whether the last build made Verlet lists (it had a skin), and whether they were refined since.
     built_verlet: bool,
     refined: bool,
@@ -613,6 +621,7 @@ impl<const D: usize> CellList<D> {
             skin: 0.0,
             half: false,
             built_half: false,
+            serial: false,
             built_verlet: false,
             refined: false,
             dims: [1; D],
@@ -637,6 +646,12 @@ impl<const D: usize> CellList<D> {
     /// ghost is listed by each of its query neighbours). Full lists (every neighbour) by default.
     pub fn set_half(&mut self, half: bool) {
         self.half = half;
+    }
+
+    /// Builds and refines on the calling thread alone from now on (`serial`), or in parallel over blocks of
+    /// particles (the default). The lists are the same either way.
+    pub fn set_serial(&mut self, serial: bool) {
+        self.serial = serial;
     }
 
     /// Whether the last build's lists are half lists.
@@ -724,21 +739,27 @@ impl<const D: usize> CellList<D> {
         let mut out = std::mem::take(&mut self.list);
         {
             let this = &*self;
-            gather(&mut scratch, &mut counts, n_query, &mut out, |i, buf| {
-                let before = buf.len();
-                this.visit((x, h), support, i, buf);
-                if let Some(keep) = &keep {
-                    let mut w = before;
-                    for r in before..buf.len() {
-                        let j = buf[r];
-                        if keep(i, j as usize) {
-                            buf[w] = j;
-                            w += 1;
+            gather(
+                &mut scratch,
+                &mut counts,
+                (n_query, this.serial),
+                &mut out,
+                |i, buf| {
+                    let before = buf.len();
+                    this.visit((x, h), support, i, buf);
+                    if let Some(keep) = &keep {
+                        let mut w = before;
+                        for r in before..buf.len() {
+                            let j = buf[r];
+                            if keep(i, j as usize) {
+                                buf[w] = j;
+                                w += 1;
+                            }
                         }
+                        buf.truncate(w);
                     }
-                    buf.truncate(w);
-                }
-            });
+                },
+            );
         }
         self.list = out;
         self.scratch = scratch;
@@ -763,6 +784,7 @@ impl<const D: usize> CellList<D> {
         // in parallel over runs of words, each of which finds the particle of its first code: every word is
         // written by one task, whatever rows it spans
         mask.par_chunks_mut(MASK_RUN)
+            .with_min_len(if self.serial { usize::MAX } else { 1 })
             .enumerate()
             .for_each(|(run, words)| {
                 // (cut to one length: one bounds check on a candidate serves the three arrays)
@@ -1026,7 +1048,8 @@ mod tests {
     }
 
     /// The lists joined wave by wave equal the lists appended one particle after another, for sizes of one
-    /// partial block up to several waves with a partial last block, and reused scratch of another size.
+    /// partial block up to several waves with a partial last block, and reused scratch of another size, in
+    /// parallel and on one thread.
     #[test]
     fn gathered_lists_join_every_wave_in_order() {
         let fill = |i: usize, buf: &mut Vec<u32>| {
@@ -1036,16 +1059,19 @@ mod tests {
         };
         let mut scratch = Vec::new();
         let mut counts = Vec::new();
-        for n in [
+        for (n, serial) in [
             0,
             1,
             700,
             BLOCK * WAVE,
             3 * BLOCK * WAVE + 2 * BLOCK + 17,
             5000,
-        ] {
+        ]
+        .into_iter()
+        .flat_map(|n| [(n, false), (n, true)])
+        {
             let mut out = NeighbourList::default();
-            gather(&mut scratch, &mut counts, n, &mut out, fill);
+            gather(&mut scratch, &mut counts, (n, serial), &mut out, fill);
             let expected: Vec<Vec<u32>> = (0..n)
                 .map(|i| {
                     let mut row = Vec::new();
@@ -1085,7 +1111,7 @@ mod tests {
             let mut scratch = Vec::new();
             let mut counts = Vec::new();
             let mut out = NeighbourList::default();
-            gather(&mut scratch, &mut counts, rows.len(), &mut out, |i, buf| {
+            gather(&mut scratch, &mut counts, (rows.len(), false), &mut out, |i, buf| {
                 buf.extend_from_slice(&rows[i]);
             });
             prop_assert_eq!(rows_of(&out), rows.clone());

@@ -114,12 +114,30 @@ impl<const D: usize> Default for StressRate<D> {
     }
 }
 
-/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel, each output either of
-/// length `len` or empty (then its slot is `None`; Rᵢ is packed, [`SymTensors::STRIDE`] numbers a particle),
-/// and returns the sum of what `f` returns.
+/// The fewest directed pairs (of real particles, in the last evaluation) for which a step splits its passes
+/// among rayon's threads. Below it a step runs on the calling thread alone: a pass then takes a few hundred
+/// microseconds or less, and handing half of it to a sleeping thread and waiting for it costs about what the
+/// second thread gains (on a machine whose two threads share a core, more). About 5,000 particles of a
+/// 2-D fluid or 2,000 of a 3-D solid.
+pub const PARALLEL_PAIRS: usize = 100_000;
+
+/// The smallest share of a parallel pass over the particles, in particles; `serial`: the whole pass in one.
+#[inline]
+fn task_len(serial: bool, parallel: usize) -> usize {
+    if serial {
+        usize::MAX
+    } else {
+        parallel
+    }
+}
+
+/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel, in shares of more than
+/// `min_len` particles, each output either of length `len` or empty (then its slot is `None`; Rᵢ is packed,
+/// [`SymTensors::STRIDE`] numbers a particle), and returns the sum of what `f` returns.
 fn for_each_slot<const D: usize, F>(
     base: usize,
     len: usize,
+    min_len: usize,
     (corr, art, rates): (&mut [Tensor<D>], &mut [f64], &mut [StressRate<D>]),
     f: &F,
 ) -> usize
@@ -128,7 +146,7 @@ where
         + Sync,
 {
     let stride = SymTensors::<D>::STRIDE;
-    if len <= 512 {
+    if len <= min_len {
         let (mut corr, mut rates) = (corr.iter_mut(), rates.iter_mut());
         let mut art = art.chunks_exact_mut(stride);
         return (base..base + len)
@@ -147,8 +165,8 @@ where
     let (a0, a1) = split(art, mid * stride);
     let (r0, r1) = split(rates, mid);
     let (s0, s1) = rayon::join(
-        || for_each_slot(base, mid, (c0, a0, r0), f),
-        || for_each_slot(base + mid, len - mid, (c1, a1, r1), f),
+        || for_each_slot(base, mid, min_len, (c0, a0, r0), f),
+        || for_each_slot(base + mid, len - mid, min_len, (c1, a1, r1), f),
     );
     s0 + s1
 }
@@ -308,6 +326,10 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// the last build's lists (empty for full lists). The half-pair loops count the neighbours straight into
     /// the particles' counts.
     slabs: Vec<usize>,
+    /// Whether the current step runs its passes on the calling thread alone (see [`PARALLEL_PAIRS`]), and
+    /// the fewest pairs for which it splits them.
+    serial: bool,
+    parallel_pairs: usize,
     _kernel: PhantomData<K>,
 }
 
@@ -577,11 +599,13 @@ type SlabOut<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
 /// [`crate::neighbours::NeighbourList::slabs`]): the even slabs in parallel, then the odd ones. Every pair
 /// lies within one slab or two neighbouring ones, so a slab writes only into itself and the next: the
 /// outputs hold particles 0..n, and each call gets them from `base`, its slab's first particle, to the end
-/// of the next slab. Every sum is taken in an order fixed by the lists, whatever the number of threads.
-/// (A pass with fewer outputs passes slices of `()`: zero-sized, they cost nothing.)
+/// of the next slab (or further). Every sum is taken in an order fixed by the lists, whatever the number of
+/// threads; `serial` runs the slabs on the calling thread, in the same order. (A pass with fewer outputs
+/// passes slices of `()`: zero-sized, they cost nothing.)
 fn slab_waves<A: Send, B: Send, C: Send, F>(
     slabs: &[usize],
     n: usize,
+    serial: bool,
     out: SlabOut<A, B, C>,
     slab: &F,
 ) where
@@ -592,16 +616,32 @@ fn slab_waves<A: Send, B: Send, C: Send, F>(
     if count == 0 {
         return;
     }
-    // both waves inside the pool (one entry into it, as a parallel loop makes)
-    rayon::scope(|_| {
+    let mut waves = || {
         for parity in 0..2 {
             // the tasks s = parity, parity + 2, …: task t is slab parity + 2t
             let tasks = (count + 1 - parity.min(count)) / 2;
+            if serial {
+                for t in 0..tasks {
+                    let base = slabs[parity + 2 * t];
+                    slab(
+                        parity + 2 * t,
+                        base,
+                        (&mut a[base..n], &mut b[base..n], &mut c[base..n]),
+                    );
+                }
+                continue;
+            }
             let base = slabs[parity.min(count)];
             let out = (&mut a[base..n], &mut b[base..n], &mut c[base..n]);
             slab_tasks(slabs, parity, (0, tasks), base, out, slab);
         }
-    });
+    };
+    if serial {
+        waves();
+    } else {
+        // both waves inside the pool (one entry into it, as a parallel loop makes)
+        rayon::scope(|_| waves());
+    }
 }
 
 /// Runs tasks `t0..t1` of one parity of [`slab_waves`], splitting them in halves for the threads; the
@@ -1405,6 +1445,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             narrow_in_loop: true,
             narrowing: false,
             slabs: Vec::new(),
+            serial: rayon::current_num_threads() == 1,
+            parallel_pairs: PARALLEL_PAIRS,
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
@@ -1652,11 +1694,28 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     }
 
     /// Advances one time step. On error the state of the last good step is restored.
+    ///
+    /// A step splits its passes among rayon's threads when the last evaluation had at least
+    /// [`Self::set_parallel_pairs`] pairs and there is more than one thread; otherwise it runs on the
+    /// calling thread alone. Either way every sum is taken in the same order: the results do not depend on
+    /// the number of threads.
     pub fn step(&mut self) -> Result<Diagnostics> {
-        // the whole step on one of rayon's threads: its parallel passes then start from inside the pool,
-        // instead of each handing its work to the pool and sleeping until it is done (a wake-up of two
-        // threads per pass, which is time a small model notices)
-        rayon::scope(|_| self.step_in_pool())
+        self.serial = self.pairs < self.parallel_pairs || rayon::current_num_threads() == 1;
+        self.cells.set_serial(self.serial);
+        if self.serial {
+            self.step_in_pool()
+        } else {
+            // the whole step on one of rayon's threads: its parallel passes then start from inside the
+            // pool, instead of each handing its work to the pool and sleeping until it is done
+            rayon::scope(|_| self.step_in_pool())
+        }
+    }
+
+    /// Sets the fewest directed pairs of real particles (counted in the last evaluation) for which a step
+    /// splits its work among rayon's threads (default [`PARALLEL_PAIRS`]; 0: always, when there are
+    /// several). The results are the same either way, to the bit.
+    pub fn set_parallel_pairs(&mut self, pairs: usize) {
+        self.parallel_pairs = pairs;
     }
 
     /// [`Self::step`], on a thread of the pool.
@@ -2682,6 +2741,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             slab_waves(
                 &self.slabs,
                 n,
+                self.serial,
                 (&mut self.corr, &mut self.stress_rates, &mut none),
                 &slab,
             );
@@ -2759,6 +2819,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.fallbacks = for_each_slot(
             0,
             n,
+            task_len(self.serial, 512),
             (
                 &mut self.corr[..corr_len],
                 &mut self.art.as_mut_slice()[..art_len],
@@ -2848,11 +2909,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
             };
             let (mut none_b, mut none_c) = (vec![(); n], vec![(); n]);
-            slab_waves(&self.slabs, n, (&mut sums, &mut none_b, &mut none_c), &slab);
+            slab_waves(
+                &self.slabs,
+                n,
+                self.serial,
+                (&mut sums, &mut none_b, &mut none_c),
+                &slab,
+            );
         } else {
             sums[..n]
                 .par_iter_mut()
-                .with_min_len(256)
+                .with_min_len(task_len(self.serial, 256))
                 .enumerate()
                 .for_each_init(Default::default, |(buf, dist), (i, r)| {
                     let mut cursor = list.start(i);
@@ -2891,7 +2958,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         rho.clear();
         rho.resize(n, 0.0);
         rho.par_iter_mut()
-            .with_min_len(256)
+            .with_min_len(task_len(self.serial, 256))
             .enumerate()
             .for_each_init(Default::default, |(buf, dist), (i, out)| {
                 let dist: &mut RowDistances = dist;
@@ -2997,13 +3064,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     self.dalpha.as_mut_slice()[..n * SymTensors::<D>::STRIDE]
                         .par_chunks_mut(SymTensors::<D>::STRIDE),
                 )
-                .with_min_len(256)
+                .with_min_len(task_len(self.serial, 256))
                 .enumerate()
                 .for_each(|(i, (rate, da))| finish(i, rate, Some(da)));
         } else {
             self.stress_rates[..n]
                 .par_iter_mut()
-                .with_min_len(256)
+                .with_min_len(task_len(self.serial, 256))
                 .enumerate()
                 .for_each(|(i, rate)| finish(i, rate, None));
         }
@@ -3025,7 +3092,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let ghost_wall = &self.ghost_wall;
         self.rates[..n]
             .par_iter_mut()
-            .with_min_len(256)
+            .with_min_len(task_len(self.serial, 256))
             .enumerate()
             .for_each_init(RowBuf::default, |buf, (i, out)| {
                 let p = FluidArrays::of(particles, inv);
@@ -3115,6 +3182,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         slab_waves(
             &self.slabs,
             n,
+            self.serial,
             (&mut self.rates, &mut counts, &mut none),
             &|s, base, (rates, counts, _)| pass.slab(s, base, rates, counts),
         );
@@ -3138,7 +3206,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             rates[..n]
                 .par_iter_mut()
                 .zip(l[..n].par_iter_mut())
-                .with_min_len(256)
+                .with_min_len(task_len(self.serial, 256))
                 .enumerate()
                 .for_each_init(Default::default, |bufs, (i, (out, l))| {
                     pass.gather::<DEVIATORIC, _>(i, gravity, out, l, bufs)
@@ -3146,7 +3214,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         } else {
             rates[..n]
                 .par_iter_mut()
-                .with_min_len(256)
+                .with_min_len(task_len(self.serial, 256))
                 .enumerate()
                 .for_each_init(Default::default, |bufs, (i, out)| {
                     pass.gather::<DEVIATORIC, ()>(i, gravity, out, &mut (), bufs)
@@ -3191,6 +3259,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             slab_waves(
                 pass.slabs,
                 n,
+                self.serial,
                 (&mut rates, &mut counts, &mut l),
                 &|s, base, out| pass.slab::<DEVIATORIC, StressRate<D>>(s, base, out),
             );
@@ -3199,6 +3268,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             slab_waves(
                 pass.slabs,
                 n,
+                self.serial,
                 (&mut rates, &mut counts, &mut none),
                 &|s, base, out| pass.slab::<DEVIATORIC, ()>(s, base, out),
             );
@@ -3709,6 +3779,9 @@ mod tests {
     /// The pair loops of `sim` give the general loop's rates (and the gradient pass the full lists'
     /// gradients and stress rates) over full and over half lists, to round-off, and the same neighbour counts.
     fn same_rates_of<const D: usize>(iform: Iform, mut sim: Simulation<D>) {
+        // (split among the threads, however small the model: the serial passes are compared at the end)
+        sim.serial = false;
+        sim.cells.set_serial(false);
         // in cell order (as sorting by cell leaves them), so that the half-pair loop has many slabs
         sim.reorder_by_cell(None);
         sim.evaluate();
@@ -3754,6 +3827,17 @@ mod tests {
         for (name, fastest) in [("scalar", scalar), ("half pairs", half)] {
             compare_rates(iform, name, n, &general, &fastest);
         }
+        // the same passes on the calling thread alone, slab after slab: the same bits
+        let split = format!("{:?}", (&sim.rates, &sim.corr, &sim.art, &sim.stress_rates));
+        sim.serial = true;
+        sim.cells.set_serial(true);
+        sim.build_lists(skin, true);
+        sim.cells.built_lists().slabs(n, 8, &mut sim.slabs);
+        sim.refine_lists();
+        sim.gradients();
+        sim.pair_loop(PairLoop::Fastest);
+        let serial = format!("{:?}", (&sim.rates, &sim.corr, &sim.art, &sim.stress_rates));
+        assert!(split == serial, "{iform:?}: serial passes differ");
     }
 
     /// The gradient pass's Cᵢ and Rᵢ.
