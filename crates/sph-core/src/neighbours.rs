@@ -958,19 +958,31 @@ impl<const D: usize> CellList<D> {
                 row = row * self.dims[a] + cur[a];
             }
             let first = row * self.dims[0];
-            let range = self.cell_start[first + lo[0]]..self.cell_start[first + hi_c[0] + 1];
-            let len = out.len();
-            out.resize(len + range.len(), 0);
-            let dst = &mut out[len..];
-            let mut w = 0;
-            for &j in &self.sorted[range] {
-                let (xj, hj) = (x[j as usize], h[j as usize]);
-                let r2 = (xj - xi).norm_squared();
-                let rmax = half * (hi + hj) + skin;
-                dst[w] = j;
-                w += ((r2 < rmax * rmax) & (j != i) & (j >= first_j)) as usize;
+            let cells = first + lo[0]..first + hi_c[0] + 1;
+            let range = self.cell_start[cells.start]..self.cell_start[cells.end];
+            // (half lists: a cell lists its particles in increasing index, the sort being stable, so its
+            // last is its largest, and a row whose cells end below `first_j` has nothing to list. With the
+            // particles in cell order that is about half the rows. Trimming the cells before `first_j` off
+            // the other rows as well was slower: the search costs more than the few candidates it saves.)
+            let listable = !self.half
+                || cells.into_iter().any(|c| {
+                    let end = self.cell_start[c + 1];
+                    end > self.cell_start[c] && self.sorted[end - 1] >= first_j
+                });
+            if listable {
+                let len = out.len();
+                out.resize(len + range.len(), 0);
+                let dst = &mut out[len..];
+                let mut w = 0;
+                for &j in &self.sorted[range] {
+                    let (xj, hj) = (x[j as usize], h[j as usize]);
+                    let r2 = (xj - xi).norm_squared();
+                    let rmax = half * (hi + hj) + skin;
+                    dst[w] = j;
+                    w += ((r2 < rmax * rmax) & (j != i) & (j >= first_j)) as usize;
+                }
+                out.truncate(len + w);
             }
-            out.truncate(len + w);
             // advance the multi-index over the axes after the first
             let mut a = 1;
             loop {
@@ -1205,6 +1217,51 @@ mod tests {
         }
         let h: Vec<f64> = (0..x.len()).map(|_| 0.02 + 0.05 * lcg(&mut s)).collect();
         check(&x, &h);
+    }
+
+    /// Half lists of particles numbered in cell order, of which the search skips the rows of cells that hold
+    /// only lower indices: what the brute force lists from a higher index, in 2-D and 3-D, with a skin or
+    /// without, with some particles out of order (as they move between two sorts) and the last ones not
+    /// query particles (as ghosts).
+    #[test]
+    fn half_lists_of_cell_ordered_particles_list_every_higher_neighbour() {
+        fn run<const D: usize>(seed: u64) {
+            let mut s = seed;
+            let x: Vec<Vector<D>> = (0..1500)
+                .map(|_| {
+                    Vector::<D>::from_fn(|a, _| (if a == 2 { 0.3 } else { 1.0 }) * lcg(&mut s))
+                })
+                .collect();
+            let h: Vec<f64> = (0..x.len()).map(|_| 0.015 + 0.02 * lcg(&mut s)).collect();
+            let mut cl = CellList::<D>::new();
+            cl.build_all(&x, &h, 2.0, x.len());
+            let mut order: Vec<usize> = cl.cell_order().iter().map(|&k| k as usize).collect();
+            let len = order.len();
+            for k in (0..len).step_by(97) {
+                order.swap(k, (k * 31 + 7) % len);
+            }
+            let xs: Vec<Vector<D>> = order.iter().map(|&k| x[k]).collect();
+            let hs: Vec<f64> = order.iter().map(|&k| h[k]).collect();
+            let n_query = xs.len() - 100;
+            for skin in [0.0, 0.01] {
+                let mut cl = CellList::<D>::new();
+                cl.set_skin(skin);
+                cl.set_half(true);
+                cl.build_all(&xs, &hs, 2.0, n_query);
+                let built = cl.built_lists();
+                for i in 0..n_query {
+                    let mut got = built.of(i).to_vec();
+                    got.sort_unstable();
+                    let want: Vec<u32> = brute_force_with_skin(&xs, &hs, 2.0, skin, i)
+                        .into_iter()
+                        .filter(|&j| j as usize > i)
+                        .collect();
+                    assert_eq!(got, want, "{D}-D, skin {skin}, particle {i}");
+                }
+            }
+        }
+        run::<2>(3);
+        run::<3>(4);
     }
 
     #[test]
