@@ -131,9 +131,9 @@ fn task_len(serial: bool, parallel: usize) -> usize {
     }
 }
 
-/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel, in shares of more than
-/// `min_len` particles, each output either of length `len` or empty (then its slot is `None`; Rᵢ is packed,
-/// [`SymTensors::STRIDE`] numbers a particle), and returns the sum of what `f` returns.
+/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (halving every share of
+/// more than `min_len` particles), each output either of length `len` or empty (then its slot is `None`; Rᵢ
+/// is packed, [`SymTensors::STRIDE`] numbers a particle), and returns the sum of what `f` returns.
 fn for_each_slot<const D: usize, F>(
     base: usize,
     len: usize,
