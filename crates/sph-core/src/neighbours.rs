@@ -445,6 +445,17 @@ struct BlockRows {
     pairs: usize,
 }
 
+/// The smallest share of a parallel pass, in items (particles, blocks, words), given the share `parallel`
+/// it takes when split; `serial`: the whole pass in one, on the calling thread.
+#[inline]
+pub(crate) fn task_len(serial: bool, parallel: usize) -> usize {
+    if serial {
+        usize::MAX
+    } else {
+        parallel
+    }
+}
+
 /// Fills `out` with the lists of `n_query` particles, `fill(i, row)` appending the neighbours of i to an
 /// empty `row`: in parallel over blocks of particles, each block coding its rows into its own reused buffer,
 /// a wave of blocks at a time, each wave appended in block order (so the lists do not depend on the number
@@ -482,7 +493,7 @@ fn gather<F>(
             scratch[..blocks]
                 .par_iter_mut()
                 .zip(counts[..last - first].par_chunks_mut(BLOCK))
-                .with_min_len(if serial { usize::MAX } else { 1 })
+                .with_min_len(task_len(serial, 1))
                 .enumerate()
                 .for_each(|(b, (block, cnt))| {
                     block.codes.clear();
@@ -784,7 +795,7 @@ impl<const D: usize> CellList<D> {
         // in parallel over runs of words, each of which finds the particle of its first code: every word is
         // written by one task, whatever rows it spans
         mask.par_chunks_mut(MASK_RUN)
-            .with_min_len(if self.serial { usize::MAX } else { 1 })
+            .with_min_len(task_len(self.serial, 1))
             .enumerate()
             .for_each(|(run, words)| {
                 // (cut to one length: one bounds check on a candidate serves the three arrays)

@@ -43,7 +43,7 @@ use crate::extrema::larger;
 use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
-use crate::neighbours::{CellList, Exact, RowBuf, Rows, Within, ROW_BUF};
+use crate::neighbours::{task_len, CellList, Exact, RowBuf, Rows, Within, ROW_BUF};
 use crate::packed::SymTensors;
 use crate::smoothing_length::HState;
 use crate::state::{Rates, State};
@@ -120,16 +120,6 @@ impl<const D: usize> Default for StressRate<D> {
 /// second thread gains (on a machine whose two threads share a core, more). About 5,000 particles of a
 /// 2-D fluid or 2,000 of a 3-D solid.
 pub const PARALLEL_PAIRS: usize = 100_000;
-
-/// The smallest share of a parallel pass over the particles, in particles; `serial`: the whole pass in one.
-#[inline]
-fn task_len(serial: bool, parallel: usize) -> usize {
-    if serial {
-        usize::MAX
-    } else {
-        parallel
-    }
-}
 
 /// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (halving every share of
 /// more than `min_len` particles), each output either of length `len` or empty (then its slot is `None`; Rᵢ
@@ -1445,7 +1435,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             narrow_in_loop: true,
             narrowing: false,
             slabs: Vec::new(),
-            serial: rayon::current_num_threads() == 1,
+            serial: false,
             parallel_pairs: PARALLEL_PAIRS,
             _kernel: PhantomData,
         };
@@ -1700,8 +1690,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// calling thread alone. Either way every sum is taken in the same order: the results do not depend on
     /// the number of threads.
     pub fn step(&mut self) -> Result<Diagnostics> {
-        self.serial = self.pairs < self.parallel_pairs || rayon::current_num_threads() == 1;
-        self.cells.set_serial(self.serial);
+        self.set_serial(self.pairs < self.parallel_pairs || rayon::current_num_threads() == 1);
         if self.serial {
             self.step_in_pool()
         } else {
@@ -1716,6 +1705,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// several). The results are the same either way, to the bit.
     pub fn set_parallel_pairs(&mut self, pairs: usize) {
         self.parallel_pairs = pairs;
+    }
+
+    /// Runs the passes, the neighbour search's too, on the calling thread alone (`serial`) or split among
+    /// rayon's threads.
+    fn set_serial(&mut self, serial: bool) {
+        self.serial = serial;
+        self.cells.set_serial(serial);
     }
 
     /// [`Self::step`], on a thread of the pool.
@@ -3780,8 +3776,7 @@ mod tests {
     /// gradients and stress rates) over full and over half lists, to round-off, and the same neighbour counts.
     fn same_rates_of<const D: usize>(iform: Iform, mut sim: Simulation<D>) {
         // (split among the threads, however small the model: the serial passes are compared at the end)
-        sim.serial = false;
-        sim.cells.set_serial(false);
+        sim.set_serial(false);
         // in cell order (as sorting by cell leaves them), so that the half-pair loop has many slabs
         sim.reorder_by_cell(None);
         sim.evaluate();
@@ -3829,8 +3824,7 @@ mod tests {
         }
         // the same passes on the calling thread alone, slab after slab: the same bits
         let split = format!("{:?}", (&sim.rates, &sim.corr, &sim.art, &sim.stress_rates));
-        sim.serial = true;
-        sim.cells.set_serial(true);
+        sim.set_serial(true);
         sim.build_lists(skin, true);
         sim.cells.built_lists().slabs(n, 8, &mut sim.slabs);
         sim.refine_lists();
