@@ -1,7 +1,8 @@
 //! A step gives the same bits on one thread or several, whether it splits its passes among the threads or
 //! (a small model, below `PARALLEL_PAIRS`) runs them on the calling thread alone: the shipped dam break
 //! (a 2-D fluid with a rigid-wall tank) and the copper Taylor bar (a 3-D Johnson–Cook solid with symmetry
-//! planes and a rigid wall).
+//! planes and a rigid wall), and the steel bar meshed by LS-PrePost (a 3-D `*MAT_PLASTIC_KINEMATIC` solid
+//! with kinematic hardening).
 
 use sph::core::Simulation;
 use sph::prepost::case::{build_model, load_case};
@@ -44,4 +45,6 @@ fn same_bits<const D: usize>(name: &str, steps: usize) {
 fn split_or_serial_steps_give_the_same_bits() {
     same_bits::<2>("dam_break_2d.json", 40);
     same_bits::<3>("taylor_bar_copper.json", 15);
+    // *MAT_PLASTIC_KINEMATIC with kinematic hardening (a back stress), 768 particles from a mesh
+    same_bits::<3>("taylor_bar_mesh.json", 15);
 }

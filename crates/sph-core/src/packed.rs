@@ -153,6 +153,24 @@ impl<const D: usize> SymTensors<D> {
         &mut self.data
     }
 
+    /// Tensors `base..base + len`, read in place (empty if the tensors are not carried).
+    pub fn chunk(&self, base: usize, len: usize) -> SymSlice<'_, D> {
+        if self.data.is_empty() {
+            SymSlice(&[])
+        } else {
+            SymSlice(&self.data[base * Self::STRIDE..(base + len) * Self::STRIDE])
+        }
+    }
+
+    /// The first `n` tensors, written in place (empty if the tensors are not carried).
+    pub fn first_mut(&mut self, n: usize) -> SymSliceMut<'_, D> {
+        if self.data.is_empty() {
+            SymSliceMut(&mut [])
+        } else {
+            SymSliceMut(&mut self.data[..n * Self::STRIDE])
+        }
+    }
+
     /// Reorders the tensors so that new index `k` holds old tensor `order[k]` (a permutation of `0..len`),
     /// in place along the cycles of `order`, with `done` as the reused scratch. (Tensors that are not
     /// carried stay so.)
@@ -181,6 +199,64 @@ impl<const D: usize> SymTensors<D> {
                 self.data.copy_within(src * s..(src + 1) * s, k * s);
                 k = src;
             }
+        }
+    }
+}
+
+/// Tensors `base..base + len` of a [`SymTensors`], read in place: tensor k of the view is tensor base + k
+/// (a chunk of consecutive particles for one thread). A view of tensors that are not carried is empty.
+#[derive(Debug, Clone, Copy)]
+pub struct SymSlice<'a, const D: usize>(&'a [f64]);
+
+impl<'a, const D: usize> SymSlice<'a, D> {
+    /// Tensor k of the view.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> Tensor<D> {
+        let stride = SymTensors::<D>::STRIDE;
+        unpack(&self.0[k * stride..][..stride])
+    }
+
+    /// Whether the view is empty.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+/// Tensors of a [`SymTensors`], written in place (see [`SymSlice`]): the chunks of one array that a pass
+/// hands to its threads, [`Self::split_at`] apart.
+#[derive(Debug)]
+pub struct SymSliceMut<'a, const D: usize>(&'a mut [f64]);
+
+impl<'a, const D: usize> SymSliceMut<'a, D> {
+    /// Tensor k of the view.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> Tensor<D> {
+        let stride = SymTensors::<D>::STRIDE;
+        unpack(&self.0[k * stride..][..stride])
+    }
+
+    /// Sets tensor k of the view to the symmetric tensor `t`.
+    #[inline(always)]
+    pub fn set(&mut self, k: usize, t: &Tensor<D>) {
+        let stride = SymTensors::<D>::STRIDE;
+        pack(t, &mut self.0[k * stride..][..stride]);
+    }
+
+    /// Sets tensor k to `t` if the tensors are carried (see [`SymTensors::push_if_carried`]).
+    #[inline]
+    pub fn set_if_carried(&mut self, k: usize, t: &Tensor<D>) {
+        if !self.0.is_empty() {
+            self.set(k, t);
+        }
+    }
+
+    /// The view's first `k` tensors and the rest (an empty view splits into two empty ones).
+    pub fn split_at(self, k: usize) -> (Self, Self) {
+        if self.0.is_empty() {
+            (Self(&mut []), Self(&mut []))
+        } else {
+            let (a, b) = self.0.split_at_mut(k * SymTensors::<D>::STRIDE);
+            (Self(a), Self(b))
         }
     }
 }

@@ -44,7 +44,7 @@ use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
 use crate::neighbours::{task_len, CellList, Exact, RowBuf, Rows, Within, ROW_BUF};
-use crate::packed::SymTensors;
+use crate::packed::{SymSliceMut, SymTensors};
 use crate::smoothing_length::HState;
 use crate::state::{Rates, State};
 use crate::{Tensor, Vector};
@@ -121,6 +121,10 @@ impl<const D: usize> Default for StressRate<D> {
 /// 2-D fluid or 2,000 of a 3-D solid.
 pub const PARALLEL_PAIRS: usize = 100_000;
 
+/// The smallest chunk of particles the step's updates (the predictor, the corrector, the EOS of the
+/// prediction) give a thread.
+const UPDATE_CHUNK: usize = 512;
+
 /// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (halving every share of
 /// more than `min_len` particles), each output either of length `len` or empty (then its slot is `None`; Rᵢ
 /// is packed, [`SymTensors::STRIDE`] numbers a particle), and returns the sum of what `f` returns.
@@ -159,6 +163,241 @@ where
         || for_each_slot(base + mid, len - mid, min_len, (c1, a1, r1), f),
     );
     s0 + s1
+}
+
+/// The per-particle outputs of a pass over consecutive particles, which [`for_chunks`] splits among the
+/// threads: a slice, a run of packed tensors, or a tuple of them. An empty one (an array the model does not
+/// carry) splits into two empty ones.
+trait Chunk: Sized + Send {
+    /// The first `k` particles' outputs and the rest's.
+    fn split_at(self, k: usize) -> (Self, Self);
+}
+
+impl<T: Send> Chunk for &mut [T] {
+    fn split_at(self, k: usize) -> (Self, Self) {
+        if self.is_empty() {
+            (&mut [], &mut [])
+        } else {
+            self.split_at_mut(k)
+        }
+    }
+}
+
+impl<const D: usize> Chunk for SymSliceMut<'_, D> {
+    fn split_at(self, k: usize) -> (Self, Self) {
+        SymSliceMut::split_at(self, k)
+    }
+}
+
+macro_rules! chunk_tuple {
+    ($($t:ident $a:ident),+) => {
+        impl<$($t: Chunk),+> Chunk for ($($t,)+) {
+            fn split_at(self, k: usize) -> (Self, Self) {
+                let ($($a,)+) = self;
+                $(let $a = $a.split_at(k);)+
+                (($($a.0,)+), ($($a.1,)+))
+            }
+        }
+    };
+}
+chunk_tuple!(A a, B b);
+chunk_tuple!(A a, B b, C c);
+chunk_tuple!(A a, B b, C c, E e);
+chunk_tuple!(A a, B b, C c, E e, F f);
+chunk_tuple!(A a, B b, C c, E e, F f, G g);
+
+/// What limits a particle's time step besides its own state.
+#[derive(Debug, Clone, Copy)]
+struct StepLimits<'a> {
+    visc: crate::monaghan_viscosity::MonaghanViscosity,
+    /// Whether some part has a viscosity (`*MAT_NULL` MU).
+    viscous: bool,
+    tssfac: f64,
+    parts: &'a [crate::Part],
+}
+
+impl<'a> StepLimits<'a> {
+    /// The limits of a model's `control` and `parts`; `viscous`: whether some part has a viscosity.
+    fn of(control: &crate::Control, parts: &'a [crate::Part], viscous: bool) -> Self {
+        Self {
+            visc: control.viscosity,
+            viscous,
+            tssfac: control.tssfac,
+            parts,
+        }
+    }
+}
+
+/// The first `n` renormalisation corrections Cᵢ of `corr` with a renormalised form of `control`, which
+/// stiffen the particles (see [`StepLimits::dt`]); none otherwise (nor before the first evaluation).
+fn kept_corrections<'a, const D: usize>(
+    control: &crate::Control,
+    corr: &'a [Tensor<D>],
+    n: usize,
+) -> &'a [Tensor<D>] {
+    if control.iform.is_renormalised() && corr.len() >= n {
+        &corr[..n]
+    } else {
+        &[]
+    }
+}
+
+impl StepLimits<'_> {
+    /// The time step (before TSSFAC) a particle of sound speed c, velocity v, smoothing length h and
+    /// density ρ allows (`state`), of part `part`, with its rates `r` and renormalisation correction `corr`
+    /// if it has one: h over the signal speed, the viscous diffusion limit and √(h/|a|).
+    #[inline(always)]
+    fn dt<const D: usize>(
+        &self,
+        (c, v, h, rho): (f64, &Vector<D>, f64, f64),
+        part: usize,
+        r: &Rate<D>,
+        corr: Option<&Tensor<D>>,
+    ) -> f64 {
+        // a renormalised gradient stiffens the particle by up to the size of its correction Cᵢ
+        let stiffening = match corr {
+            Some(corr) => (corr.norm() / (D as f64).sqrt()).max(1.0),
+            None => 1.0,
+        };
+        let visc = self.visc;
+        let signal = c * stiffening + v.norm() + 0.6 * (visc.alpha * c + visc.beta * r.mu_max);
+        let mut dt = h / signal;
+        // (only `*MAT_NULL` has a viscosity)
+        let mu = if self.viscous {
+            self.parts[part].material.viscosity()
+        } else {
+            0.0
+        };
+        if mu > 0.0 {
+            // viscous diffusion limit (Morris, Fox & Zhu 1997), before the TSSFAC factor
+            dt = dt.min(0.125 * h * h * rho / mu / self.tssfac.max(1e-300));
+        }
+        let a = r.a.norm();
+        if a > 0.0 {
+            dt = dt.min((h / a).sqrt());
+        }
+        dt
+    }
+}
+
+/// What a chunk of [`for_chunks`] returns, merged over the chunks in the order of their particles.
+trait Merge: Send {
+    /// This chunk's result, then that of the chunk after it.
+    fn merge(self, later: Self) -> Self;
+}
+
+impl Merge for () {
+    fn merge(self, _: Self) -> Self {}
+}
+
+/// What the corrector finds besides the particles' new state: whether it deactivated a particle, and the
+/// smallest time step a particle allows (before TSSFAC) with the first particle that allows it.
+#[derive(Debug, Clone, Copy)]
+struct Corrected {
+    deactivated: bool,
+    dt: f64,
+    who: usize,
+}
+
+impl Default for Corrected {
+    fn default() -> Self {
+        Self {
+            deactivated: false,
+            dt: f64::INFINITY,
+            who: 0,
+        }
+    }
+}
+
+impl Corrected {
+    /// Particle `i`'s time step `dt`, taken if it is below the smallest so far (the first of equal ones
+    /// stays, and a NaN is passed over).
+    #[inline(always)]
+    fn offer(&mut self, dt: f64, i: usize) {
+        if dt < self.dt {
+            self.dt = dt;
+            self.who = i;
+        }
+    }
+}
+
+impl Merge for Corrected {
+    fn merge(self, later: Self) -> Self {
+        // (the earlier chunk's particle wins a tie, as it does in one pass)
+        let (dt, who) = if later.dt < self.dt {
+            (later.dt, later.who)
+        } else {
+            (self.dt, self.who)
+        };
+        Self {
+            deactivated: self.deactivated | later.deactivated,
+            dt,
+            who,
+        }
+    }
+}
+
+/// Runs `f(base, len, outputs)` over the particles `base..base + len` in chunks of consecutive particles, in
+/// parallel (halving every chunk of more than `min_len` particles), each call getting its chunk's outputs
+/// (output k is particle base + k's), and returns the chunks' results merged in order. Each particle's
+/// outputs depend on that particle alone, and the merges are exact, so nothing depends on the number of
+/// threads.
+fn for_chunks<T: Chunk, R: Merge, F>(base: usize, len: usize, min_len: usize, out: T, f: &F) -> R
+where
+    F: Fn(usize, usize, T) -> R + Sync,
+{
+    if len <= min_len {
+        return f(base, len, out);
+    }
+    let mid = len / 2;
+    let (a, b) = out.split_at(mid);
+    let (x, y) = rayon::join(
+        || for_chunks(base, mid, min_len, a, f),
+        || for_chunks(base + mid, len - mid, min_len, b, f),
+    );
+    x.merge(y)
+}
+
+/// What the predictor writes, per particle: x, v, ρ, e, h; S, S½, α, α½ (see [`for_chunks`]).
+type PredictorOut<'a, const D: usize> = (
+    (
+        &'a mut [Vector<D>],
+        &'a mut [Vector<D>],
+        &'a mut [f64],
+        &'a mut [f64],
+        &'a mut [f64],
+    ),
+    (
+        SymSliceMut<'a, D>,
+        SymSliceMut<'a, D>,
+        SymSliceMut<'a, D>,
+        SymSliceMut<'a, D>,
+    ),
+);
+
+/// What the corrector writes, per particle: v, ρ, e, p, c, whether active; εₚ, T, damage, whether failed;
+/// S, α.
+type CorrectorOut<'a, const D: usize> = (
+    (
+        &'a mut [Vector<D>],
+        &'a mut [f64],
+        &'a mut [f64],
+        &'a mut [f64],
+        &'a mut [f64],
+        &'a mut [bool],
+    ),
+    (&'a mut [f64], &'a mut [f64], &'a mut [f64], &'a mut [bool]),
+    (SymSliceMut<'a, D>, SymSliceMut<'a, D>),
+);
+
+/// `s[base..base + len]`, or `s` itself when it is empty (an array the model does not carry).
+#[inline]
+fn chunk_of<T>(s: &[T], base: usize, len: usize) -> &[T] {
+    if s.is_empty() {
+        s
+    } else {
+        &s[base..base + len]
+    }
 }
 
 /// Pressure and sound speed of a particle; failed material carries no tension.
@@ -320,6 +559,9 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// the fewest pairs for which it splits them.
     serial: bool,
     parallel_pairs: usize,
+    /// The smallest chunk of particles the step's updates give a thread ([`UPDATE_CHUNK`]; the tests make
+    /// small models split).
+    update_chunk: usize,
     _kernel: PhantomData<K>,
 }
 
@@ -1437,6 +1679,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             slabs: Vec::new(),
             serial: false,
             parallel_pairs: PARALLEL_PAIRS,
+            update_chunk: UPDATE_CHUNK,
             _kernel: PhantomData,
         };
         sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
@@ -1729,8 +1972,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         let summation = self.model.control.density == DensityUpdate::Summation;
         {
-            // the particle arrays, taken apart and cut to the real particles: one bounds check on i serves
-            // them all
+            // the particle arrays, taken apart: the outputs cut to the real particles, for the threads'
+            // chunks
             let crate::Particles {
                 x,
                 v,
@@ -1748,71 +1991,107 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 failed,
                 ..
             } = &mut self.model.particles;
-            let (x, v, rho, e, h) = (
-                &mut x[..n],
-                &mut v[..n],
-                &mut rho[..n],
-                &mut e[..n],
-                &mut h[..n],
-            );
             let (h0, part, active, constraint) =
                 (&h0[..n], &part[..n], &active[..n], &constraint[..n]);
             let (eps_p, temperature, failed) = (&eps_p[..n], &temperature[..n], &failed[..n]);
-            let rates = &self.rates[..n];
-            let parts = &self.model.parts;
-            for i in 0..n {
-                if !active[i] {
-                    continue;
-                }
-                let r = &rates[i];
-                // (the half-step velocity, density and energy are not kept: the corrector takes them as the
-                // means of the start's, kept for a rollback, and the predicted end's)
-                let v_half = half_kick(&v[i], &r.a, dt, constraint[i]);
-                let rho_half = rho[i] + 0.5 * dt * r.drho;
-                let e_half = e[i] + 0.5 * dt * r.de;
-                x[i] += v_half * dt;
-                let part = &parts[part[i]];
-                let section = &part.section;
-                let hs = HState {
-                    h: h[i],
-                    h0: h0[i],
-                    rho: rho[i],
-                    rho0: part.material.rho0(),
-                    div_v: r.div_v,
-                    dim: D,
-                    time: self.time,
-                };
-                let h_new = section.law.advance(&hs, dt);
-                h[i] = h_new.clamp(section.hmin * h0[i], section.hmax * h0[i]);
-                v[i] = v_half + r.a * (0.5 * dt);
-                constrain(&mut v[i], constraint[i]);
-                if !summation {
-                    rho[i] = rho_half + 0.5 * dt * r.drho;
-                }
-                e[i] = e_half + 0.5 * dt * r.de;
-                let material = &part.material;
-                if material.is_solid() {
-                    let sr = &self.stress_rates[i];
-                    let s_half = s.get(i) + sr.ds * (0.5 * dt);
-                    self.s_half.set(i, &s_half);
-                    // (α̇ and α are zero without kinematic hardening)
-                    let alpha_end = if self.kinematic {
-                        let da = self.dalpha.get(i) * (0.5 * dt);
-                        let alpha_half = alpha.get(i) + da;
-                        self.alpha_half.set(i, &alpha_half);
-                        alpha_half + da
-                    } else {
-                        Tensor::<D>::zeros()
+            let (rates, stress_rates) = (&self.rates[..n], &self.stress_rates[..]);
+            let (parts, kinematic, time) = (&self.model.parts, self.kinematic, self.time);
+            let dalpha = &self.dalpha;
+            let first = |base: usize,
+                         len: usize,
+                         ((x, v, rho, e, h), (s, s_half, alpha, alpha_half)): PredictorOut<D>| {
+                // the chunk's particles base..base + len, particle k of the chunk at k in every array
+                let (x, v, rho, e, h) = (
+                    &mut x[..len],
+                    &mut v[..len],
+                    &mut rho[..len],
+                    &mut e[..len],
+                    &mut h[..len],
+                );
+                let (h0, part) = (&h0[base..base + len], &part[base..base + len]);
+                let (active, constraint) =
+                    (&active[base..base + len], &constraint[base..base + len]);
+                let (eps_p, temperature, failed) = (
+                    &eps_p[base..base + len],
+                    &temperature[base..base + len],
+                    &failed[base..base + len],
+                );
+                let rates = &rates[base..base + len];
+                let stress_rates = chunk_of(stress_rates, base, len);
+                let dalpha = dalpha.chunk(base, len);
+                let (mut s, mut s_half, mut alpha, mut alpha_half) = (s, s_half, alpha, alpha_half);
+                for k in 0..len {
+                    if !active[k] {
+                        continue;
+                    }
+                    let r = &rates[k];
+                    // (the half-step velocity, density and energy are not kept: the corrector takes them
+                    // as the means of the start's, kept for a rollback, and the predicted end's)
+                    let v_half = half_kick(&v[k], &r.a, dt, constraint[k]);
+                    let rho_half = rho[k] + 0.5 * dt * r.drho;
+                    let e_half = e[k] + 0.5 * dt * r.de;
+                    x[k] += v_half * dt;
+                    let part = &parts[part[k]];
+                    let section = &part.section;
+                    let hs = HState {
+                        h: h[k],
+                        h0: h0[k],
+                        rho: rho[k],
+                        rho0: part.material.rho0(),
+                        div_v: r.div_v,
+                        dim: D,
+                        time,
                     };
-                    // the predicted stress, returned to the yield surface without committing plastic strain
-                    let state = (eps_p[i], temperature[i], failed[i]);
-                    let ret = stress_at_end(material, s_half, alpha_end, sr, state, dt);
-                    s.set(i, &ret.s);
-                    if self.kinematic {
-                        alpha.set(i, &ret.alpha);
+                    let h_new = section.law.advance(&hs, dt);
+                    h[k] = h_new.clamp(section.hmin * h0[k], section.hmax * h0[k]);
+                    v[k] = v_half + r.a * (0.5 * dt);
+                    constrain(&mut v[k], constraint[k]);
+                    if !summation {
+                        rho[k] = rho_half + 0.5 * dt * r.drho;
+                    }
+                    e[k] = e_half + 0.5 * dt * r.de;
+                    let material = &part.material;
+                    if material.is_solid() {
+                        let sr = &stress_rates[k];
+                        let s_mid = s.get(k) + sr.ds * (0.5 * dt);
+                        s_half.set(k, &s_mid);
+                        // (α̇ and α are zero without kinematic hardening)
+                        let alpha_end = if kinematic {
+                            let da = dalpha.get(k) * (0.5 * dt);
+                            let alpha_mid = alpha.get(k) + da;
+                            alpha_half.set(k, &alpha_mid);
+                            alpha_mid + da
+                        } else {
+                            Tensor::<D>::zeros()
+                        };
+                        // the predicted stress, returned to the yield surface without committing plastic
+                        // strain
+                        let state = (eps_p[k], temperature[k], failed[k]);
+                        let ret = stress_at_end(material, s_mid, alpha_end, sr, state, dt);
+                        s.set(k, &ret.s);
+                        if kinematic {
+                            alpha.set(k, &ret.alpha);
+                        }
                     }
                 }
-            }
+            };
+            let out = (
+                (
+                    &mut x[..n],
+                    &mut v[..n],
+                    &mut rho[..n],
+                    &mut e[..n],
+                    &mut h[..n],
+                ),
+                (
+                    s.first_mut(n),
+                    self.s_half.first_mut(n),
+                    alpha.first_mut(n),
+                    self.alpha_half.first_mut(n),
+                ),
+            );
+            for_chunks(0, n, task_len(self.serial, self.update_chunk), out, &first);
+            let (x, v) = (&mut x[..n], &mut v[..n]);
             // rigid walls: particles that crossed a plane are reflected back, each plane in turn; the
             // corrector cannot take a reflected half-step velocity from the start's, so it is kept
             self.reflected.clear();
@@ -1842,12 +2121,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.times.update += t0.elapsed();
         self.evaluate();
         let t1 = Instant::now();
-        let deactivated = {
-            // (taken apart and cut as in the first half step)
+        let corrected: Corrected = {
+            // (taken apart as in the first half step)
             let crate::Particles {
                 v,
                 rho,
                 e,
+                h,
                 p: pressure,
                 c: sound_speed,
                 part,
@@ -1861,109 +2141,166 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 failed,
                 ..
             } = &mut self.model.particles;
-            let (v, rho, e) = (&mut v[..n], &mut rho[..n], &mut e[..n]);
-            let (pressure, sound_speed) = (&mut pressure[..n], &mut sound_speed[..n]);
-            let (part, active, constraint) = (&part[..n], &mut active[..n], &constraint[..n]);
-            let (eps_p, temperature) = (&mut eps_p[..n], &mut temperature[..n]);
-            let (damage, failed) = (&mut damage[..n], &mut failed[..n]);
-            let rates = &self.rates[..n];
+            let (part, constraint, h) = (&part[..n], &constraint[..n], &h[..n]);
+            let (rates, stress_rates) = (&self.rates[..n], &self.stress_rates[..]);
             let saved = &self.saved;
             let (v0, rho0, e0) = (&saved.v[..n], &saved.rho[..n], &saved.e[..n]);
-            let mut reflected = self.reflected.iter().peekable();
-            let parts = &self.model.parts;
+            let (s_half, alpha_half, dalpha) = (&self.s_half, &self.alpha_half, &self.dalpha);
+            let reflected = &self.reflected[..];
+            let (parts, kinematic) = (&self.model.parts, self.kinematic);
             let maxvel = self.model.control.maxvel;
-            let mut deactivated = false;
-            for i in 0..n {
-                if !active[i] {
-                    continue;
-                }
-                let r = &rates[i];
-                // the half step's values, the means of the start's and the predicted end's (vₙ + Δt/2 aₙ =
-                // (vₙ + ṽₙ₊₁)/2 with ṽₙ₊₁ = vₙ + Δt aₙ), but where a wall reflected the particle
-                while reflected.next_if(|&&(k, _)| k < i).is_some() {}
-                let v_half = match reflected.next_if(|&&(k, _)| k == i) {
-                    Some(&(_, vh)) => vh,
-                    None => {
-                        let mut vh = (v0[i] + v[i]) * 0.5;
-                        constrain(&mut vh, constraint[i]);
-                        vh
+            let (control, viscous) = (&self.model.control, self.viscous);
+            let limits = StepLimits::of(control, &self.model.parts, viscous);
+            let corr = kept_corrections(control, &self.corr, n);
+            let last = |base: usize,
+                        len: usize,
+                        (
+                (v, rho, e, pressure, sound_speed, active),
+                (eps_p, temperature, damage, failed),
+                (s, alpha),
+            ): CorrectorOut<D>| {
+                // the chunk's particles base..base + len, particle k of the chunk at k in every array
+                let (v, rho, e) = (&mut v[..len], &mut rho[..len], &mut e[..len]);
+                let (pressure, sound_speed) = (&mut pressure[..len], &mut sound_speed[..len]);
+                let active = &mut active[..len];
+                let (eps_p, temperature) = (&mut eps_p[..len], &mut temperature[..len]);
+                let (damage, failed) = (&mut damage[..len], &mut failed[..len]);
+                let (part, constraint) = (&part[base..base + len], &constraint[base..base + len]);
+                let (h, corr) = (&h[base..base + len], chunk_of(corr, base, len));
+                let rates = &rates[base..base + len];
+                let stress_rates = chunk_of(stress_rates, base, len);
+                let (v0, rho0, e0) = (
+                    &v0[base..base + len],
+                    &rho0[base..base + len],
+                    &e0[base..base + len],
+                );
+                let (s_half, alpha_half) = (s_half.chunk(base, len), alpha_half.chunk(base, len));
+                let dalpha = dalpha.chunk(base, len);
+                let (mut s, mut alpha) = (s, alpha);
+                // the chunk's reflected particles, in the order of their (whole-model) indices
+                let from = reflected.partition_point(|&(i, _)| i < base);
+                let to = reflected.partition_point(|&(i, _)| i < base + len);
+                let mut reflected = reflected[from..to].iter().peekable();
+                let mut found = Corrected::default();
+                for k in 0..len {
+                    if !active[k] {
+                        continue;
                     }
-                };
-                v[i] = v_half + r.a * (0.5 * dt);
-                constrain(&mut v[i], constraint[i]);
-                if !summation {
-                    rho[i] = 0.5 * (rho0[i] + rho[i]) + 0.5 * dt * r.drho;
-                }
-                e[i] = 0.5 * (e0[i] + e[i]) + 0.5 * dt * r.de;
-                let material = &parts[part[i]].material;
-                if material.is_solid() {
-                    let sr = &self.stress_rates[i];
-                    let alpha_end = if self.kinematic {
-                        self.alpha_half.get(i) + self.dalpha.get(i) * (0.5 * dt)
-                    } else {
-                        Tensor::<D>::zeros()
+                    let r = &rates[k];
+                    // the half step's values, the means of the start's and the predicted end's (vₙ + Δt/2 aₙ
+                    // = (vₙ + ṽₙ₊₁)/2 with ṽₙ₊₁ = vₙ + Δt aₙ), but where a wall reflected the particle
+                    let i = base + k;
+                    while reflected.next_if(|&&(j, _)| j < i).is_some() {}
+                    let v_half = match reflected.next_if(|&&(j, _)| j == i) {
+                        Some(&(_, vh)) => vh,
+                        None => {
+                            let mut vh = (v0[k] + v[k]) * 0.5;
+                            constrain(&mut vh, constraint[k]);
+                            vh
+                        }
                     };
-                    let state = (eps_p[i], temperature[i], failed[i]);
-                    let ret = stress_at_end(material, self.s_half.get(i), alpha_end, sr, state, dt);
-                    s.set(i, &ret.s);
-                    if self.kinematic {
-                        alpha.set(i, &ret.alpha);
+                    v[k] = v_half + r.a * (0.5 * dt);
+                    constrain(&mut v[k], constraint[k]);
+                    if !summation {
+                        rho[k] = 0.5 * (rho0[k] + rho[k]) + 0.5 * dt * r.drho;
                     }
-                    if ret.d_eps_p > 0.0 {
-                        eps_p[i] += ret.d_eps_p;
-                        match material {
-                            crate::Material::PlasticKinematic(m) if eps_p[i] > m.fs => {
-                                failed[i] = true;
-                            }
-                            crate::Material::JohnsonCook(m) => {
-                                // adiabatic: all plastic work heats the material
-                                temperature[i] += ret.yield_stress * ret.d_eps_p / (rho[i] * m.cp);
-                                if m.has_damage() {
-                                    // the triaxiality from the step's start pressure (none in
-                                    // molten material, which has no flow stress)
-                                    let triaxiality = if ret.yield_stress > 0.0 {
-                                        -pressure[i] / ret.yield_stress
-                                    } else {
-                                        0.0
-                                    };
-                                    let eps_f =
-                                        m.failure_strain(triaxiality, sr.eps_rate, temperature[i]);
-                                    damage[i] += ret.d_eps_p / eps_f;
-                                    if damage[i] >= 1.0 {
-                                        failed[i] = true;
+                    e[k] = 0.5 * (e0[k] + e[k]) + 0.5 * dt * r.de;
+                    let material = &parts[part[k]].material;
+                    if material.is_solid() {
+                        let sr = &stress_rates[k];
+                        let alpha_end = if kinematic {
+                            alpha_half.get(k) + dalpha.get(k) * (0.5 * dt)
+                        } else {
+                            Tensor::<D>::zeros()
+                        };
+                        let state = (eps_p[k], temperature[k], failed[k]);
+                        let ret = stress_at_end(material, s_half.get(k), alpha_end, sr, state, dt);
+                        s.set(k, &ret.s);
+                        if kinematic {
+                            alpha.set(k, &ret.alpha);
+                        }
+                        if ret.d_eps_p > 0.0 {
+                            eps_p[k] += ret.d_eps_p;
+                            match material {
+                                crate::Material::PlasticKinematic(m) if eps_p[k] > m.fs => {
+                                    failed[k] = true;
+                                }
+                                crate::Material::JohnsonCook(m) => {
+                                    // adiabatic: all plastic work heats the material
+                                    temperature[k] +=
+                                        ret.yield_stress * ret.d_eps_p / (rho[k] * m.cp);
+                                    if m.has_damage() {
+                                        // the triaxiality from the step's start pressure (none in
+                                        // molten material, which has no flow stress)
+                                        let triaxiality = if ret.yield_stress > 0.0 {
+                                            -pressure[k] / ret.yield_stress
+                                        } else {
+                                            0.0
+                                        };
+                                        let eps_f = m.failure_strain(
+                                            triaxiality,
+                                            sr.eps_rate,
+                                            temperature[k],
+                                        );
+                                        damage[k] += ret.d_eps_p / eps_f;
+                                        if damage[k] >= 1.0 {
+                                            failed[k] = true;
+                                        }
                                     }
                                 }
+                                _ => {}
                             }
-                            _ => {}
                         }
                     }
-                }
-                let (mut pr, c) = eos_of(material, rho[i], e[i], failed[i]);
-                if let crate::Material::JohnsonCook(m) = material {
-                    let spalls = match m.spall {
-                        2 => crate::solid::max_principal_reaches(&s.get(i), pr, -m.pc),
-                        3 => pr < m.pc,
-                        _ => false,
-                    };
-                    if spalls && !failed[i] {
-                        failed[i] = true;
-                        pr = pr.max(0.0);
+                    let (mut pr, c) = eos_of(material, rho[k], e[k], failed[k]);
+                    if let crate::Material::JohnsonCook(m) = material {
+                        let spalls = match m.spall {
+                            2 => crate::solid::max_principal_reaches(&s.get(k), pr, -m.pc),
+                            3 => pr < m.pc,
+                            _ => false,
+                        };
+                        if spalls && !failed[k] {
+                            failed[k] = true;
+                            pr = pr.max(0.0);
+                        }
+                    }
+                    if failed[k] {
+                        s.set_if_carried(k, &Tensor::<D>::zeros());
+                        alpha.set_if_carried(k, &Tensor::<D>::zeros());
+                    }
+                    pressure[k] = pr;
+                    sound_speed[k] = c;
+                    if v[k].norm() > maxvel && active[k] {
+                        active[k] = false;
+                        found.deactivated = true;
+                    } else {
+                        // the time step it allows at its new state (the rates are this evaluation's)
+                        let state = (c, &v[k], h[k], rho[k]);
+                        found.offer(limits.dt(state, part[k], r, corr.get(k)), base + k);
                     }
                 }
-                if failed[i] {
-                    s.set_if_carried(i, &Tensor::<D>::zeros());
-                    alpha.set_if_carried(i, &Tensor::<D>::zeros());
-                }
-                pressure[i] = pr;
-                sound_speed[i] = c;
-                if v[i].norm() > maxvel && active[i] {
-                    active[i] = false;
-                    deactivated = true;
-                }
-            }
-            deactivated
+                found
+            };
+            let out = (
+                (
+                    &mut v[..n],
+                    &mut rho[..n],
+                    &mut e[..n],
+                    &mut pressure[..n],
+                    &mut sound_speed[..n],
+                    &mut active[..n],
+                ),
+                (
+                    &mut eps_p[..n],
+                    &mut temperature[..n],
+                    &mut damage[..n],
+                    &mut failed[..n],
+                ),
+                (s.first_mut(n), alpha.first_mut(n)),
+            );
+            for_chunks(0, n, task_len(self.serial, self.update_chunk), out, &last)
         };
-        if deactivated {
+        if corrected.deactivated {
             // the lists were built for the active particles only
             self.invalidate_lists();
         }
@@ -1971,7 +2308,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let result = self
             .check_finite()
             .and_then(|_| self.check_h_collapse())
-            .and_then(|_| self.next_dt());
+            .and_then(|_| self.finish_dt(corrected));
         self.times.update += t1.elapsed();
         match result {
             Ok(dt_next) => {
@@ -2135,56 +2472,27 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// The CFL time step of the current state.
     fn next_dt(&mut self) -> Result<f64> {
         let p = &self.model.particles;
-        let visc = self.model.control.viscosity;
-        let renorm = self.model.control.iform.is_renormalised();
-        let mut best = f64::INFINITY;
-        let mut who = 0;
+        let limits = StepLimits::of(&self.model.control, &self.model.parts, self.viscous);
+        let mut best = Corrected::default();
         // (cut to one length, so that one bounds check serves every array)
         let n = self.n_real;
         let (active, c, v, h) = (&p.active[..n], &p.c[..n], &p.v[..n], &p.h[..n]);
         let (rho, part, rates) = (&p.rho[..n], &p.part[..n], &self.rates[..n]);
-        // (Cᵢ where it is kept)
-        let corr = if renorm {
-            &self.corr[..n.min(self.corr.len())]
-        } else {
-            &[]
-        };
-        let parts = &self.model.parts;
+        let corr = kept_corrections(&self.model.control, &self.corr, n);
         for i in 0..n {
-            if !active[i] {
-                continue;
-            }
-            let r = &rates[i];
-            // a renormalised gradient stiffens the particle by up to the size of its correction Cᵢ
-            let stiffening = match corr.get(i) {
-                Some(corr) => (corr.norm() / (D as f64).sqrt()).max(1.0),
-                None => 1.0,
-            };
-            let signal =
-                c[i] * stiffening + v[i].norm() + 0.6 * (visc.alpha * c[i] + visc.beta * r.mu_max);
-            let mut dt = h[i] / signal;
-            // (only `*MAT_NULL` has a viscosity)
-            let mu = if self.viscous {
-                parts[part[i]].material.viscosity()
-            } else {
-                0.0
-            };
-            if mu > 0.0 {
-                // viscous diffusion limit (Morris, Fox & Zhu 1997), before the TSSFAC factor
-                dt = dt
-                    .min(0.125 * h[i] * h[i] * rho[i] / mu / self.model.control.tssfac.max(1e-300));
-            }
-            let a = r.a.norm();
-            if a > 0.0 {
-                dt = dt.min((h[i] / a).sqrt());
-            }
-            if dt < best {
-                best = dt;
-                who = i;
+            if active[i] {
+                let state = (c[i], &v[i], h[i], rho[i]);
+                best.offer(limits.dt(state, part[i], &rates[i], corr.get(i)), i);
             }
         }
-        let dt = self.model.control.tssfac * best;
-        self.dt_particle = p.id.get(who).copied().unwrap_or(0);
+        self.finish_dt(best)
+    }
+
+    /// The next time step from the smallest that a particle allows, `best` (before TSSFAC), and that
+    /// particle: TSSFAC times it, or an error if it is below the floor.
+    fn finish_dt(&mut self, best: Corrected) -> Result<f64> {
+        let dt = self.model.control.tssfac * best.dt;
+        self.dt_particle = self.model.particles.id.get(best.who).copied().unwrap_or(0);
         let c = &self.model.control;
         if !dt.is_finite() {
             // nothing limits the step (no active particle, no signal): cover the remaining time at once
@@ -2214,12 +2522,20 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let p = &mut self.model.particles;
             // (cut to one length, so that one bounds check serves every array)
             let (part, rho, e, failed) = (&p.part[..n], &p.rho[..n], &p.e[..n], &p.failed[..n]);
-            let (pressure, sound_speed) = (&mut p.p[..n], &mut p.c[..n]);
-            for i in 0..n {
-                let (pr, c) = eos_of(&parts[part[i]].material, rho[i], e[i], failed[i]);
-                pressure[i] = pr;
-                sound_speed[i] = c;
-            }
+            let eos =
+                |base: usize, len: usize, (pressure, sound_speed): (&mut [f64], &mut [f64])| {
+                    // (the chunk's particles, cut to one length)
+                    let (pressure, sound_speed) = (&mut pressure[..len], &mut sound_speed[..len]);
+                    let (part, rho) = (&part[base..base + len], &rho[base..base + len]);
+                    let (e, failed) = (&e[base..base + len], &failed[base..base + len]);
+                    for k in 0..len {
+                        let (pr, c) = eos_of(&parts[part[k]].material, rho[k], e[k], failed[k]);
+                        pressure[k] = pr;
+                        sound_speed[k] = c;
+                    }
+                };
+            let out = (&mut p.p[..n], &mut p.c[..n]);
+            for_chunks(0, n, task_len(self.serial, self.update_chunk), out, &eos);
         }
         let interacting =
             self.time >= self.model.control.start && self.time <= self.model.control.death;
@@ -4090,5 +4406,58 @@ mod tests {
                 same_rates_of(iform, colliding_blocks_at::<3>(iform, 1.0, fill));
             }
         }
+    }
+
+    /// The step's updates (the predictor, and the corrector with the stress return, the EOS, the rigid
+    /// wall's reflected particles and the next time step) give the same bits in chunks of a few particles
+    /// on several threads as in one pass: blocks of kinematically hardening metal and of gas thrown at a
+    /// rigid wall. The time step the corrector finds is the one the new state gives.
+    #[test]
+    fn chunked_updates_give_the_one_pass_bits() {
+        fn run<const D: usize>(iform: Iform, fill: Fill, steps: usize) {
+            // the blocks moved 3/5 of a spacing through the wall (at y = 0): the bottom row, spread over the
+            // whole array, is reflected at once and the rows above it after
+            let through_the_wall = || {
+                let mut sim = colliding_blocks_at::<D>(iform, 1.0, fill);
+                for x in &mut sim.model.particles.x[..sim.n_real] {
+                    x[1] -= 0.03;
+                }
+                sim.invalidate_lists();
+                sim
+            };
+            let mut one = through_the_wall();
+            one.set_parallel_pairs(usize::MAX);
+            let mut split = through_the_wall();
+            split.set_parallel_pairs(0);
+            split.update_chunk = 8;
+            if matches!(fill, Fill::Solid) {
+                assert!(split.kinematic && !split.alpha_half.is_empty());
+            }
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(3)
+                .build()
+                .expect("pool");
+            // the reflected particles beyond the first chunk
+            let mut reflected = 0;
+            for _ in 0..steps {
+                one.step().expect("step");
+                pool.install(|| split.step().expect("step"));
+                reflected += split.reflected.iter().filter(|&&(i, _)| i >= 8).count();
+                // the corrector's time step is the one the particles' new state gives
+                let dt = split.dt();
+                assert_eq!(split.next_dt().expect("dt"), dt);
+            }
+            assert!(reflected >= 5, "{reflected} reflected");
+            assert_eq!(one.time(), split.time());
+            assert!(
+                format!("{:?}", one.particles()) == format!("{:?}", split.particles()),
+                "{D}-D: the particles differ"
+            );
+        }
+        run::<2>(Iform::Standard, Fill::Solid, 40);
+        run::<3>(Iform::Standard, Fill::Solid, 20);
+        run::<2>(Iform::Standard, Fill::Gas, 40);
+        // (a renormalised form's corrections stiffen the time step)
+        run::<2>(Iform::StandardRenormalised, Fill::Solid, 40);
     }
 }
