@@ -2469,7 +2469,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         }
     }
 
-    /// The CFL time step of the current state.
+    /// The CFL time step of the current state (a step's corrector finds it as it updates the particles,
+    /// [`Corrected`]; this pass serves the first step).
     fn next_dt(&mut self) -> Result<f64> {
         let p = &self.model.particles;
         let limits = StepLimits::of(&self.model.control, &self.model.parts, self.viscous);
