@@ -215,11 +215,6 @@ impl<'a, const D: usize> SymSlice<'a, D> {
         let stride = SymTensors::<D>::STRIDE;
         unpack(&self.0[k * stride..][..stride])
     }
-
-    /// Whether the view is empty.
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
 }
 
 /// Tensors of a [`SymTensors`], written in place (see [`SymSlice`]): the chunks of one array that a pass
@@ -248,6 +243,11 @@ impl<'a, const D: usize> SymSliceMut<'a, D> {
         if !self.0.is_empty() {
             self.set(k, t);
         }
+    }
+
+    /// The view's tensors' slots, [`SymTensors::STRIDE`] numbers each (to write with [`pack`]).
+    pub fn slots_mut(&mut self) -> std::slice::ChunksExactMut<'_, f64> {
+        self.0.chunks_exact_mut(SymTensors::<D>::STRIDE)
     }
 
     /// The view's first `k` tensors and the rest (an empty view splits into two empty ones).

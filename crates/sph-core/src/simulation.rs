@@ -125,44 +125,31 @@ pub const PARALLEL_PAIRS: usize = 100_000;
 /// prediction) give a thread.
 const UPDATE_CHUNK: usize = 512;
 
-/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (halving every share of
-/// more than `min_len` particles), each output either of length `len` or empty (then its slot is `None`; Rᵢ
-/// is packed, [`SymTensors::STRIDE`] numbers a particle), and returns the sum of what `f` returns.
+/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (in the chunks of
+/// [`for_chunks`], of at least `min_len` particles), each output either of length `len` or empty (then its
+/// slot is `None`; Rᵢ is packed), and returns the sum of what `f` returns.
 fn for_each_slot<const D: usize, F>(
     base: usize,
     len: usize,
     min_len: usize,
-    (corr, art, rates): (&mut [Tensor<D>], &mut [f64], &mut [StressRate<D>]),
+    out: (&mut [Tensor<D>], SymSliceMut<D>, &mut [StressRate<D>]),
     f: &F,
 ) -> usize
 where
     F: Fn(usize, Option<&mut Tensor<D>>, Option<&mut [f64]>, Option<&mut StressRate<D>>) -> usize
         + Sync,
 {
-    let stride = SymTensors::<D>::STRIDE;
-    if len <= min_len {
-        let (mut corr, mut rates) = (corr.iter_mut(), rates.iter_mut());
-        let mut art = art.chunks_exact_mut(stride);
-        return (base..base + len)
-            .map(|i| f(i, corr.next(), art.next(), rates.next()))
-            .sum();
-    }
-    fn split<T>(s: &mut [T], at: usize) -> (&mut [T], &mut [T]) {
-        if s.is_empty() {
-            (&mut [], &mut [])
-        } else {
-            s.split_at_mut(at)
-        }
-    }
-    let mid = len / 2;
-    let (c0, c1) = split(corr, mid);
-    let (a0, a1) = split(art, mid * stride);
-    let (r0, r1) = split(rates, mid);
-    let (s0, s1) = rayon::join(
-        || for_each_slot(base, mid, min_len, (c0, a0, r0), f),
-        || for_each_slot(base + mid, len - mid, min_len, (c1, a1, r1), f),
-    );
-    s0 + s1
+    let chunk =
+        |base: usize,
+         len: usize,
+         (corr, mut art, rates): (&mut [Tensor<D>], SymSliceMut<D>, &mut [StressRate<D>])| {
+            let (mut corr, mut rates, mut art) =
+                (corr.iter_mut(), rates.iter_mut(), art.slots_mut());
+            (base..base + len)
+                .map(|i| f(i, corr.next(), art.next(), rates.next()))
+                .sum()
+        };
+    for_chunks(base, len, min_len, out, &chunk)
 }
 
 /// The per-particle outputs of a pass over consecutive particles, which [`for_chunks`] splits among the
@@ -226,23 +213,7 @@ impl<'a> StepLimits<'a> {
             parts,
         }
     }
-}
 
-/// The first `n` renormalisation corrections Cᵢ of `corr` with a renormalised form of `control`, which
-/// stiffen the particles (see [`StepLimits::dt`]); none otherwise (nor before the first evaluation).
-fn kept_corrections<'a, const D: usize>(
-    control: &crate::Control,
-    corr: &'a [Tensor<D>],
-    n: usize,
-) -> &'a [Tensor<D>] {
-    if control.iform.is_renormalised() && corr.len() >= n {
-        &corr[..n]
-    } else {
-        &[]
-    }
-}
-
-impl StepLimits<'_> {
     /// The time step (before TSSFAC) a particle of sound speed c, velocity v, smoothing length h and
     /// density ρ allows (`state`), of part `part`, with its rates `r` and renormalisation correction `corr`
     /// if it has one: h over the signal speed, the viscous diffusion limit and √(h/|a|).
@@ -280,6 +251,20 @@ impl StepLimits<'_> {
     }
 }
 
+/// The first `n` renormalisation corrections Cᵢ of `corr` with a renormalised form of `control`, which
+/// stiffen the particles (see [`StepLimits::dt`]); none otherwise (nor before the first evaluation).
+fn kept_corrections<'a, const D: usize>(
+    control: &crate::Control,
+    corr: &'a [Tensor<D>],
+    n: usize,
+) -> &'a [Tensor<D>] {
+    if control.iform.is_renormalised() && corr.len() >= n {
+        &corr[..n]
+    } else {
+        &[]
+    }
+}
+
 /// What a chunk of [`for_chunks`] returns, merged over the chunks in the order of their particles.
 trait Merge: Send {
     /// This chunk's result, then that of the chunk after it.
@@ -288,6 +273,12 @@ trait Merge: Send {
 
 impl Merge for () {
     fn merge(self, _: Self) -> Self {}
+}
+
+impl Merge for usize {
+    fn merge(self, later: Self) -> Self {
+        self + later
+    }
 }
 
 /// What the corrector finds besides the particles' new state: whether it deactivated a particle, and the
@@ -1997,9 +1988,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let (rates, stress_rates) = (&self.rates[..n], &self.stress_rates[..]);
             let (parts, kinematic, time) = (&self.model.parts, self.kinematic, self.time);
             let dalpha = &self.dalpha;
-            let first = |base: usize,
-                         len: usize,
-                         ((x, v, rho, e, h), (s, s_half, alpha, alpha_half)): PredictorOut<D>| {
+            let first = |base: usize, len: usize, out: PredictorOut<D>| {
+                let ((x, v, rho, e, h), (mut s, mut s_half, mut alpha, mut alpha_half)) = out;
                 // the chunk's particles base..base + len, particle k of the chunk at k in every array
                 let (x, v, rho, e, h) = (
                     &mut x[..len],
@@ -2019,7 +2009,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let rates = &rates[base..base + len];
                 let stress_rates = chunk_of(stress_rates, base, len);
                 let dalpha = dalpha.chunk(base, len);
-                let (mut s, mut s_half, mut alpha, mut alpha_half) = (s, s_half, alpha, alpha_half);
                 for k in 0..len {
                     if !active[k] {
                         continue;
@@ -2152,13 +2141,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let (control, viscous) = (&self.model.control, self.viscous);
             let limits = StepLimits::of(control, &self.model.parts, viscous);
             let corr = kept_corrections(control, &self.corr, n);
-            let last = |base: usize,
-                        len: usize,
-                        (
-                (v, rho, e, pressure, sound_speed, active),
-                (eps_p, temperature, damage, failed),
-                (s, alpha),
-            ): CorrectorOut<D>| {
+            let last = |base: usize, len: usize, out: CorrectorOut<D>| {
+                let (
+                    (v, rho, e, pressure, sound_speed, active),
+                    (eps_p, temperature, damage, failed),
+                    (mut s, mut alpha),
+                ) = out;
                 // the chunk's particles base..base + len, particle k of the chunk at k in every array
                 let (v, rho, e) = (&mut v[..len], &mut rho[..len], &mut e[..len]);
                 let (pressure, sound_speed) = (&mut pressure[..len], &mut sound_speed[..len]);
@@ -2176,7 +2164,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 );
                 let (s_half, alpha_half) = (s_half.chunk(base, len), alpha_half.chunk(base, len));
                 let dalpha = dalpha.chunk(base, len);
-                let (mut s, mut alpha) = (s, alpha);
                 // the chunk's reflected particles, in the order of their (whole-model) indices
                 let from = reflected.partition_point(|&(i, _)| i < base);
                 let to = reflected.partition_point(|&(i, _)| i < base + len);
@@ -3128,14 +3115,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         };
         let rates_len = self.stress_rates.len().min(n);
         let corr_len = self.corr.len().min(n);
-        let art_len = self.art.len().min(n) * SymTensors::<D>::STRIDE;
         self.fallbacks = for_each_slot(
             0,
             n,
             task_len(self.serial, 512),
             (
                 &mut self.corr[..corr_len],
-                &mut self.art.as_mut_slice()[..art_len],
+                self.art.first_mut(n),
                 &mut self.stress_rates[..rates_len],
             ),
             &write,
