@@ -7,6 +7,25 @@ pub fn used<T>(v: &Vec<T>) -> usize {
     std::mem::size_of_val(v.as_slice())
 }
 
+/// Makes room in `v` for `len` items, and for half as many again when it must grow: a reused buffer whose
+/// size follows the model (a body that spreads over more cells, gains ghosts or neighbours) is then
+/// reallocated only once it has grown by half, not in every step that finds it a little larger.
+pub(crate) fn room_for<T>(v: &mut Vec<T>, len: usize) {
+    if v.capacity() < len {
+        v.reserve_exact((len + len / 2).saturating_sub(v.len()));
+    }
+}
+
+/// Gives a reused buffer `v` that has just been filled room for twice what it holds, if the fill had to
+/// grow it (its capacity was `before`): the fills after it then allocate only once they hold twice as much.
+/// A step that fills the buffer no fuller than any step before allocates nothing, and the first fills
+/// leave the room in which a body that compresses or spreads (more neighbours, more ghosts) keeps growing.
+pub(crate) fn keep_room<T>(v: &mut Vec<T>, before: usize) {
+    if v.capacity() != before {
+        v.reserve_exact(v.len());
+    }
+}
+
 /// The heap bytes a simulation's buffers use, by group (see [`crate::Simulation::memory`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MemoryUse {

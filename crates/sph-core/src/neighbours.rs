@@ -28,6 +28,7 @@
 
 use rayon::prelude::*;
 
+use crate::memory::{keep_room, room_for};
 use crate::Vector;
 
 /// The code that marks an index written out in full, in the two codes after it (low half first).
@@ -437,12 +438,22 @@ const WAVE: usize = 32;
 /// Neighbours a block's row buffer has room for before it grows.
 const ROW_RESERVE: usize = 1024;
 
+/// The blocks' buffers of a build, reused from build to build, and the room every block's codes have (see
+/// [`gather`]).
+#[derive(Debug, Default)]
+struct Scratch {
+    blocks: Vec<BlockRows>,
+    room: usize,
+}
+
 /// One block's share of a build: the row being filled and the block's coded rows.
 #[derive(Debug, Default)]
 struct BlockRows {
     row: Vec<u32>,
     codes: Vec<u16>,
     pairs: usize,
+    /// The most codes a block has held in this buffer.
+    peak: usize,
 }
 
 /// The smallest share of a parallel pass, in items (particles, blocks, words), given the share `parallel`
@@ -461,7 +472,10 @@ pub(crate) fn task_len(serial: bool, parallel: usize) -> usize {
 /// a wave of blocks at a time, each wave appended in block order (so the lists do not depend on the number
 /// of threads); `serial`: the blocks one after the other on the calling thread.
 fn gather<F>(
-    scratch: &mut Vec<BlockRows>,
+    Scratch {
+        blocks: scratch,
+        room: block_room,
+    }: &mut Scratch,
     counts: &mut Vec<usize>,
     (n_query, serial): (usize, bool),
     out: &mut NeighbourList,
@@ -475,10 +489,12 @@ fn gather<F>(
     // which its particles gain neighbours)
     scratch.resize_with(wave.max(scratch.len()), || BlockRows {
         row: Vec::with_capacity(ROW_RESERVE),
+        codes: Vec::with_capacity(*block_room),
         ..BlockRows::default()
     });
     counts.clear();
     counts.resize((wave * BLOCK).min(n_query), 0);
+    let capacity = out.codes.capacity();
     out.offsets.clear();
     out.offsets.reserve(n_query + 1);
     out.offsets.push(0);
@@ -507,6 +523,7 @@ fn gather<F>(
                         *c = block.codes.len() - before;
                         block.pairs += block.row.len();
                     }
+                    block.peak = block.peak.max(block.codes.len());
                 });
             for &c in &counts[..last - first] {
                 total += c;
@@ -515,6 +532,18 @@ fn gather<F>(
             for block in &scratch[..blocks] {
                 out.codes.extend_from_slice(&block.codes);
                 out.pairs += block.pairs;
+            }
+        }
+        // room for the builds in which the particles gain neighbours (a compressed body): in the lists (and
+        // so in the refinement's mask, which follows their capacity), and in every block's buffer for twice
+        // the most codes a block has held once one has held more than they had room for (the blocks take
+        // other particles from wave to wave, and from sort to sort)
+        keep_room(&mut out.codes, capacity);
+        let peak = scratch.iter().map(|b| b.peak).max().unwrap_or(0);
+        if peak > *block_room {
+            *block_room = 2 * peak;
+            for block in scratch.iter_mut() {
+                block.codes.reserve_exact(*block_room - block.codes.len());
             }
         }
     };
@@ -608,7 +637,7 @@ pub struct CellList<const D: usize> {
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
     counts: Vec<usize>,
-    scratch: Vec<BlockRows>,
+    scratch: Scratch,
     /// The neighbour lists of the last build: the exact lists without a skin, the Verlet lists with one.
     pub list: NeighbourList,
     /// With a skin, the bits of the pairs in `list` within the support at the last refinement (see
@@ -640,7 +669,7 @@ impl<const D: usize> CellList<D> {
             cell_start: Vec::new(),
             sorted: Vec::new(),
             counts: Vec::new(),
-            scratch: Vec::new(),
+            scratch: Scratch::default(),
             list: NeighbourList::default(),
             mask: Vec::new(),
         }
@@ -706,9 +735,10 @@ impl<const D: usize> CellList<D> {
             + used(&self.cell_start)
             + used(&self.sorted)
             + used(&self.counts)
-            + used(&self.scratch)
+            + used(&self.scratch.blocks)
             + self
                 .scratch
+                .blocks
                 .iter()
                 .map(|b| used(&b.row) + used(&b.codes))
                 .sum::<usize>();
@@ -791,6 +821,9 @@ impl<const D: usize> CellList<D> {
         let codes = &list.codes[..];
         let mut mask = std::mem::take(&mut self.mask);
         mask.clear();
+        // room for as many codes as the lists have room for: the mask then grows only at a build that
+        // grew the lists, not at every refinement after it that finds more codes than before
+        mask.reserve(list.codes.capacity().div_ceil(64));
         mask.resize(codes.len().div_ceil(64), 0);
         // in parallel over runs of words, each of which finds the particle of its first code: every word is
         // written by one task, whatever rows it spans
@@ -891,10 +924,12 @@ impl<const D: usize> CellList<D> {
         let n_cells: usize = self.dims.iter().product();
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.clear();
+        room_for(&mut cell_of, n);
         // (the grid has at most 4 n + 64 cells, and n < 2³² particles are listed by u32)
         cell_of.extend(x.iter().map(|p| self.cell_index(p) as u32));
         self.cell_of = cell_of;
         self.cell_start.clear();
+        room_for(&mut self.cell_start, n_cells + 1);
         self.cell_start.resize(n_cells + 1, 0);
         for &c in &self.cell_of {
             self.cell_start[c as usize + 1] += 1;
@@ -903,10 +938,12 @@ impl<const D: usize> CellList<D> {
             self.cell_start[c + 1] += self.cell_start[c];
         }
         self.sorted.clear();
+        room_for(&mut self.sorted, n);
         self.sorted.resize(n, 0);
         // stable fill: use counts as cursors
         let mut cursor = std::mem::take(&mut self.counts);
         cursor.clear();
+        room_for(&mut cursor, n_cells);
         cursor.extend_from_slice(&self.cell_start[..n_cells]);
         for (i, &c) in self.cell_of.iter().enumerate() {
             let c = c as usize;
@@ -1080,7 +1117,7 @@ mod tests {
                 buf.push((i * 13 + k) as u32);
             }
         };
-        let mut scratch = Vec::new();
+        let mut scratch = Scratch::default();
         let mut counts = Vec::new();
         for (n, serial) in [
             0,
@@ -1131,7 +1168,7 @@ mod tests {
                 1..40,
             )
         ) {
-            let mut scratch = Vec::new();
+            let mut scratch = Scratch::default();
             let mut counts = Vec::new();
             let mut out = NeighbourList::default();
             gather(&mut scratch, &mut counts, (rows.len(), false), &mut out, |i, buf| {

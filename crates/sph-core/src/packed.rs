@@ -68,6 +68,11 @@ impl<const D: usize> SymTensors<D> {
         self.data.resize(n * Self::STRIDE, 0.0);
     }
 
+    /// Makes room for `n` tensors, and half as many again when it must grow ([`crate::memory::room_for`]).
+    pub(crate) fn room_for(&mut self, n: usize) {
+        crate::memory::room_for(&mut self.data, n * Self::STRIDE);
+    }
+
     /// Appends the symmetric tensor `t` (its upper triangle).
     #[inline]
     pub fn push(&mut self, t: &Tensor<D>) {

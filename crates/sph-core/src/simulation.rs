@@ -42,6 +42,7 @@ use crate::error::{CoreError, Result};
 use crate::extrema::larger;
 use crate::formulation::{DensityUpdate, Iform};
 use crate::kernel::{CubicSpline, Kernel};
+use crate::memory::{keep_room, room_for};
 use crate::model::Model;
 use crate::neighbours::{task_len, CellList, Exact, RowBuf, Rows, Within, ROW_BUF};
 use crate::packed::{SymSliceMut, SymTensors};
@@ -1651,8 +1652,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             pairs: 0,
             times: PhaseTimes::default(),
             pending_order: None,
-            order: Vec::new(),
-            permuted: Vec::new(),
+            // (sized here, so that the first sort by cell, some steps into the run, allocates nothing)
+            order: Vec::with_capacity(n),
+            permuted: Vec::with_capacity(n),
             summed: Vec::new(),
             inv: Inverses::default(),
             skin_fraction: DEFAULT_SKIN_FRACTION,
@@ -2666,12 +2668,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn fill_inverses(&mut self) {
         let p = &self.model.particles;
         let inv = &mut self.inv;
-        inv.h.clear();
+        let total = p.len();
+        for v in [&mut inv.h, &mut inv.grad, &mut inv.rho] {
+            v.clear();
+            room_for(v, total);
+        }
         inv.h.extend(p.h.iter().map(|&h| 1.0 / h));
-        inv.grad.clear();
         inv.grad
             .extend(inv.h.iter().map(|&inv_h| K::gradient_scale(inv_h, D)));
-        inv.rho.clear();
         inv.rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
     }
 
@@ -2728,6 +2732,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     fn fill_interacts(&mut self) {
         let n = self.n_real;
         self.interacts.clear();
+        room_for(&mut self.interacts, n + self.ghost_live.len());
         self.interacts.resize(n, true);
         self.interacts.extend_from_slice(&self.ghost_live);
     }
@@ -2849,6 +2854,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Mirrors every particle within the support (plus `margin`) of each plane (ghosts of ghosts at
     /// corners).
     fn make_ghosts(&mut self, margin: f64) {
+        let before = [
+            self.ghost_of.capacity(),
+            self.ghost_reflection.capacity(),
+            self.ghost_wall.capacity(),
+            self.ghost_parent.capacity(),
+            self.ghost_plane.capacity(),
+            self.ghost_live.capacity(),
+        ];
         self.ghost_of.clear();
         self.ghost_reflection.clear();
         self.ghost_wall.clear();
@@ -2896,6 +2909,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
             }
         }
+        // room for the builds that make more ghosts (one more layer of a lattice within the support of a
+        // plane, as a bar upsets on a wall, or a body spreading along it)
+        keep_room(&mut self.ghost_of, before[0]);
+        keep_room(&mut self.ghost_reflection, before[1]);
+        keep_room(&mut self.ghost_wall, before[2]);
+        keep_room(&mut self.ghost_parent, before[3]);
+        keep_room(&mut self.ghost_plane, before[4]);
+        keep_room(&mut self.ghost_live, before[5]);
     }
 
     /// The gradient pass, run when the model needs it (renormalised form, solids, `*MAT_NULL` MU, artificial
@@ -2931,10 +2952,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let accumulate = half && (renorm || self.viscous);
         self.corr.clear();
         if renorm || accumulate {
+            room_for(&mut self.corr, total);
             self.corr.resize(total, Tensor::<D>::identity());
         }
         self.art.clear();
         if self.artificial {
+            self.art.room_for(total);
             self.art.resize(total);
         }
         // 1/h of the kernel gradient of pair i, j as i sees it
