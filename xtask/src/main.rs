@@ -132,6 +132,155 @@ const REPEATS: usize = 3;
 /// The reference column of the solids' lines.
 const SOLID_TARGETS: &str = "target ≥ 5e5 at 10⁵; ≤ 600 B/particle at 10⁶";
 
+/// One timed run of the benchmark: case, variant ("" or "+rebuild"), particles asked for, threads.
+type Run<'a> = (&'a str, &'a str, usize, &'a str);
+
+/// The issue's targets against the measured lines (`lines[k]` is the fastest JSON line of `runs[k]`): a
+/// table of what each asks, what was measured and whether it is met; `large`: the 10⁶ runs were made.
+fn targets(runs: &[Run], lines: &[Option<String>], large: bool) -> String {
+    let line = |case: &str, variant: &str, n: usize, threads: &str| {
+        runs.iter()
+            .zip(lines)
+            .find(|((c, v, m, t), _)| *c == case && *v == variant && *m == n && *t == threads)
+            .and_then(|(_, l)| l.as_deref())
+    };
+    let speed = |l: &str| json_field(l, "particle_steps_per_second");
+    let mut rows = Vec::new();
+    let mut row = |what: String, measured: String, met: Option<bool>| {
+        let verdict = match met {
+            Some(true) => "met",
+            Some(false) => "**not met**",
+            None => "not measured (`--large`)",
+        };
+        rows.push(format!("| {what} | {measured} | {verdict} |"));
+    };
+    // speed targets, 1 thread: (case, sizes, at least)
+    let speeds: [(&str, &[usize], f64, &str); 5] = [
+        (
+            "fluid3d",
+            &[100_000, 1_000_000],
+            1.5e6,
+            "3-D fluid block at 10⁵ and 10⁶",
+        ),
+        (
+            "dambreak2d",
+            &[20_000],
+            6.4e6,
+            "2-D dam break, 20,000 particles (5 × PySPH's 1.28e6)",
+        ),
+        (
+            "taylor3d_iform0",
+            &[100_000],
+            5e5,
+            "Taylor bar, IFORM 0, at 10⁵",
+        ),
+        (
+            "taylor3d_iform1",
+            &[100_000],
+            5e5,
+            "Taylor bar, IFORM 1, at 10⁵",
+        ),
+        (
+            "taylor3d_jc",
+            &[100_000],
+            5e5,
+            "Johnson–Cook Taylor bar at 10⁵",
+        ),
+    ];
+    for (case, sizes, least, what) in speeds {
+        let found: Vec<f64> = sizes
+            .iter()
+            .filter_map(|&n| line(case, "", n, "1").map(speed))
+            .collect();
+        let measured: Vec<String> = found.iter().map(|v| format!("{v:.3e}")).collect();
+        let met = (found.len() == sizes.len()).then(|| found.iter().all(|&v| v >= least));
+        row(
+            format!("{what}: ≥ {least:.1e} particle-steps/s, 1 thread (`{case}`)"),
+            measured.join(" / "),
+            met,
+        );
+    }
+    // 2 threads never slower than 1, on every case and size
+    let mut ups = Vec::new();
+    for &(case, variant, n, threads) in runs {
+        if threads == "2" {
+            if let (Some(one), Some(two)) =
+                (line(case, variant, n, "1"), line(case, variant, n, "2"))
+            {
+                ups.push((speed(two) / speed(one), format!("{case}{variant} {n}")));
+            }
+        }
+    }
+    ups.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let (Some(low), Some(high)) = (ups.first(), ups.last()) {
+        row(
+            "2 threads never slower than 1 (speed-up of every case and size)".into(),
+            format!("{:.2}× ({}) to {:.2}× ({})", low.0, low.1, high.0, high.1),
+            Some(low.0 >= 1.0),
+        );
+    }
+    // scaling: the dearest particle-step of a case against its cheapest, 10⁴ to 10⁶
+    let mut worst: Option<(f64, &str)> = None;
+    for case in [
+        "fluid3d",
+        "taylor3d_iform0",
+        "taylor3d_iform1",
+        "taylor3d_jc",
+    ] {
+        let found: Vec<f64> = [10_000, 100_000, 1_000_000]
+            .iter()
+            .filter_map(|&n| line(case, "", n, "1").map(speed))
+            .collect();
+        if found.len() == 3 {
+            let most = found.iter().cloned().fold(f64::MIN, f64::max);
+            let least = found.iter().cloned().fold(f64::MAX, f64::min);
+            if worst.is_none_or(|w| most / least > w.0) {
+                worst = Some((most / least, case));
+            }
+        }
+    }
+    row(
+        "Cost per particle-step within 1.3× from 10⁴ to 10⁶ (the widest spread of a case)".into(),
+        worst.map_or(String::new(), |(r, case)| format!("{r:.2}× ({case})")),
+        worst.map(|(r, _)| r <= 1.3),
+    );
+    // memory of the solids at 10⁶
+    let mut most: Option<(f64, &str)> = None;
+    for case in ["taylor3d_iform0", "taylor3d_iform1", "taylor3d_jc"] {
+        if let Some(l) = line(case, "", 1_000_000, "1") {
+            let b = json_field(l, "bytes_per_particle");
+            if most.is_none_or(|m| b > m.0) {
+                most = Some((b, case));
+            }
+        }
+    }
+    row(
+        "≤ 600 bytes per particle for 3-D solids at 10⁶ (peak RSS / N, the largest)".into(),
+        most.map_or(String::new(), |(b, case)| format!("{b:.0} ({case})")),
+        if large {
+            most.map(|(b, _)| b <= 600.0)
+        } else {
+            None
+        },
+    );
+    // allocations in the timed steps, every line
+    let allocated: f64 = lines
+        .iter()
+        .flatten()
+        .map(|l| json_field(l, "allocations_per_step"))
+        .fold(0.0, f64::max);
+    row(
+        "No allocation in a time step after the first (the most per step of any line)".into(),
+        format!("{allocated:.2}"),
+        Some(allocated == 0.0),
+    );
+    format!(
+        "## Targets\n\nThe targets of the performance issue against the lines below.\n\n\
+         | target | measured | |\n|---|---|---|\n{}\n\n",
+        rows.join("\n")
+    )
+}
+
 fn bench() -> Result<(), String> {
     let large = std::env::args().any(|a| a == "--large");
     cargo(&[
@@ -145,8 +294,9 @@ fn bench() -> Result<(), String> {
     let exe = root().join("target/release/examples/throughput");
     // (case, sizes, what it is compared with)
     let mut sizes = vec![10_000usize, 100_000];
-    // the solids' speed target is set at 10⁵ particles, their memory target at 10⁶
-    let mut solid_sizes = vec![100_000usize];
+    // the solids' speed target is set at 10⁵ particles, their memory target at 10⁶ (and 10⁴ for the
+    // scaling target)
+    let mut solid_sizes = vec![10_000usize, 100_000];
     if large {
         sizes.push(1_000_000);
         solid_sizes.push(1_000_000);
@@ -180,7 +330,10 @@ fn bench() -> Result<(), String> {
     let mut best: Vec<Option<String>> = vec![None; runs_of.len()];
     for round in 0..REPEATS {
         for (k, &(case, variant, n, threads, _)) in runs_of.iter().enumerate() {
-            if round > 0 && n >= 1_000_000 {
+            // (a second round at 10⁶ for the 1-thread lines, which the targets are set on)
+            if n >= 1_000_000
+                && (round > 1 || (round == 1 && (threads != "1" || !variant.is_empty())))
+            {
                 continue;
             }
             let steps = (2_000_000 / n).clamp(5, 50);
@@ -258,6 +411,7 @@ fn bench() -> Result<(), String> {
         ("examples/taylor_bar_copper.json", "2"),
     ];
     // per run: the fastest wall time and its line
+    let best_lines = best;
     let mut best: Vec<Option<(f64, String)>> = vec![None; whole.len()];
     for _ in 0..REPEATS {
         for (k, &(case, threads)) in whole.iter().enumerate() {
@@ -309,12 +463,15 @@ fn bench() -> Result<(), String> {
          the Johnson–Cook copper bar of `examples/taylor_bar_copper.json` whole (IFORM 0). \
          Counted: every phase of a step (neighbour search, ghosts, interactions, integration, checks, \
          diagnostics) after two warm-up steps. Each line is the fastest of {REPEATS} rounds of all the runs \
-         below 10⁶ particles (one round at 10⁶), so that a slow spell of the host does not fall on one size \
-         only. Bytes per particle: the process's peak resident memory over the \
+         below 10⁶ particles (at 10⁶, whose runs are long, two rounds of the 1-thread lines and one of the \
+         others), so that a slow spell of the host does not fall on one size only. Bytes per particle: the process's peak resident memory over the \
          particle count (at 10⁴ particles the program itself dominates). Allocations per step: heap \
          allocations and reallocations counted by the benchmark binary's global allocator (`stats_alloc`) \
-         over the timed steps; a step allocates only when a buffer must grow past every earlier step's size \
-         (more neighbours or ghosts than ever before), which a body that compresses does a few times. List \
+         over the timed steps. The buffers are reused from step to step, and one that a step must grow (more \
+         neighbours, cells or ghosts than ever before: a body that compresses or spreads) is given room to grow \
+         by half as much again or more (twice for the lists and the ghosts), so the steps after it allocate \
+         nothing until it has (`tests/allocations.rs` counts the steps of these cases at a few thousand \
+         particles). List \
          builds per step: the neighbour lists carry a skin of a tenth of the support and are rebuilt only when a \
          particle has moved (or its h grown) by more than the skin allows, and refined to the exact pairs at \
          every step; the timed steps start near rest, so the `+rebuild` lines (skin 0, lists built at every \
@@ -361,6 +518,18 @@ fn bench() -> Result<(), String> {
         md.push('\n');
     }
     md.push_str(&std::fs::read_to_string(root().join("benches/log.md")).unwrap_or_default());
+    // the targets first, with what limits those not met
+    let plain: Vec<Run> = runs_of
+        .iter()
+        .map(|&(case, variant, n, threads, _)| (case, variant, n, threads))
+        .collect();
+    let mut head = targets(&plain, &best_lines, large);
+    head.push_str(&std::fs::read_to_string(root().join("benches/limits.md")).unwrap_or_default());
+    head.push('\n');
+    let md = match md.find("## Time steps") {
+        Some(k) => format!("{}{head}{}", &md[..k], &md[k..]),
+        None => md,
+    };
     std::fs::write(root().join("BENCH.md"), &md).map_err(|e| e.to_string())?;
     print!("{md}");
     Ok(())
@@ -645,5 +814,46 @@ mod tests {
             memory_row("c", line),
             "| c | 1000 | 1600 | 1295 | 302 | 280 | 68 | 60 | 80 | 82 | 17 | 184 | 178 | 32 | 12 |"
         );
+    }
+
+    /// The targets table reads each target's lines: a speed below its target is not met, a speed-up
+    /// below 1 is not met, and a target whose lines were not run (10⁶ without `--large`) is not measured.
+    #[test]
+    fn targets_compare_the_lines_with_the_issue() {
+        let line = |speed: f64, bytes: f64, allocations: f64| {
+            Some(format!(
+                r#"{{"particle_steps_per_second":{speed},"bytes_per_particle":{bytes},"allocations_per_step":{allocations}}}"#
+            ))
+        };
+        let runs: Vec<Run> = vec![
+            ("fluid3d", "", 100_000, "1"),
+            ("fluid3d", "", 100_000, "2"),
+            ("dambreak2d", "", 20_000, "1"),
+            ("dambreak2d", "", 20_000, "2"),
+            ("taylor3d_jc", "", 100_000, "1"),
+        ];
+        let lines = vec![
+            line(1.6e6, 900.0, 0.0),
+            line(2.4e6, 900.0, 0.0),
+            line(4.0e6, 700.0, 0.0),
+            line(3.9e6, 700.0, 0.5),
+            line(5.1e5, 800.0, 0.0),
+        ];
+        let t = targets(&runs, &lines, false);
+        let verdict = |what: &str| {
+            t.lines()
+                .find(|l| l.contains(what))
+                .map(|l| l.rsplit('|').nth(1).unwrap_or("").trim().to_string())
+                .unwrap_or_default()
+        };
+        // the fluid's 10⁶ line was not run
+        assert_eq!(verdict("3-D fluid"), "not measured (`--large`)", "{t}");
+        assert_eq!(verdict("2-D dam break"), "**not met**", "{t}");
+        assert_eq!(verdict("Johnson–Cook"), "met", "{t}");
+        assert_eq!(verdict("IFORM 1"), "not measured (`--large`)", "{t}");
+        assert_eq!(verdict("2 threads"), "**not met**", "{t}");
+        assert!(t.contains("0.97× (dambreak2d 20000)"), "{t}");
+        assert_eq!(verdict("No allocation"), "**not met**", "{t}");
+        assert_eq!(verdict("600 bytes"), "not measured (`--large`)", "{t}");
     }
 }
