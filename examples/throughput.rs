@@ -7,19 +7,10 @@
 
 #[path = "../benches/common/mod.rs"]
 mod common;
+#[path = "../benches/common/counting.rs"]
+mod counting;
 
-use std::alloc::System;
-
-use stats_alloc::{StatsAlloc, INSTRUMENTED_SYSTEM};
-
-#[global_allocator]
-static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// Allocations and reallocations so far.
-fn allocations() -> u64 {
-    let s = GLOBAL.stats();
-    (s.allocations + s.reallocations) as u64
-}
+use counting::allocations;
 
 fn main() -> std::process::ExitCode {
     let args: Vec<String> = std::env::args().collect();

@@ -6,19 +6,10 @@
 #[allow(dead_code)]
 #[path = "../benches/common/mod.rs"]
 mod common;
+#[path = "../benches/common/counting.rs"]
+mod counting;
 
-use std::alloc::System;
-
-use stats_alloc::{StatsAlloc, INSTRUMENTED_SYSTEM};
-
-#[global_allocator]
-static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// Allocations and reallocations so far.
-fn allocations() -> u64 {
-    let s = GLOBAL.stats();
-    (s.allocations + s.reallocations) as u64
-}
+use counting::allocations;
 
 fn main() {
     // one thread: rayon's own queues may allocate now and then when work is split among threads (the
