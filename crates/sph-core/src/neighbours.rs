@@ -452,8 +452,6 @@ struct BlockRows {
     row: Vec<u32>,
     codes: Vec<u16>,
     pairs: usize,
-    /// The most codes a block has held in this buffer.
-    peak: usize,
 }
 
 /// The smallest share of a parallel pass, in items (particles, blocks, words), given the share `parallel`
@@ -502,6 +500,8 @@ fn gather<F>(
     out.pairs = 0;
     let mut waves = || {
         let mut total = 0;
+        // the most codes a block held
+        let mut peak = 0;
         for first_block in (0..n_blocks).step_by(wave.max(1)) {
             let blocks = wave.min(n_blocks - first_block);
             let first = first_block * BLOCK;
@@ -523,7 +523,6 @@ fn gather<F>(
                         *c = block.codes.len() - before;
                         block.pairs += block.row.len();
                     }
-                    block.peak = block.peak.max(block.codes.len());
                 });
             for &c in &counts[..last - first] {
                 total += c;
@@ -532,6 +531,7 @@ fn gather<F>(
             for block in &scratch[..blocks] {
                 out.codes.extend_from_slice(&block.codes);
                 out.pairs += block.pairs;
+                peak = peak.max(block.codes.len());
             }
         }
         // room for the builds in which the particles gain neighbours (a compressed body): in the lists (and
@@ -539,7 +539,6 @@ fn gather<F>(
         // the most codes a block has held once one has held more than they had room for (the blocks take
         // other particles from wave to wave, and from sort to sort)
         keep_room(&mut out.codes, capacity);
-        let peak = scratch.iter().map(|b| b.peak).max().unwrap_or(0);
         if peak > *block_room {
             *block_room = 2 * peak;
             for block in scratch.iter_mut() {
