@@ -4,6 +4,7 @@
 //! triangle; a tensor that is exactly symmetric (as the stress update keeps them: see
 //! [`crate::solid::jaumann`]) comes back bit for bit.
 
+use crate::permutation::Cycles;
 use crate::{Tensor, Vector};
 
 /// Where entry (a, b) of a packed D×D symmetric tensor is stored.
@@ -176,33 +177,19 @@ impl<const D: usize> SymTensors<D> {
         }
     }
 
-    /// Reorders the tensors so that new index `k` holds old tensor `order[k]` (a permutation of `0..len`),
-    /// in place along the cycles of `order`, with `done` as the reused scratch. (Tensors that are not
-    /// carried stay so.)
-    pub fn permute_with(&mut self, order: &[usize], done: &mut Vec<bool>) {
+    /// Reorders the tensors along the listed cycles of a permutation of `0..len` (see
+    /// [`Cycles::apply`]), in place. (Tensors that are not carried stay so.)
+    pub fn permute_along(&mut self, cycles: &Cycles) {
         if self.is_empty() {
             return;
         }
-        let s = Self::STRIDE;
-        debug_assert_eq!(self.len(), order.len());
-        done.clear();
-        done.resize(order.len(), false);
-        let mut first = [0.0; 6];
-        for start in 0..order.len() {
-            if done[start] {
-                continue;
-            }
-            first[..s].copy_from_slice(&self.data[start * s..(start + 1) * s]);
-            let mut k = start;
-            loop {
-                done[k] = true;
-                let src = order[k];
-                if src == start {
-                    self.data[k * s..(k + 1) * s].copy_from_slice(&first[..s]);
-                    break;
-                }
-                self.data.copy_within(src * s..(src + 1) * s, k * s);
-                k = src;
+        // STRIDE is D(D + 1)/2: 6, 3 or 1
+        match Self::STRIDE {
+            6 => cycles.apply(self.data.as_chunks_mut::<6>().0),
+            3 => cycles.apply(self.data.as_chunks_mut::<3>().0),
+            _ => {
+                debug_assert_eq!(Self::STRIDE, 1);
+                cycles.apply(&mut self.data)
             }
         }
     }
@@ -323,7 +310,9 @@ mod tests {
         }
         // a permutation with a cycle of 3, a swap and a fixed point, as the cell sort makes
         let order = [2, 0, 1, 4, 3, 5, 6];
-        packed.permute_with(&order, &mut Vec::new());
+        let mut cycles = Cycles::default();
+        cycles.plan(&mut order.to_vec());
+        packed.permute_along(&cycles);
         for (k, &src) in order.iter().enumerate() {
             assert_eq!(packed.get(k), ts[src]);
         }

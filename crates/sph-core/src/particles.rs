@@ -6,6 +6,7 @@
 
 use crate::error::{CoreError, Result};
 use crate::packed::SymTensors;
+use crate::permutation::Cycles;
 use crate::{Tensor, Vector};
 
 /// The names of the per-particle output fields, in output order (the project's point-data contract).
@@ -227,32 +228,34 @@ impl<const D: usize> Particles<D> {
     /// Reorders every field so that new index `k` holds old particle `order[k]` (a permutation of
     /// `0..len`).
     pub fn permute(&mut self, order: &[usize]) {
-        self.permute_with(order, &mut Vec::new());
+        let mut cycles = Cycles::default();
+        cycles.plan(&mut order.to_vec());
+        self.permute_along(&cycles);
     }
 
-    /// [`Particles::permute`] in place, field by field along the cycles of `order`, with `done` as the
-    /// reused scratch: no allocation once `done` has grown, and no second copy of the particles.
-    pub fn permute_with(&mut self, order: &[usize], done: &mut Vec<bool>) {
-        permute_in_place(&mut self.id, order, done);
-        permute_in_place(&mut self.part, order, done);
-        permute_in_place(&mut self.x, order, done);
-        permute_in_place(&mut self.v, order, done);
-        permute_in_place(&mut self.mass, order, done);
-        permute_in_place(&mut self.rho, order, done);
-        permute_in_place(&mut self.e, order, done);
-        permute_in_place(&mut self.h, order, done);
-        permute_in_place(&mut self.h0, order, done);
-        permute_in_place(&mut self.p, order, done);
-        permute_in_place(&mut self.c, order, done);
-        self.s.permute_with(order, done);
-        self.alpha.permute_with(order, done);
-        permute_in_place(&mut self.eps_p, order, done);
-        permute_in_place(&mut self.temperature, order, done);
-        permute_in_place(&mut self.damage, order, done);
-        permute_in_place(&mut self.failed, order, done);
-        permute_in_place(&mut self.constraint, order, done);
-        permute_in_place(&mut self.active, order, done);
-        permute_in_place(&mut self.neighbours, order, done);
+    /// [`Particles::permute`] in place, field by field along the listed cycles of a permutation: no
+    /// allocation, and no second copy of the particles.
+    pub fn permute_along(&mut self, cycles: &Cycles) {
+        cycles.apply(&mut self.id);
+        cycles.apply(&mut self.part);
+        cycles.apply(&mut self.x);
+        cycles.apply(&mut self.v);
+        cycles.apply(&mut self.mass);
+        cycles.apply(&mut self.rho);
+        cycles.apply(&mut self.e);
+        cycles.apply(&mut self.h);
+        cycles.apply(&mut self.h0);
+        cycles.apply(&mut self.p);
+        cycles.apply(&mut self.c);
+        self.s.permute_along(cycles);
+        self.alpha.permute_along(cycles);
+        cycles.apply(&mut self.eps_p);
+        cycles.apply(&mut self.temperature);
+        cycles.apply(&mut self.damage);
+        cycles.apply(&mut self.failed);
+        cycles.apply(&mut self.constraint);
+        cycles.apply(&mut self.active);
+        cycles.apply(&mut self.neighbours);
     }
 
     /// Checks that all fields have the same length (the stress tensors that, or none) and that mass, density and h are positive and finite,
@@ -334,63 +337,5 @@ impl<const D: usize> Particles<D> {
     /// Total mass.
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
-    }
-}
-
-/// Reorders `v` in place so that `v[k]` becomes the old `v[order[k]]` (`order` a permutation of
-/// `0..v.len()`), following each cycle once; `done` is scratch, reused between calls.
-pub fn permute_in_place<T: Copy>(v: &mut [T], order: &[usize], done: &mut Vec<bool>) {
-    debug_assert_eq!(v.len(), order.len());
-    done.clear();
-    done.resize(v.len(), false);
-    for start in 0..v.len() {
-        if done[start] {
-            continue;
-        }
-        let first = v[start];
-        let mut k = start;
-        loop {
-            done[k] = true;
-            let src = order[k];
-            if src == start {
-                v[k] = first;
-                break;
-            }
-            v[k] = v[src];
-            k = src;
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::permute_in_place;
-
-    /// The in-place cycle walk gives what the plain gather `new[k] = old[order[k]]` gives, for
-    /// permutations with fixed points, long cycles and many short ones, reusing one scratch.
-    #[test]
-    fn in_place_permutation_is_the_gather() {
-        let mut done = Vec::new();
-        // k ↦ k·stride mod n is a permutation when stride and n are coprime
-        for (n, stride) in [
-            (1usize, 1usize),
-            (7, 3),
-            (100, 37),
-            (64, 63),
-            (1000, 1),
-            (999, 2),
-        ] {
-            let order: Vec<usize> = (0..n).map(|k| (k * stride) % n).collect();
-            let old: Vec<u64> = (0..n as u64).map(|k| k * k + 1).collect();
-            let want: Vec<u64> = order.iter().map(|&k| old[k]).collect();
-            let mut v = old.clone();
-            permute_in_place(&mut v, &order, &mut done);
-            assert_eq!(v, want, "n {n} stride {stride}");
-        }
-        // an involution (pairs swapped)
-        let order: Vec<usize> = (0..10).map(|k| k ^ 1).collect();
-        let mut v: Vec<u8> = (0..10).collect();
-        permute_in_place(&mut v, &order, &mut done);
-        assert_eq!(v, vec![1, 0, 3, 2, 5, 4, 7, 6, 9, 8]);
     }
 }

@@ -46,6 +46,7 @@ use crate::memory::{keep_room, room_for};
 use crate::model::Model;
 use crate::neighbours::{task_len, CellList, Exact, RowBuf, Rows, Within, ROW_BUF};
 use crate::packed::{SymSliceMut, SymTensors};
+use crate::permutation::Cycles;
 use crate::smoothing_length::HState;
 use crate::state::{Rates, State};
 use crate::{Tensor, Vector};
@@ -511,9 +512,9 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// The cell order of a resumed state, applied at the first step if it sorts by cell.
     pending_order: Option<Vec<usize>>,
     /// Reused buffers of the cell sort (so that a step allocates nothing once they have grown): the
-    /// order and the in-place permutation's scratch.
+    /// order and its listed cycles.
     order: Vec<usize>,
-    permuted: Vec<bool>,
+    cycles: Cycles,
     /// Reused scratch, empty in meaning between evaluations: the summation density's output.
     summed: Vec<f64>,
     /// The inverses the pair loops read.
@@ -1654,7 +1655,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             pending_order: None,
             // (sized here, so that the first sort by cell, some steps into the run, allocates nothing)
             order: Vec::with_capacity(n),
-            permuted: Vec::with_capacity(n),
+            cycles: Cycles::with_capacity(n),
             summed: Vec::new(),
             inv: Inverses::default(),
             skin_fraction: DEFAULT_SKIN_FRACTION,
@@ -1826,7 +1827,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     + used(&self.ghost_plane)
                     + used(&self.ghost_live)
                     + used(&self.order)
-                    + used(&self.permuted)
+                    + self.cycles.bytes()
                     + used(&self.slabs),
             ),
         ];
@@ -1896,15 +1897,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             self.invalidate_lists();
             self.model.particles.truncate(n);
             self.ghost_of.clear();
-            let done = &mut self.permuted;
-            self.model.particles.permute_with(&order, done);
-            crate::particles::permute_in_place(&mut self.rates, &order, done);
+            let cycles = &mut self.cycles;
+            cycles.plan(&mut order);
+            self.model.particles.permute_along(cycles);
+            cycles.apply(&mut self.rates);
             if !self.stress_rates.is_empty() {
-                crate::particles::permute_in_place(&mut self.stress_rates, &order, done);
+                cycles.apply(&mut self.stress_rates);
             }
-            if !self.dalpha.is_empty() {
-                self.dalpha.permute_with(&order, done);
-            }
+            self.dalpha.permute_along(cycles);
         }
         self.order = order;
     }
