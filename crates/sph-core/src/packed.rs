@@ -311,7 +311,7 @@ mod tests {
         // a permutation with a cycle of 3, a swap and a fixed point, as the cell sort makes
         let order = [2, 0, 1, 4, 3, 5, 6];
         let mut cycles = Cycles::default();
-        cycles.plan(&mut order.to_vec());
+        cycles.plan(&mut order.map(|k| k as u32));
         packed.permute_along(&cycles);
         for (k, &src) in order.iter().enumerate() {
             assert_eq!(packed.get(k), ts[src]);

@@ -229,7 +229,7 @@ impl<const D: usize> Particles<D> {
     /// `0..len`).
     pub fn permute(&mut self, order: &[usize]) {
         let mut cycles = Cycles::default();
-        cycles.plan(&mut order.to_vec());
+        cycles.plan(&mut order.iter().map(|&k| k as u32).collect::<Vec<_>>());
         self.permute_along(&cycles);
     }
 

@@ -27,15 +27,14 @@ impl Cycles {
     /// cleared again before the call returns, so no other scratch is needed.
     ///
     /// # Panics
-    /// If `order` is no permutation, or has more than `u32::MAX` entries (the neighbour lists' index
-    /// limit too).
-    pub fn plan(&mut self, order: &mut [usize]) {
-        const SEEN: usize = 1 << (usize::BITS - 1);
-        assert!(order.len() <= u32::MAX as usize, "too many particles");
+    /// If `order` is no permutation, or has 2³¹ entries or more (a thousand times what fits in memory).
+    pub fn plan(&mut self, order: &mut [u32]) {
+        const SEEN: u32 = 1 << 31;
+        assert!(order.len() < SEEN as usize, "too many particles");
         self.walk.clear();
         for start in 0..order.len() {
             let next = order[start];
-            if next & SEEN != 0 || next == start {
+            if next & SEEN != 0 || next as usize == start {
                 continue;
             }
             self.walk.push(start as u32);
@@ -43,13 +42,13 @@ impl Cycles {
             loop {
                 let src = order[k];
                 // (an index seen before, or one out of range, would make this no permutation)
-                assert!(src < order.len(), "not a permutation");
+                assert!((src as usize) < order.len(), "not a permutation");
                 order[k] = src | SEEN;
-                self.walk.push(src as u32);
-                if src == start {
+                self.walk.push(src);
+                if src as usize == start {
                     break;
                 }
-                k = src;
+                k = src as usize;
             }
         }
         for o in order.iter_mut() {
@@ -106,12 +105,12 @@ mod tests {
             (1000, 1),
             (999, 2),
         ] {
-            let order: Vec<usize> = (0..n).map(|k| (k * stride) % n).collect();
+            let order: Vec<u32> = (0..n).map(|k| ((k * stride) % n) as u32).collect();
             let mut planned = order.clone();
             cycles.plan(&mut planned);
             assert_eq!(planned, order, "n {n} stride {stride}");
             let old: Vec<u64> = (0..n as u64).map(|k| k * k + 1).collect();
-            let want: Vec<u64> = order.iter().map(|&k| old[k]).collect();
+            let want: Vec<u64> = order.iter().map(|&k| old[k as usize]).collect();
             let mut v = old.clone();
             cycles.apply(&mut v);
             assert_eq!(v, want, "n {n} stride {stride}");
@@ -136,7 +135,7 @@ mod tests {
             assert_eq!(v, want);
         }
         // the identity lists nothing
-        let mut id: Vec<usize> = (0..50).collect();
+        let mut id: Vec<u32> = (0..50).collect();
         cycles.plan(&mut id);
         assert_eq!(cycles.bytes(), 0);
     }

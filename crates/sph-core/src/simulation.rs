@@ -510,10 +510,10 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     pairs: usize,
     times: PhaseTimes,
     /// The cell order of a resumed state, applied at the first step if it sorts by cell.
-    pending_order: Option<Vec<usize>>,
+    pending_order: Option<Vec<u32>>,
     /// Reused buffers of the cell sort (so that a step allocates nothing once they have grown): the
     /// order and its listed cycles.
-    order: Vec<usize>,
+    order: Vec<u32>,
     cycles: Cycles,
     /// Reused scratch, empty in meaning between evaluations: the summation density's output.
     summed: Vec<f64>,
@@ -1541,7 +1541,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         sim.step = state.step;
         sim.dt = state.dt;
         if state.next_order.len() == n {
-            sim.pending_order = Some(state.next_order.iter().map(|&k| k as usize).collect());
+            sim.pending_order = Some(state.next_order.clone());
         }
         // the lists of the saved run are rebuilt from the positions they were built at, so the resumed run
         // reuses the same lists for as long as the saved run would have
@@ -1585,8 +1585,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 strain_rate: (0..n).map(|i| self.stress_rate(i).eps_rate).collect(),
             },
             next_order: match &self.pending_order {
-                Some(order) => order.iter().map(|&k| k as u32).collect(),
-                None => self.cell_order_iter().map(|k| k as u32).collect(),
+                Some(order) => order.clone(),
+                None => self.cell_order_iter().collect(),
             },
             time: self.time,
             step: self.step,
@@ -1883,7 +1883,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Sorts the real particles by the cells of the last neighbour build (`*CONTROL_SPH` NCBS), so that
     /// neighbours are near each other in memory. Ids stay with their particles; the rates of the last
     /// evaluation are permuted with them, so the next step is the same up to round-off.
-    fn reorder_by_cell(&mut self, pending: Option<Vec<usize>>) {
+    fn reorder_by_cell(&mut self, pending: Option<Vec<u32>>) {
         let n = self.n_real;
         let mut order = std::mem::take(&mut self.order);
         match pending {
@@ -1893,7 +1893,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 order.extend(self.cell_order_iter());
             }
         }
-        if order.len() == n && order.iter().enumerate().any(|(k, &i)| k != i) {
+        if order.len() == n && order.iter().enumerate().any(|(k, &i)| k != i as usize) {
             self.invalidate_lists();
             self.model.particles.truncate(n);
             self.ghost_of.clear();
@@ -1910,13 +1910,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     }
 
     /// The real particles in the cell order of the last neighbour build.
-    fn cell_order_iter(&self) -> impl Iterator<Item = usize> + '_ {
+    fn cell_order_iter(&self) -> impl Iterator<Item = u32> + '_ {
         let n = self.n_real;
         self.cells
             .cell_order()
             .iter()
-            .map(|&k| k as usize)
-            .filter(move |&k| k < n)
+            .copied()
+            .filter(move |&k| (k as usize) < n)
     }
 
     /// Advances one time step. On error the state of the last good step is restored.
