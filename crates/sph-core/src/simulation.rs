@@ -2936,20 +2936,21 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if !(renorm || self.solid || self.viscous || self.artificial) {
             return;
         }
-        if self.artificial {
-            self.smoothed_pressure();
-        }
-        let rates = &self.rates;
         let symmetric = form.base() == Iform::Symmetric;
         let half = self.cells.is_half();
+        // the half lists' pass below sums M into `corr` and L₀ into the stress rates, and the averaged
+        // pressure's sums into the rates when the model needs them (one sweep over the pairs for both)
+        let accumulate = half && (renorm || self.viscous);
+        let fused = accumulate && self.artificial;
+        if self.artificial && !fused {
+            self.smoothed_pressure();
+        }
         let list = self.cells.exact();
         let p = &self.model.particles;
         let parts = &self.model.parts;
         let inv = &self.inv;
         let (inv_h, inv_rho) = (&inv.h, &inv.rho);
         let total = p.len();
-        // the half lists' pass below sums M into `corr` and L₀ into the stress rates
-        let accumulate = half && (renorm || self.viscous);
         self.corr.clear();
         if renorm || accumulate {
             room_for(&mut self.corr, total);
@@ -3015,7 +3016,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let slab =
                 |s: usize,
                  base: usize,
-                 (out_m, out_l, _): SlabOut<Tensor<D>, StressRate<D>, ()>| {
+                 (out_m, out_l, out_p): SlabOut<Tensor<D>, StressRate<D>, Rate<D>>| {
                     let a = FluidArrays::of(p, inv);
                     let mut buf = RowBuf::default();
                     let mut dist = RowDistances::default();
@@ -3025,11 +3026,25 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         let (inv_hi, gi) = (a.inv_h[i], a.g[i]);
                         let vol_i = a.mass[i] * a.inv_rho[i];
                         let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
+                        let (mut p_sum, mut w_sum) = (0.0, 0.0);
                         let mut cursor = list.start(i);
                         while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
                             let (_, rs, inv_rs) = dist.fill(row, a.x, &xi);
                             for (&j, (&r, &inv_r)) in row.iter().zip(rs.iter().zip(inv_rs)) {
                                 let j = j as usize;
+                                if fused {
+                                    // the averaged pressure's sums, as [`Self::smoothed_pressure`] takes
+                                    // them (the same numbers, to the bit)
+                                    let w = K::w_of_inv_h(r, 2.0 / (a.h[i] + a.h[j]), D);
+                                    let vw = a.mass[j] * a.inv_rho[j] * w;
+                                    p_sum += vw * a.p[j];
+                                    w_sum += vw;
+                                    if j < n {
+                                        let pj = &mut out_p[j - base];
+                                        pj.drho += vol_i * w * a.p[i];
+                                        pj.de += vol_i * w;
+                                    }
+                                }
                                 let xij = xi - a.x[j];
                                 let vij = vi - a.v[j];
                                 let fi = if symmetric {
@@ -3054,21 +3069,31 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         }
                         out_m[i - base] += m;
                         out_l[i - base].ds += l0;
+                        if fused {
+                            out_p[i - base].drho += p_sum;
+                            out_p[i - base].de += w_sum;
+                        }
                     }
                 };
             self.corr[..n].fill(Tensor::<D>::zeros());
             for r in self.stress_rates[..n].iter_mut() {
                 r.ds = Tensor::<D>::zeros();
             }
-            let mut none = vec![(); n];
+            if fused {
+                Self::begin_pressure_sums(p, inv, &mut self.rates[..n]);
+            }
             slab_waves(
                 &self.slabs,
                 n,
                 self.serial,
-                (&mut self.corr, &mut self.stress_rates, &mut none),
+                (&mut self.corr, &mut self.stress_rates, &mut self.rates),
                 &slab,
             );
+            if fused {
+                Self::end_pressure_sums(&mut self.rates[..n]);
+            }
         }
+        let rates = &self.rates;
         // particle i's Cᵢ, Rᵢ, stress rates (the viscous stress for `*MAT_NULL` MU, moved to the particles
         // below; L₀ of solids with the renormalised forms; zero otherwise: the solids' rates come after the
         // pair loop) and whether its renormalisation fell back, from its sums
@@ -3193,11 +3218,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         // the sums in the rates' `drho` (Σⱼ Vⱼ pⱼ Wᵢⱼ) and `de` (Σⱼ Vⱼ Wᵢⱼ), which hold nothing until the pair
         // loop writes them: see [`Self::p_bar`]
         let mut sums = std::mem::take(&mut self.rates);
-        let self_weight = |i: usize| p.mass[i] * inv_rho[i] * K::w(0.0, p.h[i], D);
-        for (i, r) in sums[..n].iter_mut().enumerate() {
-            r.drho = self_weight(i) * p.p[i];
-            r.de = self_weight(i);
-        }
+        Self::begin_pressure_sums(p, inv, &mut sums[..n]);
         // W of each pair at the mean smoothing length, from r and 1/h̄ (the row's, see
         // [`RowDistances::fill_mean_h`]: no division in the pair's own chain)
         if self.cells.is_half() {
@@ -3257,11 +3278,26 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     }
                 });
         }
-        // (the weight includes i's own, which is positive)
-        for r in sums[..n].iter_mut() {
+        Self::end_pressure_sums(&mut sums[..n]);
+        self.rates = sums;
+    }
+
+    /// The averaged pressure's sums of [`Self::smoothed_pressure`] started with each particle's own weight:
+    /// `drho` = Vᵢ pᵢ W(0, hᵢ) and `de` = Vᵢ W(0, hᵢ) for the real particles `sums` holds.
+    fn begin_pressure_sums(p: &crate::Particles<D>, inv: &Inverses, sums: &mut [Rate<D>]) {
+        for (i, r) in sums.iter_mut().enumerate() {
+            let own = p.mass[i] * inv.rho[i] * K::w(0.0, p.h[i], D);
+            r.drho = own * p.p[i];
+            r.de = own;
+        }
+    }
+
+    /// p̄ᵢ = Σⱼ Vⱼ pⱼ Wᵢⱼ / Σⱼ Vⱼ Wᵢⱼ from the finished sums, into `drho` (the weight includes i's own, which
+    /// is positive).
+    fn end_pressure_sums(sums: &mut [Rate<D>]) {
+        for r in sums.iter_mut() {
             r.drho /= r.de;
         }
-        self.rates = sums;
     }
 
     /// p̄ᵢ of [`Self::smoothed_pressure`], between it and the pair loop (which overwrites the rates it is
