@@ -27,7 +27,7 @@ impl Cycles {
     /// cleared again before the call returns, so no other scratch is needed.
     ///
     /// # Panics
-    /// If `order` is no permutation, or has 2³¹ entries or more (a thousand times what fits in memory).
+    /// If `order` is no permutation, or has 2³¹ entries or more (as many particles would take some 1.3 TB).
     pub fn plan(&mut self, order: &mut [u32]) {
         const SEEN: u32 = 1 << 31;
         assert!(order.len() < SEEN as usize, "too many particles");
