@@ -149,6 +149,13 @@ impl<const D: usize> SymTensors<D> {
         }
     }
 
+    /// Whether each tensor, in order, has an entry that is not zero (a NaN counts as not zero).
+    pub fn nonzero(&self) -> impl Iterator<Item = bool> + '_ {
+        self.data
+            .chunks_exact(Self::STRIDE)
+            .map(|t| t.iter().any(|&v| v != 0.0))
+    }
+
     /// Sets every tensor to zero.
     pub fn fill_zero(&mut self) {
         self.data.fill(0.0);

@@ -485,6 +485,10 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// for every particle and ghost (ghosts take their source's, reflected).
     corr: Vec<Tensor<D>>,
     art: SymTensors<D>,
+    /// Whether each particle's and ghost's Rᵢ is not zero (empty without an artificial stress): a pair whose
+    /// two are zero skips the artificial stress without reading either tensor, as most pairs of a body in
+    /// compression do.
+    art_on: Vec<bool>,
     /// Whether any part is a solid / has artificial stress / the form is renormalised.
     solid: bool,
     artificial: bool,
@@ -1091,8 +1095,9 @@ struct GeneralPairs<'a, const D: usize, K: Kernel> {
     part: &'a [usize],
     list: Exact<'a>,
     corr: &'a [Tensor<D>],
-    /// The Rᵢ, packed.
+    /// The Rᵢ, packed, and whether each is not zero.
     art: &'a SymTensors<D>,
+    art_on: &'a [bool],
     /// Every particle's h₀ and, when every part has the same, the CSLH (at least 1e-300): the initial
     /// spacing Δp = h₀ / CSLH of the artificial stress (see [`Self::spacing`]).
     h0: &'a [f64],
@@ -1133,6 +1138,7 @@ struct GeneralSide<const D: usize> {
     /// artificial stress).
     art_n: f64,
     art: Tensor<D>,
+    art_on: bool,
     spacing: f64,
 }
 
@@ -1187,6 +1193,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             } else {
                 Tensor::<D>::zeros()
             },
+            art_on: self.artificial && self.art_on[i],
             spacing: if self.artificial {
                 self.spacing(i)
             } else {
@@ -1265,7 +1272,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             t.wj = -vij.dot(&phi_j);
         }
         let g_bar = (gi + gj) * 0.5;
-        if self.artificial {
+        if self.artificial && (me.art_on || self.art_on[j]) {
             // Monaghan (2000): (Rᵢ + Rⱼ) fⁿ, f = W(r)/W(Δp), with Δp the initial spacing
             let rsum = me.art + self.art.get(j);
             if rsum != Tensor::<D>::zeros() {
@@ -1367,6 +1374,11 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         Self {
             a: self.a.cut(),
             part: &self.part[..n],
+            art_on: if self.artificial {
+                &self.art_on[..n]
+            } else {
+                self.art_on
+            },
             corr: if self.renorm {
                 &self.corr[..n]
             } else {
@@ -1621,6 +1633,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             stress_rates: Vec::new(),
             corr: Vec::new(),
             art: SymTensors::new(),
+            art_on: Vec::new(),
             solid: false,
             artificial: false,
             fallbacks: 0,
@@ -1800,7 +1813,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ("neighbour search", search),
             ("rates", used(&self.rates)),
             ("stress rates", used(&self.stress_rates)),
-            ("gradients", used(&self.corr) + self.art.bytes()),
+            (
+                "gradients",
+                used(&self.corr) + self.art.bytes() + used(&self.art_on),
+            ),
             (
                 "pair inputs",
                 used(&self.inv.h)
@@ -3196,6 +3212,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 p.s.set(k, &(r * p.s.get(src) * r.transpose()));
             }
         }
+        self.art_on.clear();
+        if self.artificial {
+            room_for(&mut self.art_on, total);
+            self.art_on.extend(self.art.nonzero());
+        }
     }
 
     /// The pressure the artificial stress of particle i is computed with: the Shepard average over i and its
@@ -3669,6 +3690,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             list: self.cells.exact(),
             corr: &self.corr,
             art: &self.art,
+            art_on: &self.art_on,
             h0: &p.h0,
             cslh: self.uniform_cslh(),
             parts: &self.model.parts,
@@ -3895,8 +3917,8 @@ mod tests {
         assert!(m.of("neighbour lists") >= 2 * gas.pairs() / 2);
         assert_eq!(m.of("stress rates") + m.of("gradients"), 0);
         assert!(m.total() > m.of("particles") + m.of("neighbour lists"));
-        // the artificial stress Rᵢ, packed, and no Cᵢ (the initial spacings are h₀ / CSLH, and the averaged
-        // pressure is kept in the rates until the pair loop)
+        // the artificial stress Rᵢ, packed, with its flag of a nonzero Rᵢ, and no Cᵢ (the initial spacings
+        // are h₀ / CSLH, and the averaged pressure is kept in the rates until the pair loop)
         let solid = colliding_blocks_at::<2>(Iform::Fluid, 1.0, Fill::Solid);
         // a kinematically hardening solid carries S and α, each packed
         assert_eq!(
@@ -3909,13 +3931,13 @@ mod tests {
             jc.memory().of("particles"),
             all(&jc) * (per_particle + packed)
         );
-        assert_eq!(solid.memory().of("gradients"), all(&solid) * packed);
+        assert_eq!(solid.memory().of("gradients"), all(&solid) * (packed + 1));
         // Cᵢ too
         let mut renormalised = colliding_blocks_at::<2>(Iform::FluidRenormalised, 1.0, Fill::Solid);
         renormalised.step().expect("step");
         assert_eq!(
             renormalised.memory().of("gradients"),
-            all(&renormalised) * (tensor + packed)
+            all(&renormalised) * (tensor + packed + 1)
         );
     }
 
@@ -4451,6 +4473,42 @@ mod tests {
                 same_rates_of(iform, colliding_blocks_at::<2>(iform, 1.0, fill));
                 same_rates_of(iform, colliding_blocks_at::<3>(iform, 1.0, fill));
             }
+        }
+    }
+
+    /// The general pair loops skip the artificial stress of a pair whose Rᵢ and Rⱼ are both zero without
+    /// reading either: the same rates, to the bit, as summing every pair's (Rᵢ + Rⱼ) fⁿ. Colliding blocks of
+    /// metal, where some particles have an Rᵢ and others none, plain and renormalised (whose gradient pass
+    /// sums the averaged pressure itself).
+    #[test]
+    fn pairs_without_artificial_stress_skip_it_exactly() {
+        fn run<const D: usize>(iform: Iform) {
+            let mut sim = colliding_blocks_at::<D>(iform, 1.0, Fill::Solid);
+            for _ in 0..20 {
+                sim.step().expect("step");
+            }
+            assert!(sim.cells.is_half());
+            sim.gradients();
+            let total = sim.art_on.len();
+            let on = sim.art_on.iter().filter(|&&on| on).count();
+            assert!(
+                on > 0 && on < total,
+                "{iform:?}: {on} of {total} with an Rᵢ"
+            );
+            for (k, on) in sim.art.nonzero().enumerate() {
+                assert_eq!(sim.art_on[k], on);
+            }
+            sim.pair_loop(PairLoop::Fastest);
+            let skipping = format!("{:?}", (&sim.rates, &sim.stress_rates));
+            sim.gradients();
+            sim.art_on.fill(true);
+            sim.pair_loop(PairLoop::Fastest);
+            let summing = format!("{:?}", (&sim.rates, &sim.stress_rates));
+            assert!(skipping == summing, "{iform:?}: the skip changed the rates");
+        }
+        for iform in [Iform::Standard, Iform::StandardRenormalised] {
+            run::<2>(iform);
+            run::<3>(iform);
         }
     }
 
