@@ -3052,14 +3052,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                                     // the averaged pressure's sums, as [`Self::smoothed_pressure`] takes
                                     // them (the same numbers, to the bit)
                                     let w = K::w_of_inv_h(r, 2.0 / (a.h[i] + a.h[j]), D);
-                                    let vw = a.mass[j] * a.inv_rho[j] * w;
-                                    p_sum += vw * a.p[j];
-                                    w_sum += vw;
-                                    if j < n {
-                                        let pj = &mut out_p[j - base];
-                                        pj.drho += vol_i * w * a.p[i];
-                                        pj.de += vol_i * w;
-                                    }
+                                    let own = (&mut p_sum, &mut w_sum);
+                                    let theirs = (n, base, &mut *out_p);
+                                    Self::pressure_pair(&a, (i, j), (vol_i, w), own, theirs);
                                 }
                                 let xij = xi - a.x[j];
                                 let vij = vi - a.v[j];
@@ -3258,14 +3253,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         for (&j, (&r, &inv_h)) in row.iter().zip(rs.iter().zip(inv_hs)) {
                             let j = j as usize;
                             let w = K::w_of_inv_h(r, inv_h, D);
-                            let vw = q.mass[j] * q.inv_rho[j] * w;
-                            a += vw * q.p[j];
-                            b += vw;
-                            if j < n {
-                                let sj = &mut sums[j - base];
-                                sj.drho += vol_i * w * q.p[i];
-                                sj.de += vol_i * w;
-                            }
+                            let theirs = (n, base, &mut *sums);
+                            Self::pressure_pair(&q, (i, j), (vol_i, w), (&mut a, &mut b), theirs);
                         }
                     }
                     sums[i - base].drho += a;
@@ -3301,6 +3290,28 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         }
         Self::end_pressure_sums(&mut sums[..n]);
         self.rates = sums;
+    }
+
+    /// Pair i, j's terms of the averaged pressure's sums over half lists, from i's volume `vol_i` and the
+    /// pair's W: Vⱼ pⱼ W and Vⱼ W into i's running sums `own`, and, when j is real (below `n`), Vᵢ pᵢ W and
+    /// Vᵢ W into j's `drho` and `de` in `sums`, which start at particle `base`. Both passes that take the
+    /// sums (their own sweep, or the gradient pass's) add them here, so they give the same numbers.
+    #[inline(always)]
+    fn pressure_pair(
+        q: &FluidArrays<D>,
+        (i, j): (usize, usize),
+        (vol_i, w): (f64, f64),
+        (p_sum, w_sum): (&mut f64, &mut f64),
+        (n, base, sums): (usize, usize, &mut [Rate<D>]),
+    ) {
+        let vw = q.mass[j] * q.inv_rho[j] * w;
+        *p_sum += vw * q.p[j];
+        *w_sum += vw;
+        if j < n {
+            let sj = &mut sums[j - base];
+            sj.drho += vol_i * w * q.p[i];
+            sj.de += vol_i * w;
+        }
     }
 
     /// The averaged pressure's sums of [`Self::smoothed_pressure`] started with each particle's own weight:
