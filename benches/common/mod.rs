@@ -25,6 +25,9 @@ pub struct Measured {
     pub builds: u64,
     /// The heap bytes the simulation's buffers use after the timed steps, by group ([`Simulation::memory`]).
     pub used: Vec<(&'static str, usize)>,
+    /// FNV-1a over the bits of the state after the timed steps (time, step, dt and every column): two
+    /// builds that step alike give the same digest (`cargo xtask fingerprint`).
+    pub digest: u64,
 }
 
 impl Measured {
@@ -221,5 +224,30 @@ fn run<const D: usize>(
         allocations: allocated,
         builds,
         used: sim.memory().groups,
+        digest: digest(&sim.state()),
     })
+}
+
+/// FNV-1a (64 bit) over the state's scalars and the bits of every column, in column order.
+fn digest<const D: usize>(state: &sph::core::State<D>) -> u64 {
+    use sph::core::state::ColumnData;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    eat(&state.time.to_le_bytes());
+    eat(&state.step.to_le_bytes());
+    eat(&state.dt.to_le_bytes());
+    for c in state.columns() {
+        eat(c.name.as_bytes());
+        match &c.data {
+            ColumnData::F64 { data, .. } => data.iter().for_each(|x| eat(&x.to_le_bytes())),
+            ColumnData::U64(v) => v.iter().for_each(|x| eat(&x.to_le_bytes())),
+            ColumnData::U32(v) => v.iter().for_each(|x| eat(&x.to_le_bytes())),
+            ColumnData::U8(v) => eat(v),
+        }
+    }
+    h
 }

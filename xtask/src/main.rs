@@ -1,4 +1,5 @@
-//! Developer tasks: `cargo xtask ci | bench | validate | fuzz [--minutes N] | soak [--steps N]`.
+//! Developer tasks: `cargo xtask ci | bench | validate | fuzz [--minutes N] | soak [--steps N] |
+//! fingerprint [-o FILE]`.
 //!
 //! - `ci`: what `.ci/run` does (tests, fmt, clippy, the hdf5 feature if the system library is there, the
 //!   README's main command).
@@ -9,6 +10,10 @@
 //!   new seeds, for N minutes (default 10); a panicking input is minimised into `target/fuzz-failures/`.
 //! - `soak`: a small water tank for N steps (default 10⁵) in a release build: the process's resident
 //!   memory must not grow and the total energy must stay bounded.
+//! - `fingerprint`: digests of every file the shipped examples write and of the benchmark cases' states,
+//!   to compare before and after a change that should move no bit (`fingerprint.rs`).
+
+mod fingerprint;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -788,10 +793,8 @@ fn main() -> ExitCode {
         "validate" => validate(),
         "fuzz" => fuzz(),
         "soak" => soak(),
-        _ => Err(
-            "usage: cargo xtask ci | bench | validate | fuzz [--minutes N] | soak [--steps N]"
-                .into(),
-        ),
+        "fingerprint" => fingerprint::fingerprint(),
+        _ => Err("usage: cargo xtask ci | bench | validate | fuzz [--minutes N] | soak [--steps N] | fingerprint [-o FILE]".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
