@@ -1,0 +1,277 @@
+//! The rates at the current state, phase by phase: EOS → ghosts → neighbours → (summation density) →
+//! gradients → pair loop.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::exec::for_chunks;
+use super::pair_arrays::RowDistances;
+use super::rates::{Rate, StressRate};
+use super::step::eos_of;
+use super::Simulation;
+use crate::formulation::DensityUpdate;
+use crate::kernel::Kernel;
+use crate::memory::room_for;
+use crate::neighbours::{task_len, RowBuf, Rows};
+use crate::packed::SymTensors;
+use crate::{Tensor, Vector};
+
+/// Which pair loop [`Simulation`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum PairLoop {
+    /// The fastest loop that is exact for the model.
+    Fastest,
+    /// The general loop (every term as a vector or tensor), the reference of the others.
+    #[cfg_attr(not(test), allow(dead_code))]
+    General,
+}
+
+impl<const D: usize, K: Kernel> Simulation<D, K> {
+    /// Rates at the current (predicted) state: EOS → ghosts → neighbours → interactions.
+    pub(super) fn evaluate(&mut self) {
+        let t0 = Instant::now();
+        let n = self.n_real;
+        {
+            let parts = &self.model.parts;
+            let p = &mut self.model.particles;
+            // (cut to one length, so that one bounds check serves every array)
+            let (part, rho, e, failed) = (&p.part[..n], &p.rho[..n], &p.e[..n], &p.failed[..n]);
+            let eos =
+                |base: usize, len: usize, (pressure, sound_speed): (&mut [f64], &mut [f64])| {
+                    // (the chunk's particles, cut to one length)
+                    let (pressure, sound_speed) = (&mut pressure[..len], &mut sound_speed[..len]);
+                    let (part, rho) = (&part[base..base + len], &rho[base..base + len]);
+                    let (e, failed) = (&e[base..base + len], &failed[base..base + len]);
+                    for k in 0..len {
+                        let (pr, c) = eos_of(&parts[part[k]].material, rho[k], e[k], failed[k]);
+                        pressure[k] = pr;
+                        sound_speed[k] = c;
+                    }
+                };
+            let out = (&mut p.p[..n], &mut p.c[..n]);
+            for_chunks(0, n, task_len(self.serial, self.update_chunk), out, &eos);
+        }
+        let interacting =
+            self.time >= self.model.control.start && self.time <= self.model.control.death;
+        let t1;
+        let stale = self.lists_stale();
+        if self.lists_built && !stale {
+            // the lists hold every pair within the support: the ghosts follow their parents
+            self.refresh_ghosts();
+            t1 = Instant::now();
+            self.times.eos_ghosts += t1 - t0;
+        } else if !self.lists_built && !self.list_x.is_empty() && !stale {
+            // a resumed run: the saved run's lists, rebuilt from the positions they were built at
+            let n = self.n_real;
+            let p = &mut self.model.particles;
+            p.truncate(n);
+            std::mem::swap(&mut p.x, &mut self.list_x);
+            std::mem::swap(&mut p.h, &mut self.list_h);
+            let skin = self.list_skin;
+            self.make_ghosts(skin);
+            self.build_lists(skin, self.halves_pairs());
+            let p = &mut self.model.particles;
+            std::mem::swap(&mut p.x, &mut self.list_x);
+            std::mem::swap(&mut p.h, &mut self.list_h);
+            self.list_x.truncate(n);
+            self.list_h.truncate(n);
+            let ghosts = self.ghost_of.len();
+            // the ghosts' own slots, refreshed below from their parents' current values
+            p.x.resize(n + ghosts, Vector::<D>::zeros());
+            p.h.resize(n + ghosts, 1.0);
+            self.lists_built = true;
+            self.refresh_ghosts();
+            t1 = Instant::now();
+            self.times.neighbours += t1 - t0;
+        } else {
+            let n = self.n_real;
+            self.model.particles.truncate(n);
+            let h_max = self.model.particles.h[..n]
+                .iter()
+                .cloned()
+                .fold(0.0_f64, f64::max);
+            let skin = self.skin_fraction * K::SUPPORT * h_max;
+            self.make_ghosts(skin);
+            let tg = Instant::now();
+            self.times.eos_ghosts += tg - t0;
+            self.build_lists(skin, self.halves_pairs());
+            let p = &self.model.particles;
+            self.list_x.clear();
+            self.list_x.extend_from_slice(&p.x[..n]);
+            self.list_h.clear();
+            self.list_h.extend_from_slice(&p.h[..n]);
+            self.list_skin = skin;
+            self.lists_built = true;
+            t1 = Instant::now();
+            self.times.neighbours += t1 - tg;
+        }
+        // the exact lists of the current positions, from the Verlet lists; or none, where the pair loop
+        // tests the Verlet lists' candidates itself
+        self.narrowing = self.loop_narrows(interacting);
+        if self.narrowing {
+            self.fill_interacts();
+            // (their memory, from the check for coincident particles or an evaluation that refined)
+            self.cells.free_exact_lists();
+        } else {
+            self.refine_lists();
+        }
+        let t2 = Instant::now();
+        self.times.neighbours += t2 - t1;
+        let control = &self.model.control;
+        if interacting && control.density == DensityUpdate::Summation {
+            self.summation_density();
+        }
+        if interacting {
+            self.fill_inverses();
+            self.gradients();
+        }
+        let gravity = self.model.gravity_at(self.time);
+        if interacting {
+            self.pair_loop(PairLoop::Fastest);
+        } else {
+            for r in self.rates.iter_mut() {
+                *r = Rate {
+                    a: gravity,
+                    ..Rate::default()
+                };
+            }
+            for sr in self.stress_rates.iter_mut() {
+                *sr = StressRate::default();
+            }
+            self.dalpha.fill_zero();
+        }
+        let p = &mut self.model.particles;
+        if self.cells.is_half() && !interacting {
+            // the half-pair loop did not run to count them
+            let counts = &mut p.neighbours[..n];
+            counts.fill(0);
+            let mut buf = RowBuf::default();
+            for i in 0..n {
+                let exact = self.cells.exact();
+                counts[i] += exact.count(i) as u32;
+                let mut cursor = exact.start(i);
+                while let Some(row) = exact.next_chunk(&mut cursor, &mut buf) {
+                    for &j in row {
+                        if (j as usize) < n {
+                            counts[j as usize] += 1;
+                        }
+                    }
+                }
+            }
+        }
+        if self.cells.is_half() {
+            // (the half-pair loops counted them; directed pairs, as the full lists count them)
+            self.pairs = p.neighbours[..n].iter().map(|&c| c as usize).sum();
+        } else {
+            let exact = self.cells.exact();
+            self.pairs = exact.pairs();
+            for i in 0..n {
+                p.neighbours[i] = exact.count(i) as u32;
+            }
+        }
+        for i in 0..n {
+            if !p.active[i] {
+                self.rates[i] = Rate::default();
+                if let Some(sr) = self.stress_rates.get_mut(i) {
+                    *sr = StressRate::default();
+                }
+                if i < self.dalpha.len() {
+                    self.dalpha.set(i, &Tensor::<D>::zeros());
+                }
+            }
+        }
+        self.times.interactions += t2.elapsed();
+    }
+
+    /// The gradient pass's rates of real particle `i` (zero for models that have none).
+    pub(super) fn stress_rate(&self, i: usize) -> StressRate<D> {
+        self.stress_rates.get(i).copied().unwrap_or_default()
+    }
+
+    /// 1/h, its gradient scale and 1/ρ of every particle and ghost, for the pair loops.
+    pub(super) fn fill_inverses(&mut self) {
+        let p = &self.model.particles;
+        let inv = &mut self.inv;
+        let total = p.len();
+        for v in [&mut inv.h, &mut inv.grad, &mut inv.rho] {
+            v.clear();
+            room_for(v, total);
+        }
+        inv.h.extend(p.h.iter().map(|&h| 1.0 / h));
+        inv.grad
+            .extend(inv.h.iter().map(|&inv_h| K::gradient_scale(inv_h, D)));
+        inv.rho.extend(p.rho.iter().map(|&rho| 1.0 / rho));
+    }
+
+    /// ρᵢ = Σⱼ mⱼ W(|xᵢ − xⱼ|, hᵢ) including i itself; then the EOS again, and the ghosts copy their sources.
+    pub(super) fn summation_density(&mut self) {
+        let n = self.n_real;
+        let list = self.cells.exact();
+        let p = &self.model.particles;
+        let mut rho = std::mem::take(&mut self.summed);
+        rho.clear();
+        rho.resize(n, 0.0);
+        rho.par_iter_mut()
+            .with_min_len(task_len(self.serial, 256))
+            .enumerate()
+            .for_each_init(Default::default, |(buf, dist), (i, out)| {
+                let dist: &mut RowDistances = dist;
+                let mut s = p.mass[i] * K::w(0.0, p.h[i], D);
+                // (W from 1/hᵢ: no division per pair)
+                let inv_h = 1.0 / p.h[i];
+                let mut cursor = list.start(i);
+                while let Some(row) = list.next_chunk(&mut cursor, buf) {
+                    let (_, rs, _) = dist.fill(row, &p.x, &p.x[i]);
+                    for (&j, &r) in row.iter().zip(rs) {
+                        s += p.mass[j as usize] * K::w_of_inv_h(r, inv_h, D);
+                    }
+                }
+                *out = s;
+            });
+        let parts = &self.model.parts;
+        let p = &mut self.model.particles;
+        for i in 0..n {
+            p.rho[i] = rho[i];
+            let (pr, c) = eos_of(&parts[p.part[i]].material, p.rho[i], p.e[i], p.failed[i]);
+            p.p[i] = pr;
+            p.c[i] = c;
+        }
+        for (g, &src) in self.ghost_of.iter().enumerate() {
+            p.rho[n + g] = p.rho[src];
+            p.p[n + g] = p.p[src];
+            p.c[n + g] = p.c[src];
+        }
+        self.summed = rho;
+    }
+
+    /// Runs the pair loop: the fastest one that is exact for the model, or the general one.
+    pub(super) fn pair_loop(&mut self, choice: PairLoop) {
+        let plain = !(self.solid || self.viscous);
+        let scalar = self.scalar_pair_loop();
+        let half = self.cells.is_half();
+        debug_assert!(
+            !half || choice == PairLoop::Fastest,
+            "the reference loop reads full lists"
+        );
+        match choice {
+            PairLoop::Fastest if half && scalar => self.interactions_plain_fluid_half(),
+            PairLoop::Fastest if half && plain => self.interactions_half::<false>(),
+            PairLoop::Fastest if half => self.interactions_half::<true>(),
+            PairLoop::Fastest if scalar => self.interactions_plain_fluid(),
+            PairLoop::Fastest if plain => self.interactions::<false>(),
+            _ if plain => {
+                // the reference loop reads every particle's S, which an inviscid model does not carry: zero
+                // for the loop's length
+                let total = self.model.particles.len();
+                self.model.particles.s.resize(total);
+                self.interactions::<true>();
+                self.model.particles.s = SymTensors::new();
+            }
+            _ => self.interactions::<true>(),
+        }
+        if self.solid {
+            self.finish_stress_rates();
+        }
+    }
+}
