@@ -26,7 +26,8 @@ pub struct Measured {
     /// The heap bytes the simulation's buffers use after the timed steps, by group ([`Simulation::memory`]).
     pub used: Vec<(&'static str, usize)>,
     /// FNV-1a over the bits of the state after the timed steps (time, step, dt and every column): two
-    /// builds that step alike give the same digest (`cargo xtask fingerprint`).
+    /// builds that step alike give the same digest (`cargo xtask fingerprint`; the bench binary reads none).
+    #[allow(dead_code)]
     pub digest: u64,
 }
 

@@ -7,6 +7,7 @@
 //! symmetry planes, leapfrog integration with a CFL time step. The crate does no file I/O: it computes, and
 //! reports through return values and [`Diagnostics`]. Dimension is a const generic `D` (1, 2 or 3).
 
+pub mod defaults;
 pub mod diagnostics;
 pub mod eos;
 pub mod error;

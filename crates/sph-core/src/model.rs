@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use crate::defaults;
 use crate::error::{CoreError, Result};
 use crate::formulation::{DensityUpdate, Iform};
 use crate::material::Material;
@@ -15,11 +16,11 @@ use crate::Vector;
 /// `*SECTION_SPH`: smoothing-length parameters of a part.
 #[derive(Debug, Clone)]
 pub struct Section {
-    /// CSLH: h₀ = CSLH × particle spacing (default 1.2).
+    /// CSLH: h₀ = CSLH × particle spacing.
     pub cslh: f64,
-    /// HMIN: lower bound of h as a fraction of h₀ (default 0.2).
+    /// HMIN: lower bound of h as a fraction of h₀.
     pub hmin: f64,
-    /// HMAX: upper bound of h as a fraction of h₀ (default 2.0).
+    /// HMAX: upper bound of h as a fraction of h₀.
     pub hmax: f64,
     /// SPHINI: if > 0, the initial smoothing length of every particle of the part (overrides CSLH).
     pub sphini: f64,
@@ -35,13 +36,13 @@ pub struct Section {
 impl Default for Section {
     fn default() -> Self {
         Self {
-            cslh: 1.2,
-            hmin: 0.2,
-            hmax: 2.0,
-            sphini: 0.0,
+            cslh: defaults::CSLH,
+            hmin: defaults::HMIN,
+            hmax: defaults::HMAX,
+            sphini: defaults::SPHINI,
             law: Arc::new(DivergenceLaw),
             artificial_stress: 0.0,
-            artificial_stress_n: 4.0,
+            artificial_stress_n: defaults::ARTIFICIAL_STRESS_N,
         }
     }
 }
@@ -96,14 +97,14 @@ impl Default for Control {
     fn default() -> Self {
         Self {
             iform: Iform::Standard,
-            ncbs: 1,
-            nnei: 150,
-            start: 0.0,
-            death: 1e20,
-            maxvel: 1e20,
+            ncbs: defaults::NCBS,
+            nnei: defaults::NNEI,
+            start: defaults::START,
+            death: defaults::DEATH_TIME,
+            maxvel: defaults::MAXV,
             parts_interact: true,
             end_time: 0.0,
-            tssfac: DEFAULT_TSSFAC,
+            tssfac: defaults::TSSFAC,
             dt_min: 0.0,
             dt_min_factor: 0.0,
             density: DensityUpdate::Continuity,
@@ -111,10 +112,6 @@ impl Default for Control {
         }
     }
 }
-
-/// Default TSSFAC. With the leapfrog of [`crate::Simulation`] and dt = TSSFAC · h/(c + |v| + …), stability
-/// tests of gas and water blocks stay stable up to about 0.6; 0.3 keeps a margin for shocks.
-pub const DEFAULT_TSSFAC: f64 = 0.3;
 
 /// Everything a simulation needs.
 #[derive(Debug, Clone)]

@@ -33,7 +33,7 @@ impl MonaghanViscosity {
 
     /// LS-DYNA's defaults Q1 = 1.5, Q2 = 0.06.
     pub fn lsdyna_default() -> Self {
-        Self::from_q1_q2(1.5, 0.06)
+        Self::from_q1_q2(crate::defaults::Q1, crate::defaults::Q2)
     }
 
     /// Πᵢⱼ and μᵢⱼ for one pair; `vr = vᵢⱼ · xᵢⱼ`, `r2 = |xᵢⱼ|²`.

@@ -431,7 +431,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
             sphini: s.sphini,
             law,
             artificial_stress: s.artificial_stress.unwrap_or(if material.is_solid() {
-                0.3
+                sph_core::defaults::ARTIFICIAL_STRESS_SOLID
             } else {
                 0.0
             }),

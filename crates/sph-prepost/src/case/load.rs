@@ -609,8 +609,10 @@ fn resolve(case: &mut Case) {
     }
     for p in case.parts.iter_mut() {
         let solid = !matches!(p.material, MaterialSpec::Null(_));
-        p.section
-            .artificial_stress
-            .get_or_insert(if solid { 0.3 } else { 0.0 });
+        p.section.artificial_stress.get_or_insert(if solid {
+            sph_core::defaults::ARTIFICIAL_STRESS_SOLID
+        } else {
+            0.0
+        });
     }
 }

@@ -4,6 +4,7 @@
 //! run writes as `resolved_case.json`. Unknown fields are rejected everywhere.
 
 use serde::{Deserialize, Serialize};
+use sph_core::defaults;
 
 /// The current schema version.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -29,41 +30,51 @@ pub struct Case {
     pub output: OutputSpec,
 }
 
+// serde's defaults: LS-DYNA's, from sph_core::defaults (a deck's blank field and a missing key agree)
 fn d_iform() -> i32 {
-    0
+    defaults::IFORM
 }
 fn d_ncbs() -> u32 {
-    1
+    defaults::NCBS
 }
 fn d_nnei() -> usize {
-    150
+    defaults::NNEI
 }
-fn d_big() -> f64 {
-    1e20
+fn d_death_time() -> f64 {
+    defaults::DEATH_TIME
+}
+fn d_maxv() -> f64 {
+    defaults::MAXV
 }
 fn d_tssfac() -> f64 {
-    sph_core::model::DEFAULT_TSSFAC
+    defaults::TSSFAC
 }
-fn d_one() -> f64 {
+fn d_v0() -> f64 {
+    defaults::EOS_V0
+}
+fn d_epso() -> f64 {
     1.0
 }
 fn d_cslh() -> f64 {
-    1.2
+    defaults::CSLH
 }
 fn d_hmin() -> f64 {
-    0.2
+    defaults::HMIN
 }
 fn d_hmax() -> f64 {
-    2.0
+    defaults::HMAX
 }
 fn d_q1() -> f64 {
-    1.5
+    defaults::Q1
 }
 fn d_q2() -> f64 {
-    0.06
+    defaults::Q2
 }
-fn d_neg_inf_pc() -> f64 {
-    -1e20
+fn d_no_cutoff() -> f64 {
+    defaults::NO_PRESSURE_CUTOFF
+}
+fn d_fs() -> f64 {
+    defaults::PLASTIC_KINEMATIC_FS
 }
 
 /// Global controls.
@@ -85,10 +96,10 @@ pub struct ControlSpec {
     #[serde(default)]
     pub start: f64,
     /// SPH death time (DT of `*CONTROL_SPH`).
-    #[serde(default = "d_big")]
+    #[serde(default = "d_death_time")]
     pub death_time: f64,
-    /// Particles faster than this are deactivated (MAXVEL).
-    #[serde(default = "d_big")]
+    /// Particles faster than this are deactivated (MAXV of `*CONTROL_SPH`).
+    #[serde(default = "d_maxv")]
     pub maxvel: f64,
     /// CONT: 0 parts interact, 1 they don't.
     #[serde(default)]
@@ -366,7 +377,7 @@ pub struct SectionSpec {
 }
 
 fn d_four() -> f64 {
-    4.0
+    defaults::ARTIFICIAL_STRESS_N
 }
 
 fn d_law() -> String {
@@ -408,7 +419,7 @@ pub struct NullSpec {
     /// Density RO.
     pub ro: f64,
     /// Pressure cut-off PC (≤ 0).
-    #[serde(default = "d_neg_inf_pc")]
+    #[serde(default = "d_no_cutoff")]
     pub pc: f64,
     /// Dynamic viscosity MU.
     #[serde(default)]
@@ -452,7 +463,7 @@ pub struct PlasticKinematicSpec {
     #[serde(default)]
     pub srp: f64,
     /// Failure strain.
-    #[serde(default = "d_big")]
+    #[serde(default = "d_fs")]
     pub fs: f64,
 }
 
@@ -485,12 +496,12 @@ pub struct JohnsonCookSpec {
     /// Room temperature.
     pub tr: f64,
     /// Reference strain rate.
-    #[serde(default = "d_one")]
+    #[serde(default = "d_epso")]
     pub epso: f64,
     /// Specific heat.
     pub cp: f64,
     /// Pressure cut-off.
-    #[serde(default = "d_neg_inf_pc")]
+    #[serde(default = "d_no_cutoff")]
     pub pc: f64,
     /// Spall type.
     #[serde(default)]
@@ -584,7 +595,7 @@ pub struct LinearPolynomialSpec {
     #[serde(default)]
     pub e0: f64,
     /// Initial relative volume.
-    #[serde(default = "d_one")]
+    #[serde(default = "d_v0")]
     pub v0: f64,
 }
 
@@ -611,7 +622,7 @@ pub struct GruneisenSpec {
     #[serde(default)]
     pub e0: f64,
     /// Initial relative volume.
-    #[serde(default = "d_one")]
+    #[serde(default = "d_v0")]
     pub v0: f64,
 }
 

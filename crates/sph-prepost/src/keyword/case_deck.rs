@@ -11,7 +11,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use sph_core::{Model, Vector};
+use sph_core::{defaults, Model, Vector};
 
 use super::particles::bits_tc;
 use crate::case::schema::*;
@@ -239,8 +239,8 @@ pub fn write_case_deck<const D: usize>(
                 r(sec.hmin),
                 r(sec.hmax),
                 r(sec.sphini),
-                r(1e20),
-                r(0.0),
+                r(defaults::SECTION_DEATH),
+                r(defaults::START),
             ],
         );
         if sec.h_law != "divergence" {
@@ -250,7 +250,11 @@ pub fn write_case_deck<const D: usize>(
             ));
         }
         let solid = !matches!(part.material, MaterialSpec::Null(_));
-        let default_as = if solid { 0.3 } else { 0.0 };
+        let default_as = if solid {
+            defaults::ARTIFICIAL_STRESS_SOLID
+        } else {
+            0.0
+        };
         if sec.artificial_stress.unwrap_or(default_as) != default_as
             || sec.artificial_stress_n != 4.0
         {

@@ -334,7 +334,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
         cont: 0,
         end_time: 0.0,
         end_cycle: 0,
-        tssfac: sph_core::model::DEFAULT_TSSFAC,
+        tssfac: sph_core::defaults::TSSFAC,
         dt_min: 0.0,
         dtmin: 0.0,
         output_interval: None,
@@ -460,7 +460,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
                     &f,
                     &[(0, "DTINIT", "sph starts with the CFL time step")],
                 )?;
-                control.tssfac = f.real_nz(1, "TSSFAC", sph_core::model::DEFAULT_TSSFAC)?;
+                control.tssfac = f.real_nz(1, "TSSFAC", sph_core::defaults::TSSFAC)?;
                 notes.nonzero(
                     NoteKind::Unsupported,
                     kw,

@@ -5,6 +5,8 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
+use sph_core::defaults;
+
 use crate::error::{PrepostError, Result};
 use crate::particle_set::ParticleSet;
 
@@ -24,10 +26,10 @@ pub struct DeckSection {
 impl Default for DeckSection {
     fn default() -> Self {
         Self {
-            cslh: 1.2,
-            hmin: 0.2,
-            hmax: 2.0,
-            sphini: 0.0,
+            cslh: defaults::CSLH,
+            hmin: defaults::HMIN,
+            hmax: defaults::HMAX,
+            sphini: defaults::SPHINI,
         }
     }
 }
@@ -89,8 +91,8 @@ pub fn write_particle_deck(
             e(section.hmin, w),
             e(section.hmax, w),
             e(section.sphini, w),
-            e(1e20, w),
-            e(0.0, w)
+            e(defaults::SECTION_DEATH, w),
+            e(defaults::START, w)
         ));
     }
     s.push_str("*NODE\n$#   nid               x               y               z\n");
