@@ -9,33 +9,8 @@
 
 use std::path::{Path, PathBuf};
 
+use super::cards::{Card, Keyword};
 use crate::error::{PrepostError, Result};
-
-/// One data line of a keyword, with where it came from.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Card {
-    /// The file the line is in.
-    pub file: PathBuf,
-    /// 1-based line number.
-    pub line: usize,
-    /// The line, without its newline.
-    pub text: String,
-}
-
-/// One keyword and its cards.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Keyword {
-    /// Upper-case name without `*`, trailing hints or the `+`/`-` suffix (e.g. `ELEMENT_SPH`).
-    pub name: String,
-    /// Whether its cards are in long format (20-column fields).
-    pub long: bool,
-    /// The file the keyword line is in.
-    pub file: PathBuf,
-    /// Line of the keyword.
-    pub line: usize,
-    /// Data cards (comment lines removed).
-    pub cards: Vec<Card>,
-}
 
 /// A whole deck, includes expanded.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use super::deck::Card;
+use super::cards::{Card, Keyword};
 use crate::error::{PrepostError, Result};
 
 /// Numeric `*PARAMETER` values by upper-case name.
@@ -119,7 +119,7 @@ impl<'a> CardFields<'a> {
 
 /// Reads the `*PARAMETER` cards of a deck: pairs of `Tname` (T = R real, I integer, C character; name in
 /// the same field) and a value, four pairs to a card. Character parameters are not numbers and are skipped.
-pub fn read_parameters(keywords: &[super::deck::Keyword]) -> Result<Params> {
+pub fn read_parameters(keywords: &[Keyword]) -> Result<Params> {
     let mut params = Params::new();
     for kw in keywords.iter().filter(|k| k.name == "PARAMETER") {
         for card in &kw.cards {
@@ -273,7 +273,7 @@ mod tests {
             line: 7,
             text: text.into(),
         };
-        let kw = super::super::deck::Keyword {
+        let kw = super::super::cards::Keyword {
             name: "PARAMETER".into(),
             long: false,
             file: "deck.k".into(),

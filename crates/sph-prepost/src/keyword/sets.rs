@@ -20,7 +20,8 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::deck::{Deck, Keyword};
+use super::cards::{positional, untitled};
+use super::deck::Deck;
 use super::fields::CardFields;
 use crate::error::{PrepostError, Result};
 
@@ -54,14 +55,6 @@ pub struct DeckIndex {
     pub boxes: HashMap<i64, [f64; 6]>,
     /// Load curves.
     pub curves: HashMap<i64, Curve>,
-}
-
-/// The name without `_TITLE`, and the cards after the title card.
-pub fn untitled(kw: &Keyword) -> (&str, &[super::deck::Card]) {
-    match kw.name.strip_suffix("_TITLE") {
-        Some(base) => (base, kw.cards.get(1..).unwrap_or(&[])),
-        None => (&kw.name, &kw.cards),
-    }
 }
 
 fn duplicate(f: &CardFields, what: &str, id: i64) -> PrepostError {
@@ -273,7 +266,7 @@ pub fn initial_velocities(
                     .filter(|c| !c.text.trim().is_empty())
                     .collect()
             } else {
-                super::translate::positional(&kw.cards)
+                positional(&kw.cards)
             };
             match pass {
                 0 => {

@@ -1,0 +1,64 @@
+//! The load keywords: `*LOAD_BODY_X/Y/Z`.
+
+use sph_core::defaults;
+
+use super::super::cards::positional;
+use super::builder::{BodyLoad, Builder, Kw};
+use super::notes::NoteKind;
+use crate::error::Result;
+
+/// `*LOAD_BODY_X/Y/Z` (LCID SF LCIDDR XC YC ZC CID; SF 0 → 1) → `gravity` = −SF along that axis (LS-DYNA
+/// applies body loads opposite to the given acceleration) and `gravity_curve` = the curve LCID; all the axes
+/// must use one curve ([`apply_body_loads`]).
+pub(super) fn load_body(b: &mut Builder, at: &Kw) -> Result<()> {
+    let kw = at.kw;
+    let axis = match kw.name.as_str() {
+        "LOAD_BODY_X" => 0,
+        "LOAD_BODY_Y" => 1,
+        _ => 2,
+    };
+    if let Some(c1) = positional(&kw.cards).first() {
+        let f = at.fields(c1, 7);
+        let lcid = f.id(0, "LCID")?;
+        b.index.curve(lcid, &f)?;
+        let sf = f.real_nz(1, "SF", defaults::LOAD_BODY_SF)?;
+        if f.int(2, "LCIDDR", 0)? != 0 {
+            b.notes
+                .card(NoteKind::Ignored, kw, c1, "LCIDDR: dynamic relaxation");
+        }
+        if f.int(6, "CID", 0)? != 0 {
+            b.notes.card(
+                NoteKind::Unsupported,
+                kw,
+                c1,
+                "CID: a body load in a local coordinate system",
+            );
+        }
+        b.body_loads.push(BodyLoad {
+            axis,
+            sf,
+            lcid,
+            kw: at.index,
+            line: c1.line,
+        });
+    }
+    Ok(())
+}
+
+/// The body loads as the case's gravity and its curve (the first load's).
+pub(super) fn apply_body_loads(b: &mut Builder) {
+    let Some(first) = b.body_loads.first().copied() else {
+        return;
+    };
+    let lc0 = first.lcid;
+    let mut g = vec![0.0; 3];
+    for load in &b.body_loads {
+        let lcid = load.lcid;
+        if lcid != lc0 && b.index.curves.get(&lcid) != b.index.curves.get(&lc0) {
+            b.notes.at(NoteKind::Unsupported, b.keyword(load.kw), load.line, format!("curve {lcid} differs from curve {lc0} of the other *LOAD_BODY: sph scales all axes with one curve ({lc0})"));
+        }
+        g[load.axis] += -load.sf;
+    }
+    b.control.gravity = g;
+    b.control.gravity_curve = b.index.curves.get(&lc0).cloned().unwrap_or_default();
+}
