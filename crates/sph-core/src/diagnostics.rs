@@ -3,7 +3,7 @@
 
 use crate::extrema::{larger, smaller};
 use crate::particles::Particles;
-use crate::Vector;
+use crate::types::Vector;
 
 /// Global quantities of the real particles at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -33,7 +33,7 @@
 //! to the plain gradient (Cᵢ = I); the simulation counts these fallbacks.
 
 use crate::error::{CoreError, Result};
-use crate::Tensor;
+use crate::types::Tensor;
 
 /// The particle approximation of the momentum equation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -13,7 +13,7 @@
 //! so the support radius is 2h. Kernels are a trait of associated functions used as a type parameter, so the
 //! interaction loops are monomorphised (static dispatch) and the quintic or Wendland kernels can follow.
 
-use crate::Vector;
+use crate::types::Vector;
 
 /// A radially symmetric smoothing kernel of compact support `SUPPORT · h`.
 pub trait Kernel: Send + Sync + 'static {

@@ -11,6 +11,7 @@ pub mod defaults;
 pub mod diagnostics;
 pub mod eos;
 pub mod error;
+mod exec;
 mod extrema;
 pub mod formulation;
 pub mod kernel;
@@ -27,6 +28,7 @@ pub mod smoothing_length;
 pub mod solid;
 pub mod state;
 pub mod symmetry_plane;
+pub mod types;
 
 pub use diagnostics::Diagnostics;
 pub use error::CoreError;
@@ -38,11 +40,7 @@ pub use particles::Particles;
 pub use simulation::Simulation;
 pub use state::State;
 pub use symmetry_plane::SymmetryPlane;
-
-/// A D-dimensional vector of f64.
-pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;
-/// A D×D matrix of f64 (stress, velocity gradient).
-pub type Tensor<const D: usize> = nalgebra::SMatrix<f64, D, D>;
+pub use types::{Tensor, Vector};
 
 /// The version of the solver, for output headers.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -10,7 +10,7 @@ use crate::eos::Eos;
 use crate::error::{CoreError, Result};
 use crate::solid::Returned;
 pub use crate::solid::{JohnsonCook, PlasticKinematic};
-use crate::Tensor;
+use crate::types::Tensor;
 
 /// `*MAT_NULL` with its equation of state.
 #[derive(Debug, Clone, PartialEq)]

@@ -11,7 +11,7 @@ use crate::monaghan_viscosity::MonaghanViscosity;
 use crate::particles::Particles;
 use crate::smoothing_length::{DivergenceLaw, SmoothingLengthLaw};
 use crate::symmetry_plane::SymmetryPlane;
-use crate::Vector;
+use crate::types::Vector;
 
 /// `*SECTION_SPH`: smoothing-length parameters of a part.
 #[derive(Debug, Clone)]

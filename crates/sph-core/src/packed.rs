@@ -5,7 +5,7 @@
 //! [`crate::solid::jaumann`]) comes back bit for bit.
 
 use crate::permutation::Cycles;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// Where entry (a, b) of a packed D×D symmetric tensor is stored.
 #[inline(always)]

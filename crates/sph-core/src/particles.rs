@@ -7,7 +7,7 @@
 use crate::error::{CoreError, Result};
 use crate::packed::SymTensors;
 use crate::permutation::Cycles;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// The names of the per-particle output fields, in output order (the project's point-data contract).
 pub const FIELD_NAMES: &[&str] = &[

@@ -22,7 +22,7 @@
 //! q − (3G + (1−β) Eₚ) Δε̄ = σ_y(ε̄ + Δε̄), the stress returns along ξ: S ← S − 3G Δε̄ ξ/q, and the back stress
 //! moves α ← α + (1−β) Eₚ Δε̄ ξ/q.
 
-use crate::Tensor;
+use crate::types::Tensor;
 
 /// The 3-D deviator of a D×D strain-rate tensor: D − (tr D / 3) I (in-plane part; plane strain in 2-D).
 #[inline]

@@ -12,7 +12,7 @@
 use crate::error::{CoreError, Result};
 use crate::packed::SymTensors;
 use crate::particles::Particles;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// One column of a flattened state: `count × components` values, row-major.
 #[derive(Debug, Clone, PartialEq)]

@@ -14,7 +14,7 @@
 //! tensile (an elastic bar leaves the wall after 2L/c).
 
 use crate::error::{CoreError, Result};
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// A symmetry plane: a point on it and the unit normal into the body.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -5,8 +5,9 @@ use rayon::prelude::*;
 
 use super::coded::{decode_one, encode, NeighbourList};
 use super::exact::{Exact, Within};
+use crate::exec::task_len;
 use crate::memory::{keep_room, room_for};
-use crate::Vector;
+use crate::types::Vector;
 
 pub(super) const BLOCK: usize = 512;
 
@@ -34,17 +35,6 @@ pub(super) struct BlockRows {
     pub(super) row: Vec<u32>,
     pub(super) codes: Vec<u16>,
     pub(super) pairs: usize,
-}
-
-/// The smallest share of a parallel pass, in items (particles, blocks, words), given the share `parallel`
-/// it takes when split; `serial`: the whole pass in one, on the calling thread.
-#[inline]
-pub(crate) fn task_len(serial: bool, parallel: usize) -> usize {
-    if serial {
-        usize::MAX
-    } else {
-        parallel
-    }
 }
 
 /// Fills `out` with the lists of `n_query` particles, `fill(i, row)` appending the neighbours of i to an

@@ -2,7 +2,7 @@
 //! ([`Exact`]), or a pass tests each candidate as it reads it ([`Within`]).
 
 use super::coded::{decode, row_of, Cursor, NeighbourList, RowBuf, Rows};
-use crate::Vector;
+use crate::types::Vector;
 
 /// The exact lists of the current positions: the lists of the last build with, for lists with a skin, the
 /// bit of every listed pair that is within the support now ([`super::CellList::refine`]); without a skin every

@@ -33,7 +33,6 @@ mod oracle;
 #[cfg(test)]
 mod tests;
 
-pub(crate) use cells::task_len;
 pub use cells::CellList;
 pub use coded::{Cursor, NeighbourList, RowBuf, Rows, ROW_BUF};
 pub use exact::{Exact, Within};

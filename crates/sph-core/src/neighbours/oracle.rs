@@ -1,6 +1,6 @@
 //! The brute-force neighbour search, the test oracle of the cell list.
 
-use crate::Vector;
+use crate::types::Vector;
 
 /// The test oracle: every j ≠ i with `|xᵢ − xⱼ| < support · (hᵢ + hⱼ)/2`, in increasing j.
 pub fn brute_force<const D: usize>(x: &[Vector<D>], h: &[f64], support: f64, i: usize) -> Vec<u32> {

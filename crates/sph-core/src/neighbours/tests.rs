@@ -5,7 +5,7 @@ use super::coded::Rows;
 use super::coded::{NeighbourList, RowBuf, ROW_BUF};
 use super::exact::Within;
 use super::oracle::{brute_force, brute_force_with_skin};
-use crate::Vector;
+use crate::types::Vector;
 
 use proptest::prelude::*;
 

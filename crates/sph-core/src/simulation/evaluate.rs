@@ -5,17 +5,18 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::exec::for_chunks;
 use super::pair_arrays::RowDistances;
 use super::rates::{Rate, StressRate};
 use super::step::eos_of;
 use super::Simulation;
+use crate::exec::for_chunks;
+use crate::exec::task_len;
 use crate::formulation::DensityUpdate;
 use crate::kernel::Kernel;
 use crate::memory::room_for;
-use crate::neighbours::{task_len, RowBuf, Rows};
+use crate::neighbours::{RowBuf, Rows};
 use crate::packed::SymTensors;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// Which pair loop [`Simulation`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,20 +5,21 @@ use std::marker::PhantomData;
 
 use rayon::prelude::*;
 
-use super::exec::slab_waves;
 use super::pair_arrays::{distance, FluidArrays, FluidSide, Inverses, RowDistances};
 use super::pair_terms::fluid_pair;
 use super::rates::Rate;
 use super::Simulation;
+use crate::exec::slab_waves;
+use crate::exec::task_len;
 use crate::extrema::larger;
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
-use crate::neighbours::{task_len, RowBuf, Rows, Within};
-use crate::Vector;
+use crate::neighbours::{RowBuf, Rows, Within};
+use crate::types::Vector;
 
 /// What the half-pair loop of plain fluids reads.
 pub(super) struct HalfPairs<'a, const D: usize, K: Kernel> {
-    pub(super) p: &'a crate::Particles<D>,
+    pub(super) p: &'a crate::particles::Particles<D>,
     pub(super) inv: &'a Inverses,
     pub(super) list: &'a crate::neighbours::NeighbourList,
     /// The test that narrows `list`, the Verlet lists, to the pairs within the support as the loop reads

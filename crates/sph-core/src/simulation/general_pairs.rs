@@ -5,17 +5,18 @@ use std::marker::PhantomData;
 
 use rayon::prelude::*;
 
-use super::exec::{slab_waves, SlabOut};
 use super::pair_arrays::{FluidArrays, RowDistances};
 use super::pair_terms::gradient_factors;
 use super::rates::{Rate, StressRate};
 use super::Simulation;
+use crate::exec::task_len;
+use crate::exec::{slab_waves, SlabOut};
 use crate::extrema::larger;
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
-use crate::neighbours::{task_len, Exact, RowBuf, Rows};
+use crate::neighbours::{Exact, RowBuf, Rows};
 use crate::packed::SymTensors;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// Where the general pair loops put the plain velocity gradient L₀ = Σⱼ Vⱼ (vⱼ − vᵢ) ⊗ ∇ᵢW of solids: the
 /// stress rates' `ds`, which [`Simulation::finish_stress_rates`] then turns into Ṡ; or nowhere (`()`, the
@@ -49,7 +50,7 @@ impl<const D: usize> VelocityGradient<D> for () {
 /// What the general pair loops read: every model (deviatoric stress, renormalised gradients, artificial
 /// stress, artificial viscosity, rigid walls).
 pub(super) struct GeneralPairs<'a, const D: usize, K: Kernel> {
-    pub(super) p: &'a crate::Particles<D>,
+    pub(super) p: &'a crate::particles::Particles<D>,
     /// The particles' arrays and the inverses (see [`Self::cut`]).
     pub(super) a: FluidArrays<'a, D>,
     /// Each particle's part.
@@ -63,7 +64,7 @@ pub(super) struct GeneralPairs<'a, const D: usize, K: Kernel> {
     /// spacing Δp = h₀ / CSLH of the artificial stress (see [`Self::spacing`]).
     pub(super) h0: &'a [f64],
     pub(super) cslh: Option<f64>,
-    pub(super) parts: &'a [crate::Part],
+    pub(super) parts: &'a [crate::model::Part],
     /// The artificial stress's exponent n when every part has the same one (the mean of a pair's is then
     /// n itself, to the bit), so that no pair looks up its neighbour's part.
     pub(super) art_n: Option<f64>,
@@ -593,7 +594,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     }
 
     /// A section value if every part has it, to the bit.
-    pub(super) fn shared_by_every_part(&self, of: impl Fn(&crate::Section) -> f64) -> Option<f64> {
+    pub(super) fn shared_by_every_part(
+        &self,
+        of: impl Fn(&crate::model::Section) -> f64,
+    ) -> Option<f64> {
         let mut values = self.model.parts.iter().map(|part| of(&part.section));
         let first = values.next()?;
         values

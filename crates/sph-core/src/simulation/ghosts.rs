@@ -4,7 +4,7 @@
 use super::Simulation;
 use crate::kernel::Kernel;
 use crate::memory::keep_room;
-use crate::Tensor;
+use crate::types::Tensor;
 
 impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Moves every ghost to the image of its parent's current state (lists reused), and marks the ghosts

@@ -3,15 +3,44 @@
 
 use rayon::prelude::*;
 
-use super::exec::{for_each_slot, slab_waves, SlabOut};
 use super::pair_arrays::{distance, FluidArrays, Inverses, RowDistances};
 use super::rates::{Rate, StressRate};
 use super::Simulation;
+use crate::exec::task_len;
+use crate::exec::{for_chunks, slab_waves, SlabOut};
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
 use crate::memory::room_for;
-use crate::neighbours::{task_len, RowBuf, Rows};
-use crate::Tensor;
+use crate::neighbours::{RowBuf, Rows};
+use crate::packed::SymSliceMut;
+use crate::types::Tensor;
+
+/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (in the chunks of
+/// [`for_chunks`], of at least `min_len` particles), each output either of length `len` or empty (then its
+/// slot is `None`; Rᵢ is packed), and returns the sum of what `f` returns.
+pub(super) fn for_each_slot<const D: usize, F>(
+    base: usize,
+    len: usize,
+    min_len: usize,
+    out: (&mut [Tensor<D>], SymSliceMut<D>, &mut [StressRate<D>]),
+    f: &F,
+) -> usize
+where
+    F: Fn(usize, Option<&mut Tensor<D>>, Option<&mut [f64]>, Option<&mut StressRate<D>>) -> usize
+        + Sync,
+{
+    let chunk =
+        |base: usize,
+         len: usize,
+         (corr, mut art, rates): (&mut [Tensor<D>], SymSliceMut<D>, &mut [StressRate<D>])| {
+            let (mut corr, mut rates, mut art) =
+                (corr.iter_mut(), rates.iter_mut(), art.slots_mut());
+            (base..base + len)
+                .map(|i| f(i, corr.next(), art.next(), rates.next()))
+                .sum()
+        };
+    for_chunks(base, len, min_len, out, &chunk)
+}
 
 impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// The gradient pass, run when the model needs it (renormalised form, solids, `*MAT_NULL` MU, artificial
@@ -396,7 +425,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// The averaged pressure's sums of [`Self::smoothed_pressure`] started with each particle's own weight:
     /// `drho` = Vᵢ pᵢ W(0, hᵢ) and `de` = Vᵢ W(0, hᵢ) for the real particles `sums` holds.
     pub(super) fn begin_pressure_sums(
-        p: &crate::Particles<D>,
+        p: &crate::particles::Particles<D>,
         inv: &Inverses,
         sums: &mut [Rate<D>],
     ) {

@@ -1,8 +1,8 @@
 //! The Verlet neighbour lists: when they are rebuilt (skin used up), built and refined to the exact
 //! pairs.
 
-use super::exec::SLAB_MIN;
 use super::Simulation;
+use crate::exec::SLAB_MIN;
 use crate::extrema::larger;
 use crate::formulation::DensityUpdate;
 use crate::kernel::Kernel;

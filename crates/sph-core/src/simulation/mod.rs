@@ -41,7 +41,6 @@
 //! slabs.
 
 mod evaluate;
-mod exec;
 mod fluid_pairs;
 mod general_pairs;
 mod ghosts;
@@ -61,19 +60,19 @@ use std::time::Duration;
 
 use crate::diagnostics::Diagnostics;
 use crate::error::{CoreError, Result};
+use crate::exec::UPDATE_CHUNK;
 use crate::kernel::{CubicSpline, Kernel};
 use crate::model::Model;
 use crate::neighbours::{CellList, RowBuf, Rows};
 use crate::packed::SymTensors;
 use crate::permutation::Cycles;
 use crate::state::{Rates, State};
-use crate::{Tensor, Vector};
-use exec::UPDATE_CHUNK;
+use crate::types::{Tensor, Vector};
 use pair_arrays::Inverses;
 use rates::{Rate, StressRate};
 use rollback::Saved;
 
-pub use exec::PARALLEL_PAIRS;
+pub use crate::exec::PARALLEL_PAIRS;
 
 /// Time spent in each phase since the start.
 #[derive(Debug, Clone, Copy, Default)]
@@ -405,7 +404,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         }
         sim.kinematic = sim.model.parts.iter().any(|p| p.material.has_back_stress());
         for part in &sim.model.parts {
-            if let crate::Material::JohnsonCook(m) = &part.material {
+            if let crate::material::Material::JohnsonCook(m) = &part.material {
                 sim.heats = true;
                 sim.damages |= m.has_damage();
             }
@@ -443,7 +442,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     }
 
     /// The particle arrays: real particles, then ghosts.
-    pub fn particles(&self) -> &crate::Particles<D> {
+    pub fn particles(&self) -> &crate::particles::Particles<D> {
         &self.model.particles
     }
 

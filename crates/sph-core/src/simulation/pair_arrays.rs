@@ -1,7 +1,7 @@
 //! The per-particle arrays the pair loops read, cut to one length, and the distances of a row of pairs.
 
 use crate::neighbours::ROW_BUF;
-use crate::Vector;
+use crate::types::Vector;
 
 /// The per-particle arrays the pair loops read (the plain-fluid and general loops, the gradient pass, the
 /// averaged pressure), reals and ghosts, all cut to one length: one bounds check on a neighbour's index
@@ -25,7 +25,7 @@ pub(super) struct FluidArrays<'a, const D: usize> {
 impl<'a, const D: usize> FluidArrays<'a, D> {
     /// The particles' arrays and the evaluation's inverses (filled for every particle and ghost), cut.
     #[inline(always)]
-    pub(super) fn of(p: &'a crate::Particles<D>, inv: &'a Inverses) -> Self {
+    pub(super) fn of(p: &'a crate::particles::Particles<D>, inv: &'a Inverses) -> Self {
         Self {
             x: &p.x,
             v: &p.v,

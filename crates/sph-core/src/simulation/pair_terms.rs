@@ -4,7 +4,7 @@
 use super::pair_arrays::{FluidArrays, FluidSide};
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
-use crate::Vector;
+use crate::types::Vector;
 
 /// The factors Fᵢ, Fⱼ that turn xᵢⱼ into the kernel gradients ∇ᵢW as particles i and j see them: W′(r, hᵢ)/r
 /// and W′(r, hⱼ)/r, or both with h̄ᵢⱼ for the symmetric form (IFORM 2/3). Each particle comes with its 1/h

@@ -2,7 +2,7 @@
 //! largest μ of the artificial viscosity) and the gradient pass's stress rates.
 
 use crate::extrema::larger;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// The rates of the pair loops, for every particle.
 #[derive(Debug, Clone, Copy)]

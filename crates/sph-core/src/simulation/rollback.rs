@@ -6,7 +6,7 @@ use super::Simulation;
 use crate::error::{CoreError, Result};
 use crate::kernel::Kernel;
 use crate::packed::SymTensors;
-use crate::Vector;
+use crate::types::Vector;
 
 #[derive(Debug, Clone)]
 pub(super) struct Saved<const D: usize> {

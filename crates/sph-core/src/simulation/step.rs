@@ -3,18 +3,18 @@
 
 use std::time::Instant;
 
-use super::exec::{chunk_of, for_chunks};
 use super::rates::StressRate;
 use super::timestep::{kept_corrections, Corrected, StepLimits};
 use super::Simulation;
 use crate::diagnostics::Diagnostics;
 use crate::error::Result;
+use crate::exec::task_len;
+use crate::exec::{chunk_of, for_chunks};
 use crate::formulation::DensityUpdate;
 use crate::kernel::Kernel;
-use crate::neighbours::task_len;
 use crate::packed::SymSliceMut;
 use crate::smoothing_length::HState;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// What the predictor writes, per particle: x, v, ρ, e, h; S, S½, α, α½ (see [`for_chunks`]).
 pub(super) type PredictorOut<'a, const D: usize> = (
@@ -50,7 +50,12 @@ pub(super) type CorrectorOut<'a, const D: usize> = (
 
 /// Pressure and sound speed of a particle; failed material carries no tension.
 #[inline]
-pub(super) fn eos_of(material: &crate::Material, rho: f64, e: f64, failed: bool) -> (f64, f64) {
+pub(super) fn eos_of(
+    material: &crate::material::Material,
+    rho: f64,
+    e: f64,
+    failed: bool,
+) -> (f64, f64) {
     let (p, c) = material.pressure(rho, e);
     if failed {
         (p.max(0.0), c)
@@ -64,7 +69,7 @@ pub(super) fn eos_of(material: &crate::Material, rho: f64, e: f64, failed: bool)
 /// state.
 #[inline]
 pub(super) fn stress_at_end<const D: usize>(
-    material: &crate::Material,
+    material: &crate::material::Material,
     s_half: Tensor<D>,
     alpha: Tensor<D>,
     r: &StressRate<D>,
@@ -155,7 +160,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         {
             // the particle arrays, taken apart: the outputs cut to the real particles, for the threads'
             // chunks
-            let crate::Particles {
+            let crate::particles::Particles {
                 x,
                 v,
                 rho,
@@ -302,7 +307,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let t1 = Instant::now();
         let corrected: Corrected = {
             // (taken apart as in the first half step)
-            let crate::Particles {
+            let crate::particles::Particles {
                 v,
                 rho,
                 e,
@@ -399,10 +404,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         if ret.d_eps_p > 0.0 {
                             eps_p[k] += ret.d_eps_p;
                             match material {
-                                crate::Material::PlasticKinematic(m) if eps_p[k] > m.fs => {
+                                crate::material::Material::PlasticKinematic(m)
+                                    if eps_p[k] > m.fs =>
+                                {
                                     failed[k] = true;
                                 }
-                                crate::Material::JohnsonCook(m) => {
+                                crate::material::Material::JohnsonCook(m) => {
                                     // adiabatic: all plastic work heats the material
                                     temperature[k] +=
                                         ret.yield_stress * ret.d_eps_p / (rho[k] * m.cp);
@@ -430,7 +437,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         }
                     }
                     let (mut pr, c) = eos_of(material, rho[k], e[k], failed[k]);
-                    if let crate::Material::JohnsonCook(m) = material {
+                    if let crate::material::Material::JohnsonCook(m) = material {
                         let spalls = match m.spall {
                             2 => crate::solid::max_principal_reaches(&s.get(k), pr, -m.pc),
                             3 => pr < m.pc,

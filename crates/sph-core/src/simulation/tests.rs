@@ -8,10 +8,13 @@ use super::{Simulation, DEFAULT_SKIN_FRACTION};
 use crate::eos::{Eos, IdealGas};
 use crate::error::CoreError;
 use crate::formulation::Iform;
+use crate::material::{Material, NullMaterial};
 use crate::model::Model;
+use crate::model::{Control, Part, Section};
 use crate::packed::SymTensors;
-use crate::{Control, Material, NullMaterial, Part, Particles, Section, SymmetryPlane};
-use crate::{Tensor, Vector};
+use crate::particles::Particles;
+use crate::symmetry_plane::SymmetryPlane;
+use crate::types::{Tensor, Vector};
 
 /// Two gas blocks of different density and smoothing length running into each other (the artificial
 /// viscosity acts) next to a rigid wall (ghosts, the wall-pair rule), a few steps in.
@@ -278,7 +281,7 @@ fn artificial_stress_ignores_particle_scale_pressure_scatter() {
             parts: vec![Part {
                 id: 1,
                 name: "block".into(),
-                material: Material::Elastic(crate::ElasticMaterial {
+                material: Material::Elastic(crate::material::ElasticMaterial {
                     rho0: 1.0,
                     e: 100.0,
                     pr: 0.3,
@@ -635,7 +638,8 @@ fn skin_changes_nothing_but_round_off<const D: usize>(iform: Iform, steps: usize
     assert!((reused.time() / rebuilt.time() - 1.0).abs() < 1e-12);
     let (a, b) = (reused.particles(), rebuilt.particles());
     let n = reused.n_particles();
-    let by_id = |p: &crate::Particles<D>, id: u64| (0..n).find(|&k| p.id[k] == id).expect("id");
+    let by_id =
+        |p: &crate::particles::Particles<D>, id: u64| (0..n).find(|&k| p.id[k] == id).expect("id");
     let scale_v = (0..n).map(|k| b.v[k].norm()).fold(0.0, f64::max);
     let scale_e = (0..n).map(|k| b.e[k].abs()).fold(0.0, f64::max);
     for i in 0..n {

@@ -1,12 +1,12 @@
 //! The time step: LS-DYNA's CFL condition with Monaghan's viscous correction, the viscous diffusion limit
 //! and the force criterion, and the floor below which a run stops.
 
-use super::exec::Merge;
 use super::rates::Rate;
 use super::{Simulation, MIN_DT_FRACTION_OF_END_TIME};
 use crate::error::{CoreError, Result};
+use crate::exec::Merge;
 use crate::kernel::Kernel;
-use crate::{Tensor, Vector};
+use crate::types::{Tensor, Vector};
 
 /// What limits a particle's time step besides its own state.
 #[derive(Debug, Clone, Copy)]
@@ -15,12 +15,16 @@ pub(super) struct StepLimits<'a> {
     /// Whether some part has a viscosity (`*MAT_NULL` MU).
     pub(super) viscous: bool,
     pub(super) tssfac: f64,
-    pub(super) parts: &'a [crate::Part],
+    pub(super) parts: &'a [crate::model::Part],
 }
 
 impl<'a> StepLimits<'a> {
     /// The limits of a model's `control` and `parts`; `viscous`: whether some part has a viscosity.
-    pub(super) fn of(control: &crate::Control, parts: &'a [crate::Part], viscous: bool) -> Self {
+    pub(super) fn of(
+        control: &crate::model::Control,
+        parts: &'a [crate::model::Part],
+        viscous: bool,
+    ) -> Self {
         Self {
             visc: control.viscosity,
             viscous,
@@ -69,7 +73,7 @@ impl<'a> StepLimits<'a> {
 /// The first `n` renormalisation corrections Cᵢ of `corr` with a renormalised form of `control`, which
 /// stiffen the particles (see [`StepLimits::dt`]); none otherwise (nor before the first evaluation).
 pub(super) fn kept_corrections<'a, const D: usize>(
-    control: &crate::Control,
+    control: &crate::model::Control,
     corr: &'a [Tensor<D>],
     n: usize,
 ) -> &'a [Tensor<D>] {

@@ -1,10 +1,8 @@
-//! How the passes share the threads: chunks of consecutive particles ([`for_chunks`]) and the slabs of
+//! How the passes share the threads (the solver's and the neighbour search's): chunks of consecutive particles ([`for_chunks`]) and the slabs of
 //! the half-pair loops ([`slab_waves`]), merged in a fixed order so that no result depends on the number of
 //! threads.
 
-use super::rates::StressRate;
 use crate::packed::SymSliceMut;
-use crate::Tensor;
 
 /// The fewest directed pairs (of real particles, in the last evaluation) for which a step splits its passes
 /// among rayon's threads. Below it a step runs on the calling thread alone: a pass then takes a few hundred
@@ -15,39 +13,23 @@ pub const PARALLEL_PAIRS: usize = 100_000;
 
 /// The smallest chunk of particles the step's updates (the predictor, the corrector, the EOS of the
 /// prediction) give a thread.
-pub(super) const UPDATE_CHUNK: usize = 512;
+pub(crate) const UPDATE_CHUNK: usize = 512;
 
-/// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (in the chunks of
-/// [`for_chunks`], of at least `min_len` particles), each output either of length `len` or empty (then its
-/// slot is `None`; Rᵢ is packed), and returns the sum of what `f` returns.
-pub(super) fn for_each_slot<const D: usize, F>(
-    base: usize,
-    len: usize,
-    min_len: usize,
-    out: (&mut [Tensor<D>], SymSliceMut<D>, &mut [StressRate<D>]),
-    f: &F,
-) -> usize
-where
-    F: Fn(usize, Option<&mut Tensor<D>>, Option<&mut [f64]>, Option<&mut StressRate<D>>) -> usize
-        + Sync,
-{
-    let chunk =
-        |base: usize,
-         len: usize,
-         (corr, mut art, rates): (&mut [Tensor<D>], SymSliceMut<D>, &mut [StressRate<D>])| {
-            let (mut corr, mut rates, mut art) =
-                (corr.iter_mut(), rates.iter_mut(), art.slots_mut());
-            (base..base + len)
-                .map(|i| f(i, corr.next(), art.next(), rates.next()))
-                .sum()
-        };
-    for_chunks(base, len, min_len, out, &chunk)
+/// The smallest share of a parallel pass, in items (particles, blocks, words), given the share `parallel`
+/// it takes when split; `serial`: the whole pass in one, on the calling thread.
+#[inline]
+pub(crate) fn task_len(serial: bool, parallel: usize) -> usize {
+    if serial {
+        usize::MAX
+    } else {
+        parallel
+    }
 }
 
 /// The per-particle outputs of a pass over consecutive particles, which [`for_chunks`] splits among the
 /// threads: a slice, a run of packed tensors, or a tuple of them. An empty one (an array the model does not
 /// carry) splits into two empty ones.
-pub(super) trait Chunk: Sized + Send {
+pub(crate) trait Chunk: Sized + Send {
     /// The first `k` particles' outputs and the rest's.
     fn split_at(self, k: usize) -> (Self, Self);
 }
@@ -86,7 +68,7 @@ chunk_tuple!(A a, B b, C c, E e, F f);
 chunk_tuple!(A a, B b, C c, E e, F f, G g);
 
 /// What a chunk of [`for_chunks`] returns, merged over the chunks in the order of their particles.
-pub(super) trait Merge: Send {
+pub(crate) trait Merge: Send {
     /// This chunk's result, then that of the chunk after it.
     fn merge(self, later: Self) -> Self;
 }
@@ -106,7 +88,7 @@ impl Merge for usize {
 /// (output k is particle base + k's), and returns the chunks' results merged in order. Each particle's
 /// outputs depend on that particle alone, and the merges are exact, so nothing depends on the number of
 /// threads.
-pub(super) fn for_chunks<T: Chunk, R: Merge, F>(
+pub(crate) fn for_chunks<T: Chunk, R: Merge, F>(
     base: usize,
     len: usize,
     min_len: usize,
@@ -130,7 +112,7 @@ where
 
 /// `s[base..base + len]`, or `s` itself when it is empty (an array the model does not carry).
 #[inline]
-pub(super) fn chunk_of<T>(s: &[T], base: usize, len: usize) -> &[T] {
+pub(crate) fn chunk_of<T>(s: &[T], base: usize, len: usize) -> &[T] {
     if s.is_empty() {
         s
     } else {
@@ -140,7 +122,7 @@ pub(super) fn chunk_of<T>(s: &[T], base: usize, len: usize) -> &[T] {
 
 /// The outputs of one slab of [`slab_waves`]: three per-particle arrays, from the slab's first particle to
 /// the end of the next slab.
-pub(super) type SlabOut<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
+pub(crate) type SlabOut<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
 
 /// Runs `slab(s, base, outputs)` for every slab s of half lists (`slabs`, see
 /// [`crate::neighbours::NeighbourList::slabs`]): the even slabs in parallel, then the odd ones. Every pair
@@ -149,7 +131,7 @@ pub(super) type SlabOut<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
 /// of the next slab (or further). Every sum is taken in an order fixed by the lists, whatever the number of
 /// threads; `serial` runs the slabs on the calling thread, in the same order. (A pass with fewer outputs
 /// passes slices of `()`: zero-sized, they cost nothing.)
-pub(super) fn slab_waves<A: Send, B: Send, C: Send, F>(
+pub(crate) fn slab_waves<A: Send, B: Send, C: Send, F>(
     slabs: &[usize],
     n: usize,
     serial: bool,
@@ -194,7 +176,7 @@ pub(super) fn slab_waves<A: Send, B: Send, C: Send, F>(
 /// Runs tasks `t0..t1` of one parity of [`slab_waves`], splitting them in halves for the threads; the
 /// outputs start at particle `base`, the first slab of task `t0`, and end after the last slab the tasks
 /// write into.
-pub(super) fn slab_tasks<A: Send, B: Send, C: Send, F>(
+pub(crate) fn slab_tasks<A: Send, B: Send, C: Send, F>(
     slabs: &[usize],
     parity: usize,
     (t0, t1): (usize, usize),
@@ -223,4 +205,4 @@ pub(super) fn slab_tasks<A: Send, B: Send, C: Send, F>(
 }
 
 /// The smallest slab of the half-pair loop, in particles: slabs are the units of its parallel work.
-pub(super) const SLAB_MIN: usize = 2048;
+pub(crate) const SLAB_MIN: usize = 2048;
