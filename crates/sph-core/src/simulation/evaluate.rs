@@ -51,37 +51,43 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     }
                 };
             let out = (&mut p.p[..n], &mut p.c[..n]);
-            for_chunks(0, n, task_len(self.serial, self.update_chunk), out, &eos);
+            for_chunks(
+                0,
+                n,
+                task_len(self.threads.serial, self.threads.update_chunk),
+                out,
+                &eos,
+            );
         }
         let interacting =
             self.time >= self.model.control.start && self.time <= self.model.control.death;
         let t1;
         let stale = self.lists_stale();
-        if self.lists_built && !stale {
+        if self.lists.built && !stale {
             // the lists hold every pair within the support: the ghosts follow their parents
             self.refresh_ghosts();
             t1 = Instant::now();
             self.times.eos_ghosts += t1 - t0;
-        } else if !self.lists_built && !self.list_x.is_empty() && !stale {
+        } else if !self.lists.built && !self.lists.x.is_empty() && !stale {
             // a resumed run: the saved run's lists, rebuilt from the positions they were built at
             let n = self.n_real;
             let p = &mut self.model.particles;
             p.truncate(n);
-            std::mem::swap(&mut p.x, &mut self.list_x);
-            std::mem::swap(&mut p.h, &mut self.list_h);
-            let skin = self.list_skin;
+            std::mem::swap(&mut p.x, &mut self.lists.x);
+            std::mem::swap(&mut p.h, &mut self.lists.h);
+            let skin = self.lists.skin;
             self.make_ghosts(skin);
             self.build_lists(skin, self.halves_pairs());
             let p = &mut self.model.particles;
-            std::mem::swap(&mut p.x, &mut self.list_x);
-            std::mem::swap(&mut p.h, &mut self.list_h);
-            self.list_x.truncate(n);
-            self.list_h.truncate(n);
-            let ghosts = self.ghost_of.len();
+            std::mem::swap(&mut p.x, &mut self.lists.x);
+            std::mem::swap(&mut p.h, &mut self.lists.h);
+            self.lists.x.truncate(n);
+            self.lists.h.truncate(n);
+            let ghosts = self.ghosts.of.len();
             // the ghosts' own slots, refreshed below from their parents' current values
             p.x.resize(n + ghosts, Vector::<D>::zeros());
             p.h.resize(n + ghosts, 1.0);
-            self.lists_built = true;
+            self.lists.built = true;
             self.refresh_ghosts();
             t1 = Instant::now();
             self.times.neighbours += t1 - t0;
@@ -92,28 +98,28 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 .iter()
                 .cloned()
                 .fold(0.0_f64, f64::max);
-            let skin = self.skin_fraction * K::SUPPORT * h_max;
+            let skin = self.lists.skin_fraction * K::SUPPORT * h_max;
             self.make_ghosts(skin);
             let tg = Instant::now();
             self.times.eos_ghosts += tg - t0;
             self.build_lists(skin, self.halves_pairs());
             let p = &self.model.particles;
-            self.list_x.clear();
-            self.list_x.extend_from_slice(&p.x[..n]);
-            self.list_h.clear();
-            self.list_h.extend_from_slice(&p.h[..n]);
-            self.list_skin = skin;
-            self.lists_built = true;
+            self.lists.x.clear();
+            self.lists.x.extend_from_slice(&p.x[..n]);
+            self.lists.h.clear();
+            self.lists.h.extend_from_slice(&p.h[..n]);
+            self.lists.skin = skin;
+            self.lists.built = true;
             t1 = Instant::now();
             self.times.neighbours += t1 - tg;
         }
         // the exact lists of the current positions, from the Verlet lists; or none, where the pair loop
         // tests the Verlet lists' candidates itself
-        self.narrowing = self.loop_narrows(interacting);
-        if self.narrowing {
+        self.lists.narrowing = self.loop_narrows(interacting);
+        if self.lists.narrowing {
             self.fill_interacts();
             // (their memory, from the check for coincident particles or an evaluation that refined)
-            self.cells.free_exact_lists();
+            self.lists.cells.free_exact_lists();
         } else {
             self.refine_lists();
         }
@@ -143,13 +149,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             self.dalpha.fill_zero();
         }
         let p = &mut self.model.particles;
-        if self.cells.is_half() && !interacting {
+        if self.lists.cells.is_half() && !interacting {
             // the half-pair loop did not run to count them
             let counts = &mut p.neighbours[..n];
             counts.fill(0);
             let mut buf = RowBuf::default();
             for i in 0..n {
-                let exact = self.cells.exact();
+                let exact = self.lists.cells.exact();
                 counts[i] += exact.count(i) as u32;
                 let mut cursor = exact.start(i);
                 while let Some(row) = exact.next_chunk(&mut cursor, &mut buf) {
@@ -161,11 +167,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
             }
         }
-        if self.cells.is_half() {
+        if self.lists.cells.is_half() {
             // (the half-pair loops counted them; directed pairs, as the full lists count them)
             self.pairs = p.neighbours[..n].iter().map(|&c| c as usize).sum();
         } else {
-            let exact = self.cells.exact();
+            let exact = self.lists.cells.exact();
             self.pairs = exact.pairs();
             for i in 0..n {
                 p.neighbours[i] = exact.count(i) as u32;
@@ -193,7 +199,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// 1/h, its gradient scale and 1/ρ of every particle and ghost, for the pair loops.
     pub(super) fn fill_inverses(&mut self) {
         let p = &self.model.particles;
-        let inv = &mut self.inv;
+        let inv = &mut self.scratch.inv;
         let total = p.len();
         for v in [&mut inv.h, &mut inv.grad, &mut inv.rho] {
             v.clear();
@@ -208,13 +214,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// ρᵢ = Σⱼ mⱼ W(|xᵢ − xⱼ|, hᵢ) including i itself; then the EOS again, and the ghosts copy their sources.
     pub(super) fn summation_density(&mut self) {
         let n = self.n_real;
-        let list = self.cells.exact();
+        let list = self.lists.cells.exact();
         let p = &self.model.particles;
-        let mut rho = std::mem::take(&mut self.summed);
+        let mut rho = std::mem::take(&mut self.scratch.summed);
         rho.clear();
         rho.resize(n, 0.0);
         rho.par_iter_mut()
-            .with_min_len(task_len(self.serial, 256))
+            .with_min_len(task_len(self.threads.serial, 256))
             .enumerate()
             .for_each_init(Default::default, |(buf, dist), (i, out)| {
                 let dist: &mut RowDistances = dist;
@@ -238,19 +244,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             p.p[i] = pr;
             p.c[i] = c;
         }
-        for (g, &src) in self.ghost_of.iter().enumerate() {
+        for (g, &src) in self.ghosts.of.iter().enumerate() {
             p.rho[n + g] = p.rho[src];
             p.p[n + g] = p.p[src];
             p.c[n + g] = p.c[src];
         }
-        self.summed = rho;
+        self.scratch.summed = rho;
     }
 
     /// Runs the pair loop: the fastest one that is exact for the model, or the general one.
     pub(super) fn pair_loop(&mut self, choice: PairLoop) {
-        let plain = !(self.solid || self.viscous);
+        let plain = !(self.needs.solid || self.needs.viscous);
         let scalar = self.scalar_pair_loop();
-        let half = self.cells.is_half();
+        let half = self.lists.cells.is_half();
         debug_assert!(
             !half || choice == PairLoop::Fastest,
             "the reference loop reads full lists"
@@ -271,7 +277,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
             _ => self.interactions::<true>(),
         }
-        if self.solid {
+        if self.needs.solid {
             self.finish_stress_rates();
         }
     }

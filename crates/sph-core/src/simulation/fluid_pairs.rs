@@ -176,17 +176,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// sum: the same terms as the general loop, equal to round-off.
     pub(super) fn interactions_plain_fluid(&mut self) {
         // the evaluation's inverses (filled before the gradient pass)
-        let (particles, inv) = (&self.model.particles, &self.inv);
-        let list = self.cells.exact();
+        let (particles, inv) = (&self.model.particles, &self.scratch.inv);
+        let list = self.lists.cells.exact();
         let form = self.model.control.iform.base();
         let visc = self.model.control.viscosity;
         let gravity = self.model.gravity_at(self.time);
         let n = self.n_real;
-        let walls = self.walls;
-        let ghost_wall = &self.ghost_wall;
+        let walls = self.needs.walls;
+        let ghost_wall = &self.ghosts.wall;
         self.rates[..n]
             .par_iter_mut()
-            .with_min_len(task_len(self.serial, 256))
+            .with_min_len(task_len(self.threads.serial, 256))
             .enumerate()
             .for_each_init(RowBuf::default, |buf, (i, out)| {
                 let p = FluidArrays::of(particles, inv);
@@ -255,28 +255,31 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         // the Verlet lists, narrowed pair by pair (also where exact lists were refined for other passes:
         // the same pairs in the same order, and the loop then reads plain slices), or the built lists,
         // which are exact without a skin
-        let (list, within) = match self.cells.candidates() {
-            Some(candidates) => (candidates, Some(Within::new(K::SUPPORT, &self.interacts))),
-            None => (self.cells.built_lists(), None),
+        let (list, within) = match self.lists.cells.candidates() {
+            Some(candidates) => (
+                candidates,
+                Some(Within::new(K::SUPPORT, &self.lists.interacts)),
+            ),
+            None => (self.lists.cells.built_lists(), None),
         };
         let pass = HalfPairs::<D, K> {
             p,
-            inv: &self.inv,
+            inv: &self.scratch.inv,
             list,
             within,
             form: self.model.control.iform.base(),
             visc: self.model.control.viscosity,
             n,
-            walls: self.walls,
-            ghost_wall: &self.ghost_wall,
-            slabs: &self.slabs,
+            walls: self.needs.walls,
+            ghost_wall: &self.ghosts.wall,
+            slabs: &self.lists.slabs,
             _kernel: PhantomData,
         };
         let mut none = vec![(); n];
         slab_waves(
-            &self.slabs,
+            &self.lists.slabs,
             n,
-            self.serial,
+            self.threads.serial,
             (&mut self.rates, &mut counts, &mut none),
             &|s, base, (rates, counts, _)| pass.slab(s, base, rates, counts),
         );

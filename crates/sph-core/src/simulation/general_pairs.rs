@@ -438,7 +438,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Whether the general pair loops sum the solids' plain velocity gradients (with the plain forms; the
     /// renormalised ones sum them with M in the gradient pass).
     pub(super) fn pair_loop_sums_l(&self) -> bool {
-        self.solid && !self.model.control.iform.is_renormalised()
+        self.needs.solid && !self.model.control.iform.is_renormalised()
     }
 
     /// The stress rates of solid particles from the plain velocity gradients L₀ left in `ds` (by the pair
@@ -448,7 +448,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     pub(super) fn finish_stress_rates(&mut self) {
         let n = self.n_real;
         let renorm = self.model.control.iform.is_renormalised();
-        let (p, parts, corr) = (&self.model.particles, &self.model.parts, &self.corr);
+        let (p, parts, corr) = (&self.model.particles, &self.model.parts, &self.grad.corr);
         // particle i's Ṡ and ε̄̇ into `rate`, and α̇ into `dalpha` where the model keeps it
         let finish = |i: usize, rate: &mut StressRate<D>, dalpha: Option<&mut [f64]>| {
             let material = &parts[p.part[i]].material;
@@ -472,20 +472,20 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 crate::packed::pack(&da, out);
             }
         };
-        if self.kinematic {
+        if self.needs.kinematic {
             self.stress_rates[..n]
                 .par_iter_mut()
                 .zip(
                     self.dalpha.as_mut_slice()[..n * SymTensors::<D>::STRIDE]
                         .par_chunks_mut(SymTensors::<D>::STRIDE),
                 )
-                .with_min_len(task_len(self.serial, 256))
+                .with_min_len(task_len(self.threads.serial, 256))
                 .enumerate()
                 .for_each(|(i, (rate, da))| finish(i, rate, Some(da)));
         } else {
             self.stress_rates[..n]
                 .par_iter_mut()
-                .with_min_len(task_len(self.serial, 256))
+                .with_min_len(task_len(self.threads.serial, 256))
                 .enumerate()
                 .for_each(|(i, rate)| finish(i, rate, None));
         }
@@ -507,7 +507,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             rates[..n]
                 .par_iter_mut()
                 .zip(l[..n].par_iter_mut())
-                .with_min_len(task_len(self.serial, 256))
+                .with_min_len(task_len(self.threads.serial, 256))
                 .enumerate()
                 .for_each_init(Default::default, |bufs, (i, (out, l))| {
                     pass.gather::<DEVIATORIC, _>(i, gravity, out, l, bufs)
@@ -515,7 +515,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         } else {
             rates[..n]
                 .par_iter_mut()
-                .with_min_len(task_len(self.serial, 256))
+                .with_min_len(task_len(self.threads.serial, 256))
                 .enumerate()
                 .for_each_init(Default::default, |bufs, (i, out)| {
                     pass.gather::<DEVIATORIC, ()>(i, gravity, out, &mut (), bufs)
@@ -560,7 +560,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             slab_waves(
                 pass.slabs,
                 n,
-                self.serial,
+                self.threads.serial,
                 (&mut rates, &mut counts, &mut l),
                 &|s, base, out| pass.slab::<DEVIATORIC, StressRate<D>>(s, base, out),
             );
@@ -569,7 +569,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             slab_waves(
                 pass.slabs,
                 n,
-                self.serial,
+                self.threads.serial,
                 (&mut rates, &mut counts, &mut none),
                 &|s, base, out| pass.slab::<DEVIATORIC, ()>(s, base, out),
             );
@@ -610,12 +610,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p = &self.model.particles;
         GeneralPairs {
             p,
-            a: FluidArrays::of(p, &self.inv),
+            a: FluidArrays::of(p, &self.scratch.inv),
             part: &p.part,
-            list: self.cells.exact(),
-            corr: &self.corr,
-            art: &self.art,
-            art_on: &self.art_on,
+            list: self.lists.cells.exact(),
+            corr: &self.grad.corr,
+            art: &self.grad.art,
+            art_on: &self.grad.art_on,
             h0: &p.h0,
             cslh: self.uniform_cslh(),
             parts: &self.model.parts,
@@ -624,10 +624,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             renorm: self.model.control.iform.is_renormalised(),
             visc: self.model.control.viscosity,
             n: self.n_real,
-            artificial: self.artificial,
-            walls: self.walls,
-            ghost_wall: &self.ghost_wall,
-            slabs: &self.slabs,
+            artificial: self.needs.artificial,
+            walls: self.needs.walls,
+            ghost_wall: &self.ghosts.wall,
+            slabs: &self.lists.slabs,
             _kernel: PhantomData,
         }
     }

@@ -4,7 +4,21 @@
 use super::Simulation;
 use crate::kernel::Kernel;
 use crate::memory::keep_room;
-use crate::types::Tensor;
+use crate::types::{Tensor, Vector};
+
+/// The ghosts appended to the particles, one entry each: the real particle whose state it carries, the
+/// reflection that made it from that one, the rigid wall's normal (into the body) if it images one, the
+/// particle it was mirrored from (real or ghost), the plane, and whether it is in the plane's range now (a
+/// ghost made for the skin but out of range interacts with nothing).
+#[derive(Debug, Default)]
+pub(super) struct Ghosts<const D: usize> {
+    pub(super) of: Vec<usize>,
+    pub(super) reflection: Vec<Tensor<D>>,
+    pub(super) wall: Vec<Option<Vector<D>>>,
+    pub(super) parent: Vec<usize>,
+    pub(super) plane: Vec<usize>,
+    pub(super) live: Vec<bool>,
+}
 
 impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Moves every ghost to the image of its parent's current state (lists reused), and marks the ghosts
@@ -12,9 +26,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     pub(super) fn refresh_ghosts(&mut self) {
         let n = self.n_real;
         let p = &mut self.model.particles;
-        for g in 0..self.ghost_parent.len() {
-            let k = self.ghost_parent[g];
-            let plane = &self.model.planes[self.ghost_plane[g]];
+        for g in 0..self.ghosts.parent.len() {
+            let k = self.ghosts.parent[g];
+            let plane = &self.model.planes[self.ghosts.plane[g]];
             let d = plane.distance(&p.x[k]);
             let x = plane.reflect_point(&p.x[k]);
             let v = plane.reflect_vector(&p.v[k]);
@@ -25,10 +39,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 plane.reflect_tensor(&p.s.get(k))
             };
             p.set_image(n + g, k, x, v, s);
-            self.ghost_live[g] = p.active[k]
+            self.ghosts.live[g] = p.active[k]
                 && d >= 0.0
                 && d < K::SUPPORT * p.h[k]
-                && (k < n || self.ghost_live[k - n]);
+                && (k < n || self.ghosts.live[k - n]);
         }
     }
 
@@ -36,19 +50,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// corners).
     pub(super) fn make_ghosts(&mut self, margin: f64) {
         let before = [
-            self.ghost_of.capacity(),
-            self.ghost_reflection.capacity(),
-            self.ghost_wall.capacity(),
-            self.ghost_parent.capacity(),
-            self.ghost_plane.capacity(),
-            self.ghost_live.capacity(),
+            self.ghosts.of.capacity(),
+            self.ghosts.reflection.capacity(),
+            self.ghosts.wall.capacity(),
+            self.ghosts.parent.capacity(),
+            self.ghosts.plane.capacity(),
+            self.ghosts.live.capacity(),
         ];
-        self.ghost_of.clear();
-        self.ghost_reflection.clear();
-        self.ghost_wall.clear();
-        self.ghost_parent.clear();
-        self.ghost_plane.clear();
-        self.ghost_live.clear();
+        self.ghosts.of.clear();
+        self.ghosts.reflection.clear();
+        self.ghosts.wall.clear();
+        self.ghosts.parent.clear();
+        self.ghosts.plane.clear();
+        self.ghosts.live.clear();
         let n = self.n_real;
         let p = &mut self.model.particles;
         for (plane_index, plane) in self.model.planes.iter().enumerate() {
@@ -61,42 +75,42 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 // with a margin, also the particles just behind the plane (one may come back in front before
                 // the lists are rebuilt); a ghost interacts only while its parent is in front and in range
                 if d >= -margin && d < K::SUPPORT * p.h[k] + margin {
-                    self.ghost_parent.push(k);
-                    self.ghost_plane.push(plane_index);
-                    self.ghost_live.push(
-                        d >= 0.0 && d < K::SUPPORT * p.h[k] && (k < n || self.ghost_live[k - n]),
+                    self.ghosts.parent.push(k);
+                    self.ghosts.plane.push(plane_index);
+                    self.ghosts.live.push(
+                        d >= 0.0 && d < K::SUPPORT * p.h[k] && (k < n || self.ghosts.live[k - n]),
                     );
-                    let src = if k < n { k } else { self.ghost_of[k - n] };
+                    let src = if k < n { k } else { self.ghosts.of[k - n] };
                     let parent = if k < n {
                         Tensor::<D>::identity()
                     } else {
-                        self.ghost_reflection[k - n]
+                        self.ghosts.reflection[k - n]
                     };
                     let r = Tensor::<D>::identity() - plane.normal * plane.normal.transpose() * 2.0;
-                    self.ghost_reflection.push(r * parent);
+                    self.ghosts.reflection.push(r * parent);
                     let x = plane.reflect_point(&p.x[k]);
                     let v = plane.reflect_vector(&p.v[k]);
                     let s = plane.reflect_tensor(&p.deviatoric_stress(k));
                     p.push_image(k, x, v, s);
-                    self.ghost_of.push(src);
+                    self.ghosts.of.push(src);
                     let wall = if plane.wall {
                         Some(plane.normal)
                     } else if k >= n {
-                        self.ghost_wall[k - n].map(|w| plane.reflect_vector(&w))
+                        self.ghosts.wall[k - n].map(|w| plane.reflect_vector(&w))
                     } else {
                         None
                     };
-                    self.ghost_wall.push(wall);
+                    self.ghosts.wall.push(wall);
                 }
             }
         }
         // room for the builds that make more ghosts (one more layer of a lattice within the support of a
         // plane, as a bar upsets on a wall, or a body spreading along it)
-        keep_room(&mut self.ghost_of, before[0]);
-        keep_room(&mut self.ghost_reflection, before[1]);
-        keep_room(&mut self.ghost_wall, before[2]);
-        keep_room(&mut self.ghost_parent, before[3]);
-        keep_room(&mut self.ghost_plane, before[4]);
-        keep_room(&mut self.ghost_live, before[5]);
+        keep_room(&mut self.ghosts.of, before[0]);
+        keep_room(&mut self.ghosts.reflection, before[1]);
+        keep_room(&mut self.ghosts.wall, before[2]);
+        keep_room(&mut self.ghosts.parent, before[3]);
+        keep_room(&mut self.ghosts.plane, before[4]);
+        keep_room(&mut self.ghosts.live, before[5]);
     }
 }

@@ -12,8 +12,22 @@ use crate::formulation::Iform;
 use crate::kernel::Kernel;
 use crate::memory::room_for;
 use crate::neighbours::{RowBuf, Rows};
-use crate::packed::SymSliceMut;
+use crate::packed::{SymSliceMut, SymTensors};
 use crate::types::Tensor;
+
+/// The gradient pass's per-particle results besides the stress rates, for every particle and ghost
+/// (ghosts take their source's, reflected): Cᵢ, the renormalisation of the kernel gradient (empty for the
+/// plain forms, unless the half lists' pass sums M in it); Monaghan's artificial stress Rᵢ, packed (empty
+/// without one), and whether each is not zero (a pair whose two are zero skips the artificial stress without
+/// reading either tensor, as most pairs of a body in compression do); and how many particles of the last
+/// pass fell back to the plain gradient.
+#[derive(Debug, Default)]
+pub(super) struct Gradients<const D: usize> {
+    pub(super) corr: Vec<Tensor<D>>,
+    pub(super) art: SymTensors<D>,
+    pub(super) art_on: Vec<bool>,
+    pub(super) fallbacks: usize,
+}
 
 /// Runs `f(i, corrᵢ, Rᵢ, rateᵢ)` for the particles `base..base + len` in parallel (in the chunks of
 /// [`for_chunks`], of at least `min_len` particles), each output either of length `len` or empty (then its
@@ -57,33 +71,33 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         let form = self.model.control.iform;
         let renorm = form.is_renormalised();
-        if !(renorm || self.solid || self.viscous || self.artificial) {
+        if !(renorm || self.needs.solid || self.needs.viscous || self.needs.artificial) {
             return;
         }
         let symmetric = form.base() == Iform::Symmetric;
-        let half = self.cells.is_half();
+        let half = self.lists.cells.is_half();
         // the half lists' pass below sums M into `corr` and L₀ into the stress rates, and the averaged
         // pressure's sums into the rates when the model needs them (one sweep over the pairs for both)
-        let accumulate = half && (renorm || self.viscous);
-        let fused = accumulate && self.artificial;
-        if self.artificial && !fused {
+        let accumulate = half && (renorm || self.needs.viscous);
+        let fused = accumulate && self.needs.artificial;
+        if self.needs.artificial && !fused {
             self.smoothed_pressure();
         }
-        let list = self.cells.exact();
+        let list = self.lists.cells.exact();
         let p = &self.model.particles;
         let parts = &self.model.parts;
-        let inv = &self.inv;
+        let inv = &self.scratch.inv;
         let (inv_h, inv_rho) = (&inv.h, &inv.rho);
         let total = p.len();
-        self.corr.clear();
+        self.grad.corr.clear();
         if renorm || accumulate {
-            room_for(&mut self.corr, total);
-            self.corr.resize(total, Tensor::<D>::identity());
+            room_for(&mut self.grad.corr, total);
+            self.grad.corr.resize(total, Tensor::<D>::identity());
         }
-        self.art.clear();
-        if self.artificial {
-            self.art.room_for(total);
-            self.art.resize(total);
+        self.grad.art.clear();
+        if self.needs.artificial {
+            self.grad.art.room_for(total);
+            self.grad.art.resize(total);
         }
         // 1/h of the kernel gradient of pair i, j as i sees it
         let inv_h_of = |i: usize, j: usize| {
@@ -144,7 +158,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let a = FluidArrays::of(p, inv);
                     let mut buf = RowBuf::default();
                     let mut dist = RowDistances::default();
-                    for i in self.slabs[s]..self.slabs[s + 1] {
+                    for i in self.lists.slabs[s]..self.lists.slabs[s + 1] {
                         let (xi, vi) = (a.x[i], a.v[i]);
                         // i's 1/h and gradient scale (the pair's mean h instead for the symmetric form)
                         let (inv_hi, gi) = (a.inv_h[i], a.g[i]);
@@ -194,7 +208,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         }
                     }
                 };
-            self.corr[..n].fill(Tensor::<D>::zeros());
+            self.grad.corr[..n].fill(Tensor::<D>::zeros());
             for r in self.stress_rates[..n].iter_mut() {
                 r.ds = Tensor::<D>::zeros();
             }
@@ -202,10 +216,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 Self::begin_pressure_sums(p, inv, &mut self.rates[..n]);
             }
             slab_waves(
-                &self.slabs,
+                &self.lists.slabs,
                 n,
-                self.serial,
-                (&mut self.corr, &mut self.stress_rates, &mut self.rates),
+                self.threads.serial,
+                (&mut self.grad.corr, &mut self.stress_rates, &mut self.rates),
                 &slab,
             );
             if fused {
@@ -281,20 +295,20 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             fallback as usize
         };
         let rates_len = self.stress_rates.len().min(n);
-        let corr_len = self.corr.len().min(n);
-        self.fallbacks = for_each_slot(
+        let corr_len = self.grad.corr.len().min(n);
+        self.grad.fallbacks = for_each_slot(
             0,
             n,
-            task_len(self.serial, 512),
+            task_len(self.threads.serial, 512),
             (
-                &mut self.corr[..corr_len],
-                self.art.first_mut(n),
+                &mut self.grad.corr[..corr_len],
+                self.grad.art.first_mut(n),
                 &mut self.stress_rates[..rates_len],
             ),
             &write,
         );
         let p = &mut self.model.particles;
-        if self.viscous {
+        if self.needs.viscous {
             for (i, rate) in self.stress_rates[..n].iter_mut().enumerate() {
                 let material = &parts[p.part[i]].material;
                 if !material.is_solid() && material.viscosity() > 0.0 {
@@ -302,23 +316,25 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
             }
         }
-        for (g, &src) in self.ghost_of.iter().enumerate() {
-            let r = self.ghost_reflection[g];
+        for (g, &src) in self.ghosts.of.iter().enumerate() {
+            let r = self.ghosts.reflection[g];
             let k = n + g;
-            if !self.corr.is_empty() {
-                self.corr[k] = r * self.corr[src] * r.transpose();
+            if !self.grad.corr.is_empty() {
+                self.grad.corr[k] = r * self.grad.corr[src] * r.transpose();
             }
-            if !self.art.is_empty() {
-                self.art.set(k, &(r * self.art.get(src) * r.transpose()));
+            if !self.grad.art.is_empty() {
+                self.grad
+                    .art
+                    .set(k, &(r * self.grad.art.get(src) * r.transpose()));
             }
             if parts[p.part[src]].material.viscosity() > 0.0 {
                 p.s.set(k, &(r * p.s.get(src) * r.transpose()));
             }
         }
-        self.art_on.clear();
-        if self.artificial {
-            room_for(&mut self.art_on, total);
-            self.art_on.extend(self.art.nonzero());
+        self.grad.art_on.clear();
+        if self.needs.artificial {
+            room_for(&mut self.grad.art_on, total);
+            self.grad.art_on.extend(self.grad.art.nonzero());
         }
     }
 
@@ -337,7 +353,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     pub(super) fn smoothed_pressure(&mut self) {
         let n = self.n_real;
         let p = &self.model.particles;
-        let (inv, list) = (&self.inv, self.cells.exact());
+        let (inv, list) = (&self.scratch.inv, self.lists.cells.exact());
         let inv_rho = &inv.rho;
         // the sums in the rates' `drho` (Σⱼ Vⱼ pⱼ Wᵢⱼ) and `de` (Σⱼ Vⱼ Wᵢⱼ), which hold nothing until the pair
         // loop writes them: see [`Self::p_bar`]
@@ -345,14 +361,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         Self::begin_pressure_sums(p, inv, &mut sums[..n]);
         // W of each pair at the mean smoothing length, from r and 1/h̄ (the row's, see
         // [`RowDistances::fill_mean_h`]: no division in the pair's own chain)
-        if self.cells.is_half() {
+        if self.lists.cells.is_half() {
             // each pair once, added to both (a ghost's sums are not needed)
             let slab = |s: usize, base: usize, (sums, _, _): SlabOut<Rate<D>, (), ()>| {
                 // (cut to one length: one bounds check on j for every array)
                 let q = FluidArrays::of(p, inv);
                 let mut buf = RowBuf::default();
                 let mut dist = RowDistances::default();
-                for i in self.slabs[s]..self.slabs[s + 1] {
+                for i in self.lists.slabs[s]..self.lists.slabs[s + 1] {
                     let vol_i = q.mass[i] * q.inv_rho[i];
                     let (mut a, mut b) = (0.0, 0.0);
                     let mut cursor = list.start(i);
@@ -371,16 +387,16 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             };
             let (mut none_b, mut none_c) = (vec![(); n], vec![(); n]);
             slab_waves(
-                &self.slabs,
+                &self.lists.slabs,
                 n,
-                self.serial,
+                self.threads.serial,
                 (&mut sums, &mut none_b, &mut none_c),
                 &slab,
             );
         } else {
             sums[..n]
                 .par_iter_mut()
-                .with_min_len(task_len(self.serial, 256))
+                .with_min_len(task_len(self.threads.serial, 256))
                 .enumerate()
                 .for_each_init(Default::default, |(buf, dist), (i, r)| {
                     let mut cursor = list.start(i);

@@ -67,10 +67,14 @@ use crate::neighbours::{CellList, RowBuf, Rows};
 use crate::packed::SymTensors;
 use crate::permutation::Cycles;
 use crate::state::{Rates, State};
-use crate::types::{Tensor, Vector};
+use crate::types::Tensor;
+use ghosts::Ghosts;
+use gradients::Gradients;
+use lists::VerletLists;
 use pair_arrays::Inverses;
 use rates::{Rate, StressRate};
 use rollback::Saved;
+use step::HalfStep;
 
 pub use crate::exec::PARALLEL_PAIRS;
 
@@ -87,102 +91,87 @@ pub struct PhaseTimes {
     pub update: Duration,
 }
 
-/// An explicit SPH simulation of a [`Model`] with kernel `K`.
+/// An explicit SPH simulation of a [`Model`] with kernel `K`: the model and its particles (real ones, then
+/// the ghosts appended), the rates of the last evaluation, and the named parts of the machinery that
+/// computes them.
 #[derive(Debug)]
 pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     model: Model<D>,
     n_real: usize,
-    ghost_of: Vec<usize>,
-    ghost_reflection: Vec<Tensor<D>>,
-    /// For every ghost, the normal (into the body) of the rigid wall it images, if it images one.
-    ghost_wall: Vec<Option<Vector<D>>>,
-    walls: bool,
-    viscous: bool,
-    cells: CellList<D>,
+    /// What the model's parts need (solids, viscosity, artificial stress, walls, hardening, heating).
+    needs: Needs,
+    /// The pair loops' rates of every real particle.
     rates: Vec<Rate<D>>,
     /// The gradient pass's rates of the real particles (empty unless a part is solid or viscous or the form
-    /// is renormalised: the half lists' pass sums L₀ in them first).
+    /// is renormalised: the half lists' pass sums L₀ in them first), and α̇, packed (empty unless a part
+    /// hardens kinematically).
     stress_rates: Vec<StressRate<D>>,
-    /// The gradient pass's Cᵢ, the renormalisation of the kernel gradient (empty for the plain forms, unless
-    /// the half lists' pass sums M in it), and Monaghan's artificial stress Rᵢ, packed (empty without one),
-    /// for every particle and ghost (ghosts take their source's, reflected).
-    corr: Vec<Tensor<D>>,
-    art: SymTensors<D>,
-    /// Whether each particle's and ghost's Rᵢ is not zero (empty without an artificial stress): a pair whose
-    /// two are zero skips the artificial stress without reading either tensor, as most pairs of a body in
-    /// compression do.
-    art_on: Vec<bool>,
-    /// Whether any part is a solid / has artificial stress / the form is renormalised.
-    solid: bool,
-    artificial: bool,
-    fallbacks: usize,
-    /// The half-step deviatoric stresses (and below, α̇ and the half-step α), packed (symmetric tensors).
-    s_half: SymTensors<D>,
-    /// Whether a part hardens kinematically: only then are α̇, the half-step α and α's rollback copy kept.
-    kinematic: bool,
-    /// Whether a part heats with plastic work (Johnson–Cook) and whether one accumulates damage: only then
-    /// does the rollback copy keep temperatures and damage.
-    heats: bool,
-    damages: bool,
     dalpha: SymTensors<D>,
-    alpha_half: SymTensors<D>,
-    /// The particles a rigid wall reflected in the current step, in order, with their reflected half-step
-    /// velocities.
-    reflected: Vec<(usize, Vector<D>)>,
+    /// The gradient pass's per-particle results besides the rates.
+    grad: Gradients<D>,
+    /// The half-step values the corrector reads.
+    half: HalfStep<D>,
+    /// The state at the step's start, for a failed step's rollback.
     saved: Saved<D>,
+    ghosts: Ghosts<D>,
+    lists: VerletLists<D>,
+    scratch: Scratch,
+    threads: ThreadPolicy,
     time: f64,
     step: u64,
     dt: f64,
+    /// The id of the particle that set the time step.
     dt_particle: u64,
+    /// Directed pairs of real particles in the last evaluation.
     pairs: usize,
     times: PhaseTimes,
+    _kernel: PhantomData<K>,
+}
+
+/// What the model's parts need, decided once: each flag turns on the buffers and terms of its kind.
+#[derive(Debug, Clone, Copy, Default)]
+struct Needs {
+    /// Some part is a solid (deviatoric stress, plastic strain).
+    solid: bool,
+    /// Some part has a viscosity (`*MAT_NULL` MU).
+    viscous: bool,
+    /// Some part has an artificial stress.
+    artificial: bool,
+    /// Some plane is a rigid wall.
+    walls: bool,
+    /// Some part hardens kinematically: only then are α̇, the half-step α and α's rollback copy kept.
+    kinematic: bool,
+    /// Some part heats with plastic work (Johnson–Cook) / accumulates damage: only then does the rollback
+    /// copy keep temperatures / damage.
+    heats: bool,
+    damages: bool,
+}
+
+/// Reused buffers, empty in meaning between the passes that fill them (so that a step allocates nothing
+/// once they have grown).
+#[derive(Debug, Default)]
+struct Scratch {
     /// The cell order of a resumed state, applied at the first step if it sorts by cell.
     pending_order: Option<Vec<u32>>,
-    /// Reused buffers of the cell sort (so that a step allocates nothing once they have grown): the
-    /// order and its listed cycles.
+    /// The cell sort's order and its listed cycles.
     order: Vec<u32>,
     cycles: Cycles,
-    /// Reused scratch, empty in meaning between evaluations: the summation density's output.
+    /// The summation density's output.
     summed: Vec<f64>,
     /// The inverses the pair loops read.
     inv: Inverses,
-    /// Verlet lists: the skin as a fraction of the largest support radius, the skin of the current lists
-    /// (absolute), and the positions and smoothing lengths of the real particles when the lists were built
-    /// (empty: no lists to reuse). `lists_built` is false when the lists must be rebuilt from those saved
-    /// positions (a resumed run).
-    skin_fraction: f64,
-    list_skin: f64,
-    /// Neighbour-list builds so far.
-    list_builds: u64,
-    list_x: Vec<Vector<D>>,
-    list_h: Vec<f64>,
-    lists_built: bool,
-    /// For every ghost: the particle it images (real or ghost), the plane, and whether it is in the range of
-    /// the plane now (a ghost made for the skin but out of range interacts with nothing).
-    ghost_parent: Vec<usize>,
-    ghost_plane: Vec<usize>,
-    ghost_live: Vec<bool>,
-    /// Whether each particle and ghost takes part in the pairs (the reals and the ghosts in range).
-    interacts: Vec<bool>,
-    /// Whether an evaluation whose only pass over the lists is the plain-fluid half loop skips refining the
-    /// exact lists (see [`Self::loop_narrows`]). That loop narrows the Verlet lists itself either way (the
-    /// exact lists mark the same pairs in the same order), so the results are the same to the bit. On by
-    /// default; off for the tests that compare the two.
-    narrow_in_loop: bool,
-    /// Whether the current evaluation's pair loop narrows the Verlet lists (no exact lists refined).
-    narrowing: bool,
-    /// Half-pair evaluation (the lists hold each pair of reals once when `cells.is_half()`): the slabs of
-    /// the last build's lists (empty for full lists). The half-pair loops count the neighbours straight into
-    /// the particles' counts.
-    slabs: Vec<usize>,
-    /// Whether the current step runs its passes on the calling thread alone (see [`PARALLEL_PAIRS`]), and
-    /// the fewest pairs for which it splits them.
+}
+
+/// How a step shares its work among rayon's threads.
+#[derive(Debug, Clone, Copy)]
+struct ThreadPolicy {
+    /// Whether the current step runs its passes on the calling thread alone (see [`PARALLEL_PAIRS`]).
     serial: bool,
+    /// The fewest pairs for which a step splits its passes.
     parallel_pairs: usize,
     /// The smallest chunk of particles the step's updates give a thread ([`UPDATE_CHUNK`]; the tests make
     /// small models split).
     update_chunk: usize,
-    _kernel: PhantomData<K>,
 }
 
 /// The default Verlet skin: a tenth of the largest support radius.
@@ -256,17 +245,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         sim.step = state.step;
         sim.dt = state.dt;
         if state.next_order.len() == n {
-            sim.pending_order = Some(state.next_order.clone());
+            sim.scratch.pending_order = Some(state.next_order.clone());
         }
         // the lists of the saved run are rebuilt from the positions they were built at, so the resumed run
         // reuses the same lists for as long as the saved run would have
         if state.list_x.len() == n && state.list_h.len() == n {
             let h_max = state.list_h.iter().cloned().fold(0.0_f64, f64::max);
             // the skin the saved run's lists were built with (the same arithmetic as at a build)
-            sim.list_skin = sim.skin_fraction * K::SUPPORT * h_max;
-            sim.list_x = state.list_x;
-            sim.list_h = state.list_h;
-            sim.lists_built = false;
+            sim.lists.skin = sim.lists.skin_fraction * K::SUPPORT * h_max;
+            sim.lists.x = state.list_x;
+            sim.lists.h = state.list_h;
+            sim.lists.built = false;
         }
         sim.check_finite()?;
         Ok(sim)
@@ -299,15 +288,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     .collect(),
                 strain_rate: (0..n).map(|i| self.stress_rate(i).eps_rate).collect(),
             },
-            next_order: match &self.pending_order {
+            next_order: match &self.scratch.pending_order {
                 Some(order) => order.clone(),
                 None => self.cell_order_iter().collect(),
             },
             time: self.time,
             step: self.step,
             dt: self.dt,
-            list_x: self.list_x.clone(),
-            list_h: self.list_h.clone(),
+            list_x: self.lists.x.clone(),
+            list_h: self.lists.h.clone(),
         }
     }
 
@@ -326,41 +315,25 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let mut sim = Self {
             model,
             n_real: n,
-            ghost_of: Vec::new(),
-            ghost_reflection: Vec::new(),
-            ghost_wall: Vec::new(),
-            walls: false,
-            viscous: false,
-            cells,
+            needs: Needs::default(),
             rates: vec![Rate::default(); n],
             stress_rates: Vec::new(),
-            corr: Vec::new(),
-            art: SymTensors::new(),
-            art_on: Vec::new(),
-            solid: false,
-            artificial: false,
-            fallbacks: 0,
-            s_half: SymTensors::new(),
-            kinematic: false,
-            heats: false,
-            damages: false,
             dalpha: SymTensors::new(),
-            alpha_half: SymTensors::new(),
-            reflected: Vec::new(),
-            saved: Saved {
-                time: 0.0,
-                x: Vec::new(),
-                v: Vec::new(),
-                rho: Vec::new(),
-                e: Vec::new(),
-                h: Vec::new(),
-                active: Vec::new(),
-                s: SymTensors::new(),
-                alpha: SymTensors::new(),
-                eps_p: Vec::new(),
-                temperature: Vec::new(),
-                damage: Vec::new(),
-                failed: Vec::new(),
+            grad: Gradients::default(),
+            half: HalfStep::default(),
+            saved: Saved::default(),
+            ghosts: Ghosts::default(),
+            lists: VerletLists::new(cells),
+            scratch: Scratch {
+                // (sized here, so that the first sort by cell, some steps into the run, allocates nothing)
+                order: Vec::with_capacity(n),
+                cycles: Cycles::with_capacity(n),
+                ..Scratch::default()
+            },
+            threads: ThreadPolicy {
+                serial: false,
+                parallel_pairs: PARALLEL_PAIRS,
+                update_chunk: UPDATE_CHUNK,
             },
             time: 0.0,
             step: 0,
@@ -368,66 +341,44 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             dt_particle: 0,
             pairs: 0,
             times: PhaseTimes::default(),
-            pending_order: None,
-            // (sized here, so that the first sort by cell, some steps into the run, allocates nothing)
-            order: Vec::with_capacity(n),
-            cycles: Cycles::with_capacity(n),
-            summed: Vec::new(),
-            inv: Inverses::default(),
-            skin_fraction: DEFAULT_SKIN_FRACTION,
-            list_skin: 0.0,
-            list_builds: 0,
-            list_x: Vec::new(),
-            list_h: Vec::new(),
-            lists_built: false,
-            ghost_parent: Vec::new(),
-            ghost_plane: Vec::new(),
-            ghost_live: Vec::new(),
-            interacts: Vec::new(),
-            narrow_in_loop: true,
-            narrowing: false,
-            slabs: Vec::new(),
-            serial: false,
-            parallel_pairs: PARALLEL_PAIRS,
-            update_chunk: UPDATE_CHUNK,
             _kernel: PhantomData,
         };
-        sim.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
-        sim.solid = sim.model.parts.iter().any(|p| p.material.is_solid());
+        sim.needs.viscous = sim.model.parts.iter().any(|p| p.material.viscosity() > 0.0);
+        sim.needs.solid = sim.model.parts.iter().any(|p| p.material.is_solid());
         // (and with the renormalised forms: the half lists' gradient pass sums L₀ in them)
-        if sim.solid || sim.viscous || sim.model.control.iform.is_renormalised() {
+        if sim.needs.solid || sim.needs.viscous || sim.model.control.iform.is_renormalised() {
             sim.stress_rates = vec![StressRate::default(); n];
         }
-        if sim.solid {
+        if sim.needs.solid {
             // the half-step stresses are only ever read for solid particles
-            sim.s_half = SymTensors::zeros(n);
+            sim.half.s = SymTensors::zeros(n);
         }
-        sim.kinematic = sim.model.parts.iter().any(|p| p.material.has_back_stress());
+        sim.needs.kinematic = sim.model.parts.iter().any(|p| p.material.has_back_stress());
         for part in &sim.model.parts {
             if let crate::material::Material::JohnsonCook(m) = &part.material {
-                sim.heats = true;
-                sim.damages |= m.has_damage();
+                sim.needs.heats = true;
+                sim.needs.damages |= m.has_damage();
             }
         }
-        if sim.kinematic {
+        if sim.needs.kinematic {
             sim.dalpha = SymTensors::zeros(n);
-            sim.alpha_half = SymTensors::zeros(n);
+            sim.half.alpha = SymTensors::zeros(n);
         }
         // the particles carry a deviatoric stress only where a part can have one, and a back stress only
         // where one hardens kinematically (empty arrays stand for zero)
         let p = &mut sim.model.particles;
-        if sim.solid || sim.viscous {
+        if sim.needs.solid || sim.needs.viscous {
             p.s.resize(n);
         } else {
             p.s = SymTensors::new();
         }
-        if sim.kinematic {
+        if sim.needs.kinematic {
             p.alpha.resize(n);
         } else {
             p.alpha = SymTensors::new();
         }
-        sim.walls = sim.model.planes.iter().any(|p| p.wall);
-        sim.artificial = sim
+        sim.needs.walls = sim.model.planes.iter().any(|p| p.wall);
+        sim.needs.artificial = sim
             .model
             .parts
             .iter()
@@ -480,13 +431,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
 
     /// Number of ghost particles of the last evaluation.
     pub fn n_ghosts(&self) -> usize {
-        self.ghost_of.len()
+        self.ghosts.of.len()
     }
 
     /// Particles whose renormalisation matrix was near-singular in the last evaluation (they used the plain
     /// kernel gradient; see [`crate::formulation`]).
     pub fn renormalisation_fallbacks(&self) -> usize {
-        self.fallbacks
+        self.grad.fallbacks
     }
 
     /// The heap bytes the simulation's buffers use (their lengths), by group: the particles (reals and
@@ -496,7 +447,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// ghosts' bookkeeping.
     pub fn memory(&self) -> crate::memory::MemoryUse {
         use crate::memory::used;
-        let (lists, search) = self.cells.heap_bytes();
+        let (lists, search) = self.lists.cells.heap_bytes();
         let s = &self.saved;
         let saved = used(&s.x)
             + used(&s.v)
@@ -518,36 +469,36 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ("stress rates", used(&self.stress_rates)),
             (
                 "gradients",
-                used(&self.corr) + self.art.bytes() + used(&self.art_on),
+                used(&self.grad.corr) + self.grad.art.bytes() + used(&self.grad.art_on),
             ),
             (
                 "pair inputs",
-                used(&self.inv.h)
-                    + used(&self.inv.grad)
-                    + used(&self.inv.rho)
-                    + used(&self.interacts)
-                    + used(&self.summed),
+                used(&self.scratch.inv.h)
+                    + used(&self.scratch.inv.grad)
+                    + used(&self.scratch.inv.rho)
+                    + used(&self.lists.interacts)
+                    + used(&self.scratch.summed),
             ),
             (
                 "half step",
-                self.s_half.bytes()
-                    + self.alpha_half.bytes()
+                self.half.s.bytes()
+                    + self.half.alpha.bytes()
                     + self.dalpha.bytes()
-                    + used(&self.reflected),
+                    + used(&self.half.reflected),
             ),
             ("saved step", saved),
-            ("list positions", used(&self.list_x) + used(&self.list_h)),
+            ("list positions", used(&self.lists.x) + used(&self.lists.h)),
             (
                 "ghosts and order",
-                used(&self.ghost_of)
-                    + used(&self.ghost_reflection)
-                    + used(&self.ghost_wall)
-                    + used(&self.ghost_parent)
-                    + used(&self.ghost_plane)
-                    + used(&self.ghost_live)
-                    + used(&self.order)
-                    + self.cycles.bytes()
-                    + used(&self.slabs),
+                used(&self.ghosts.of)
+                    + used(&self.ghosts.reflection)
+                    + used(&self.ghosts.wall)
+                    + used(&self.ghosts.parent)
+                    + used(&self.ghosts.plane)
+                    + used(&self.ghosts.live)
+                    + used(&self.scratch.order)
+                    + self.scratch.cycles.bytes()
+                    + used(&self.lists.slabs),
             ),
         ];
         crate::memory::MemoryUse { groups }
@@ -573,13 +524,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Particles closer than 1e-6 of their smoothing length are an input error.
     fn check_coincident(&mut self) -> Result<()> {
         self.invalidate_lists();
-        self.cells.set_skin(0.0);
+        self.lists.cells.set_skin(0.0);
         // half lists hold every pair once, and touch half the memory a full list would (memory the
         // lists would otherwise keep for the whole run)
-        self.cells.set_half(true);
+        self.lists.cells.set_half(true);
         let p = &self.model.particles;
-        self.cells.build_all(&p.x, &p.h, K::SUPPORT, self.n_real);
-        let (list, mut buf) = (&self.cells.list, RowBuf::default());
+        self.lists
+            .cells
+            .build_all(&p.x, &p.h, K::SUPPORT, self.n_real);
+        let (list, mut buf) = (&self.lists.cells.list, RowBuf::default());
         for i in 0..self.n_real {
             let mut cursor = list.start(i);
             while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
@@ -604,7 +557,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// evaluation are permuted with them, so the next step is the same up to round-off.
     fn reorder_by_cell(&mut self, pending: Option<Vec<u32>>) {
         let n = self.n_real;
-        let mut order = std::mem::take(&mut self.order);
+        let mut order = std::mem::take(&mut self.scratch.order);
         match pending {
             Some(p) => order = p,
             None => {
@@ -615,8 +568,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if order.len() == n && order.iter().enumerate().any(|(k, &i)| k != i as usize) {
             self.invalidate_lists();
             self.model.particles.truncate(n);
-            self.ghost_of.clear();
-            let cycles = &mut self.cycles;
+            self.ghosts.of.clear();
+            let cycles = &mut self.scratch.cycles;
             cycles.plan(&mut order);
             self.model.particles.permute_along(cycles);
             cycles.apply(&mut self.rates);
@@ -625,13 +578,14 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
             self.dalpha.permute_along(cycles);
         }
-        self.order = order;
+        self.scratch.order = order;
     }
 
     /// The real particles in the cell order of the last neighbour build.
     fn cell_order_iter(&self) -> impl Iterator<Item = u32> + '_ {
         let n = self.n_real;
-        self.cells
+        self.lists
+            .cells
             .cell_order()
             .iter()
             .copied()

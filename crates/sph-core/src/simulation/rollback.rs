@@ -8,7 +8,9 @@ use crate::kernel::Kernel;
 use crate::packed::SymTensors;
 use crate::types::Vector;
 
-#[derive(Debug, Clone)]
+/// The real particles' state at the step's start: a failed step goes back to it, and the corrector takes the
+/// half-step values as the means of it and the predicted end.
+#[derive(Debug, Clone, Default)]
 pub(super) struct Saved<const D: usize> {
     /// The time at the step's start (t + Δt − Δt need not give t back).
     pub(super) time: f64,
@@ -28,7 +30,7 @@ pub(super) struct Saved<const D: usize> {
 
 impl<const D: usize, K: Kernel> Simulation<D, K> {
     pub(super) fn save(&mut self) {
-        let (heats, damages) = (self.heats, self.damages);
+        let (heats, damages) = (self.needs.heats, self.needs.damages);
         let p = &self.model.particles;
         let n = self.n_real;
         let s = &mut self.saved;
@@ -58,7 +60,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         // (the stress tensors are empty where the model carries none)
         s.s.assign_first(&p.s, n);
         s.alpha.assign_first(&p.alpha, n);
-        copy(&mut s.eps_p, &p.eps_p, self.solid);
+        copy(&mut s.eps_p, &p.eps_p, self.needs.solid);
         copy(&mut s.temperature, &p.temperature, heats);
         copy(&mut s.damage, &p.damage, damages);
         s.failed.clear();
@@ -70,7 +72,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.invalidate_lists();
         let p = &mut self.model.particles;
         p.truncate(n);
-        self.ghost_of.clear();
+        self.ghosts.of.clear();
         let s = &self.saved;
         p.x.copy_from_slice(&s.x);
         p.v.copy_from_slice(&s.v);

@@ -12,7 +12,7 @@ use crate::exec::task_len;
 use crate::exec::{chunk_of, for_chunks};
 use crate::formulation::DensityUpdate;
 use crate::kernel::Kernel;
-use crate::packed::SymSliceMut;
+use crate::packed::{SymSliceMut, SymTensors};
 use crate::smoothing_length::HState;
 use crate::types::{Tensor, Vector};
 
@@ -111,6 +111,16 @@ pub(super) fn constrain<const D: usize>(v: &mut Vector<D>, mask: u8) {
     }
 }
 
+/// The half-step values the corrector reads besides the saved start: the deviatoric stresses and back
+/// stresses (packed; α½ only with kinematic hardening), and the particles a rigid wall reflected in the
+/// prediction, in order, with their reflected half-step velocities.
+#[derive(Debug, Default)]
+pub(super) struct HalfStep<const D: usize> {
+    pub(super) s: SymTensors<D>,
+    pub(super) alpha: SymTensors<D>,
+    pub(super) reflected: Vec<(usize, Vector<D>)>,
+}
+
 impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Advances one time step. On error the state of the last good step is restored.
     ///
@@ -119,8 +129,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// calling thread alone. Either way every sum is taken in the same order: the results do not depend on
     /// the number of threads.
     pub fn step(&mut self) -> Result<Diagnostics> {
-        self.set_serial(self.pairs < self.parallel_pairs || rayon::current_num_threads() == 1);
-        if self.serial {
+        self.set_serial(
+            self.pairs < self.threads.parallel_pairs || rayon::current_num_threads() == 1,
+        );
+        if self.threads.serial {
             self.step_in_pool()
         } else {
             // the whole step on one of rayon's threads: its parallel passes then start from inside the
@@ -133,21 +145,21 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// splits its work among rayon's threads (default [`super::PARALLEL_PAIRS`]; 0: always, when there are
     /// several). The results are the same either way, to the bit.
     pub fn set_parallel_pairs(&mut self, pairs: usize) {
-        self.parallel_pairs = pairs;
+        self.threads.parallel_pairs = pairs;
     }
 
     /// Runs the passes, the neighbour search's too, on the calling thread alone (`serial`) or split among
     /// rayon's threads.
     pub(super) fn set_serial(&mut self, serial: bool) {
-        self.serial = serial;
-        self.cells.set_serial(serial);
+        self.threads.serial = serial;
+        self.lists.cells.set_serial(serial);
     }
 
     /// [`Self::step`], on a thread of the pool.
     pub(super) fn step_in_pool(&mut self) -> Result<Diagnostics> {
         let t0 = Instant::now();
         let ncbs = self.model.control.ncbs.max(1) as u64;
-        let pending = self.pending_order.take();
+        let pending = self.scratch.pending_order.take();
         // sorting renumbers the particles and so discards the neighbour lists: sort only when they are about
         // to be rebuilt anyway
         if self.step > 0 && self.step.is_multiple_of(ncbs) && self.rebuild_due_soon() {
@@ -181,7 +193,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 (&h0[..n], &part[..n], &active[..n], &constraint[..n]);
             let (eps_p, temperature, failed) = (&eps_p[..n], &temperature[..n], &failed[..n]);
             let (rates, stress_rates) = (&self.rates[..n], &self.stress_rates[..]);
-            let (parts, kinematic, time) = (&self.model.parts, self.kinematic, self.time);
+            let (parts, kinematic, time) = (&self.model.parts, self.needs.kinematic, self.time);
             let dalpha = &self.dalpha;
             let first = |base: usize, len: usize, out: PredictorOut<D>| {
                 let ((x, v, rho, e, h), (mut s, mut s_half, mut alpha, mut alpha_half)) = out;
@@ -269,16 +281,22 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 ),
                 (
                     s.first_mut(n),
-                    self.s_half.first_mut(n),
+                    self.half.s.first_mut(n),
                     alpha.first_mut(n),
-                    self.alpha_half.first_mut(n),
+                    self.half.alpha.first_mut(n),
                 ),
             );
-            for_chunks(0, n, task_len(self.serial, self.update_chunk), out, &first);
+            for_chunks(
+                0,
+                n,
+                task_len(self.threads.serial, self.threads.update_chunk),
+                out,
+                &first,
+            );
             let (x, v) = (&mut x[..n], &mut v[..n]);
             // rigid walls: particles that crossed a plane are reflected back, each plane in turn; the
             // corrector cannot take a reflected half-step velocity from the start's, so it is kept
-            self.reflected.clear();
+            self.half.reflected.clear();
             let planes = &self.model.planes;
             if !planes.is_empty() {
                 let saved_v = &self.saved.v[..n];
@@ -296,7 +314,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         }
                     }
                     if let Some(vh) = v_half {
-                        self.reflected.push((i, vh));
+                        self.half.reflected.push((i, vh));
                     }
                 }
             }
@@ -329,13 +347,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let (rates, stress_rates) = (&self.rates[..n], &self.stress_rates[..]);
             let saved = &self.saved;
             let (v0, rho0, e0) = (&saved.v[..n], &saved.rho[..n], &saved.e[..n]);
-            let (s_half, alpha_half, dalpha) = (&self.s_half, &self.alpha_half, &self.dalpha);
-            let reflected = &self.reflected[..];
-            let (parts, kinematic) = (&self.model.parts, self.kinematic);
+            let (s_half, alpha_half, dalpha) = (&self.half.s, &self.half.alpha, &self.dalpha);
+            let reflected = &self.half.reflected[..];
+            let (parts, kinematic) = (&self.model.parts, self.needs.kinematic);
             let maxvel = self.model.control.maxvel;
-            let (control, viscous) = (&self.model.control, self.viscous);
+            let (control, viscous) = (&self.model.control, self.needs.viscous);
             let limits = StepLimits::of(control, &self.model.parts, viscous);
-            let corr = kept_corrections(control, &self.corr, n);
+            let corr = kept_corrections(control, &self.grad.corr, n);
             let last = |base: usize, len: usize, out: CorrectorOut<D>| {
                 let (
                     (v, rho, e, pressure, sound_speed, active),
@@ -482,7 +500,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 ),
                 (s.first_mut(n), alpha.first_mut(n)),
             );
-            for_chunks(0, n, task_len(self.serial, self.update_chunk), out, &last)
+            for_chunks(
+                0,
+                n,
+                task_len(self.threads.serial, self.threads.update_chunk),
+                out,
+                &last,
+            )
         };
         if corrected.deactivated {
             // the lists were built for the active particles only

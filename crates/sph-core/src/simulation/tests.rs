@@ -322,7 +322,11 @@ fn artificial_stress_ignores_particle_scale_pressure_scatter() {
         // ...its neighbourhood's is compressive
         let p_bar = Simulation::<2>::p_bar(&scattered.rates, i);
         assert!(p_bar > 0.0, "{p_bar}");
-        assert_eq!(scattered.art.get(i), Tensor::<2>::zeros(), "particle {i}");
+        assert_eq!(
+            scattered.grad.art.get(i),
+            Tensor::<2>::zeros(),
+            "particle {i}"
+        );
     }
     assert!(2 * tensile >= count && count > 0, "{tensile} of {count}");
     // uniform tension: the averaged pressure is the particles' own to round-off, and so is Rᵢ
@@ -334,7 +338,7 @@ fn artificial_stress_ignores_particle_scale_pressure_scatter() {
         let own =
             crate::solid::artificial_stress(&(Tensor::<2>::identity() * -p.p[i]), p.rho[i], 0.3);
         assert!(
-            (stretched.art.get(i) - own).norm() < 1e-12 * own.norm(),
+            (stretched.grad.art.get(i) - own).norm() < 1e-12 * own.norm(),
             "particle {i}"
         );
     }
@@ -439,7 +443,7 @@ fn colliding_blocks_at<const D: usize>(iform: Iform, speed: f64, fill: Fill) -> 
 
 fn same_rates<const D: usize>(iform: Iform) {
     let sim = colliding_blocks::<D>(iform);
-    assert!(sim.walls);
+    assert!(sim.needs.walls);
     same_rates_of(iform, sim);
     // and by a symmetry plane, whose ghosts have no wall's rule (the loops' copies without walls)
     let mut model = colliding_blocks::<D>(iform).model;
@@ -450,7 +454,7 @@ fn same_rates<const D: usize>(iform: Iform) {
     for _ in 0..5 {
         sim.step().expect("step");
     }
-    assert!(!sim.walls);
+    assert!(!sim.needs.walls);
     same_rates_of(iform, sim);
 }
 
@@ -465,15 +469,15 @@ fn same_rates_of<const D: usize>(iform: Iform, mut sim: Simulation<D>) {
     assert!(sim.n_ghosts() > 0);
     let n = sim.n_real;
     sim.fill_inverses();
-    let skin = sim.list_skin;
+    let skin = sim.lists.skin;
     assert!(skin > 0.0);
     sim.build_lists(skin, false);
     sim.refine_lists();
-    assert!(!sim.cells.is_half());
-    let exact = sim.cells.exact();
+    assert!(!sim.lists.cells.is_half());
+    let exact = sim.lists.cells.exact();
     let full_counts: Vec<u32> = (0..n).map(|i| exact.count(i) as u32).collect();
     sim.gradients();
-    let full_grads = (sim.corr.clone(), sim.art.clone());
+    let full_grads = (sim.grad.corr.clone(), sim.grad.art.clone());
     sim.pair_loop(PairLoop::General);
     // (the pair loop sums the solids' velocity gradients)
     let full_stress_rates = sim.stress_rates.clone();
@@ -483,17 +487,20 @@ fn same_rates_of<const D: usize>(iform: Iform, mut sim: Simulation<D>) {
     // the half-pair loop, over slabs small enough that there are several: both parities run, and
     // the first writes across a slab boundary
     sim.build_lists(skin, true);
-    sim.cells.built_lists().slabs(n, 8, &mut sim.slabs);
-    assert!(sim.slabs.len() >= 4, "slabs {:?}", sim.slabs);
+    sim.lists
+        .cells
+        .built_lists()
+        .slabs(n, 8, &mut sim.lists.slabs);
+    assert!(sim.lists.slabs.len() >= 4, "slabs {:?}", sim.lists.slabs);
     sim.refine_lists();
-    assert!(sim.cells.is_half());
+    assert!(sim.lists.cells.is_half());
     sim.gradients();
     sim.pair_loop(PairLoop::Fastest);
     compare_gradients(
         iform,
-        (n, sim.solid),
+        (n, sim.needs.solid),
         ((&full_grads.0, &full_grads.1), &full_stress_rates),
-        ((&sim.corr, &sim.art), &sim.stress_rates),
+        ((&sim.grad.corr, &sim.grad.art), &sim.stress_rates),
     );
     let half = sim.rates.clone();
     assert_eq!(
@@ -505,14 +512,23 @@ fn same_rates_of<const D: usize>(iform: Iform, mut sim: Simulation<D>) {
         compare_rates(iform, name, n, &general, &fastest);
     }
     // the same passes on the calling thread alone, slab after slab: the same bits
-    let split = format!("{:?}", (&sim.rates, &sim.corr, &sim.art, &sim.stress_rates));
+    let split = format!(
+        "{:?}",
+        (&sim.rates, &sim.grad.corr, &sim.grad.art, &sim.stress_rates)
+    );
     sim.set_serial(true);
     sim.build_lists(skin, true);
-    sim.cells.built_lists().slabs(n, 8, &mut sim.slabs);
+    sim.lists
+        .cells
+        .built_lists()
+        .slabs(n, 8, &mut sim.lists.slabs);
     sim.refine_lists();
     sim.gradients();
     sim.pair_loop(PairLoop::Fastest);
-    let serial = format!("{:?}", (&sim.rates, &sim.corr, &sim.art, &sim.stress_rates));
+    let serial = format!(
+        "{:?}",
+        (&sim.rates, &sim.grad.corr, &sim.grad.art, &sim.stress_rates)
+    );
     assert!(split == serial, "{iform:?}: serial passes differ");
 }
 
@@ -698,16 +714,19 @@ fn narrowing_the_verlet_lists_in_the_loop_changes_no_bit() {
         };
         let mut narrowed = Simulation::<D>::new(model()).expect("valid model");
         let mut refined = Simulation::<D>::new(model()).expect("valid model");
-        refined.narrow_in_loop = false;
+        refined.lists.narrow_in_loop = false;
         let (mut skin_ghosts, b0) = (0, narrowed.neighbour_builds());
         for _ in 0..steps {
             narrowed.step().expect("step");
             refined.step().expect("step");
-            assert!(narrowed.narrowing && !refined.narrowing, "{iform:?}");
+            assert!(
+                narrowed.lists.narrowing && !refined.lists.narrowing,
+                "{iform:?}"
+            );
             // no exact lists kept where the loop narrows
-            assert!(narrowed.cells.exact().is_empty());
-            assert!(!refined.cells.exact().is_empty());
-            skin_ghosts += narrowed.ghost_live.iter().filter(|&&live| !live).count();
+            assert!(narrowed.lists.cells.exact().is_empty());
+            assert!(!refined.lists.cells.exact().is_empty());
+            skin_ghosts += narrowed.ghosts.live.iter().filter(|&&live| !live).count();
             let (a, b) = (narrowed.particles(), refined.particles());
             assert_eq!(
                 narrowed.time().to_bits(),
@@ -785,21 +804,21 @@ fn pairs_without_artificial_stress_skip_it_exactly() {
         for _ in 0..20 {
             sim.step().expect("step");
         }
-        assert!(sim.cells.is_half());
+        assert!(sim.lists.cells.is_half());
         sim.gradients();
-        let total = sim.art_on.len();
-        let on = sim.art_on.iter().filter(|&&on| on).count();
+        let total = sim.grad.art_on.len();
+        let on = sim.grad.art_on.iter().filter(|&&on| on).count();
         assert!(
             on > 0 && on < total,
             "{iform:?}: {on} of {total} with an Rᵢ"
         );
-        for (k, on) in sim.art.nonzero().enumerate() {
-            assert_eq!(sim.art_on[k], on);
+        for (k, on) in sim.grad.art.nonzero().enumerate() {
+            assert_eq!(sim.grad.art_on[k], on);
         }
         sim.pair_loop(PairLoop::Fastest);
         let skipping = format!("{:?}", (&sim.rates, &sim.stress_rates));
         sim.gradients();
-        sim.art_on.fill(true);
+        sim.grad.art_on.fill(true);
         sim.pair_loop(PairLoop::Fastest);
         let summing = format!("{:?}", (&sim.rates, &sim.stress_rates));
         assert!(skipping == summing, "{iform:?}: the skip changed the rates");
@@ -831,9 +850,9 @@ fn chunked_updates_give_the_one_pass_bits() {
         one.set_parallel_pairs(usize::MAX);
         let mut split = through_the_wall();
         split.set_parallel_pairs(0);
-        split.update_chunk = 8;
+        split.threads.update_chunk = 8;
         if matches!(fill, Fill::Solid) {
-            assert!(split.kinematic && !split.alpha_half.is_empty());
+            assert!(split.needs.kinematic && !split.half.alpha.is_empty());
         }
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(3)
@@ -844,7 +863,12 @@ fn chunked_updates_give_the_one_pass_bits() {
         for _ in 0..steps {
             one.step().expect("step");
             pool.install(|| split.step().expect("step"));
-            reflected += split.reflected.iter().filter(|&&(i, _)| i >= 8).count();
+            reflected += split
+                .half
+                .reflected
+                .iter()
+                .filter(|&&(i, _)| i >= 8)
+                .count();
             // the corrector's time step is the one the particles' new state gives
             let dt = split.dt();
             assert_eq!(split.next_dt().expect("dt"), dt);

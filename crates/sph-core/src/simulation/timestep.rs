@@ -136,13 +136,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// [`Corrected`]; this pass serves the first step).
     pub(super) fn next_dt(&mut self) -> Result<f64> {
         let p = &self.model.particles;
-        let limits = StepLimits::of(&self.model.control, &self.model.parts, self.viscous);
+        let limits = StepLimits::of(&self.model.control, &self.model.parts, self.needs.viscous);
         let mut best = Corrected::default();
         // (cut to one length, so that one bounds check serves every array)
         let n = self.n_real;
         let (active, c, v, h) = (&p.active[..n], &p.c[..n], &p.v[..n], &p.h[..n]);
         let (rho, part, rates) = (&p.rho[..n], &p.part[..n], &self.rates[..n]);
-        let corr = kept_corrections(&self.model.control, &self.corr, n);
+        let corr = kept_corrections(&self.model.control, &self.grad.corr, n);
         for i in 0..n {
             if active[i] {
                 let state = (c[i], &v[i], h[i], rho[i]);
