@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use super::corrector::eos_of;
 use super::pair_arrays::RowDistances;
 use super::rates::{Rate, StressRate};
-use super::step::eos_of;
 use super::Simulation;
 use crate::exec::for_chunks;
 use crate::exec::task_len;

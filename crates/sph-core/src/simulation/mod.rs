@@ -40,6 +40,7 @@
 //! `pair_arrays.rs`, with the terms they share in `pair_terms.rs`, and `exec.rs` the threads' chunks and
 //! slabs.
 
+mod corrector;
 mod evaluate;
 mod fluid_pairs;
 mod general_pairs;
@@ -48,6 +49,7 @@ mod gradients;
 mod lists;
 mod pair_arrays;
 mod pair_terms;
+mod predictor;
 mod rates;
 mod rollback;
 mod step;
@@ -72,9 +74,9 @@ use ghosts::Ghosts;
 use gradients::Gradients;
 use lists::VerletLists;
 use pair_arrays::Inverses;
+use predictor::HalfStep;
 use rates::{Rate, StressRate};
 use rollback::Saved;
-use step::HalfStep;
 
 pub use crate::exec::PARALLEL_PAIRS;
 

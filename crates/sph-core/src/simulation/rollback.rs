@@ -1,7 +1,7 @@
 //! The state at a step's start, kept so that a failed step leaves the last good state, and the checks
 //! after a step (non-finite values, smoothing lengths collapsed to HMIN).
 
-use super::step::eos_of;
+use super::corrector::eos_of;
 use super::Simulation;
 use crate::error::{CoreError, Result};
 use crate::kernel::Kernel;
