@@ -29,48 +29,77 @@ pub(super) enum PairLoop {
 }
 
 impl<const D: usize, K: Kernel> Simulation<D, K> {
-    /// Rates at the current (predicted) state: EOS → ghosts → neighbours → interactions.
+    /// Rates at the current (predicted) state, phase by phase.
     pub(super) fn evaluate(&mut self) {
         let t0 = Instant::now();
-        let n = self.n_real;
-        {
-            let parts = &self.model.parts;
-            let p = &mut self.model.particles;
-            // (cut to one length, so that one bounds check serves every array)
-            let (part, rho, e, failed) = (&p.part[..n], &p.rho[..n], &p.e[..n], &p.failed[..n]);
-            let eos =
-                |base: usize, len: usize, (pressure, sound_speed): (&mut [f64], &mut [f64])| {
-                    // (the chunk's particles, cut to one length)
-                    let (pressure, sound_speed) = (&mut pressure[..len], &mut sound_speed[..len]);
-                    let (part, rho) = (&part[base..base + len], &rho[base..base + len]);
-                    let (e, failed) = (&e[base..base + len], &failed[base..base + len]);
-                    for k in 0..len {
-                        let (pr, c) = eos_of(&parts[part[k]].material, rho[k], e[k], failed[k]);
-                        pressure[k] = pr;
-                        sound_speed[k] = c;
-                    }
-                };
-            let out = (&mut p.p[..n], &mut p.c[..n]);
-            for_chunks(
-                0,
-                n,
-                task_len(self.threads.serial, self.threads.update_chunk),
-                out,
-                &eos,
-            );
-        }
+        self.update_eos();
         let interacting =
             self.time >= self.model.control.start && self.time <= self.model.control.death;
-        let t1;
+        let t1 = self.ghosts_and_lists(t0);
+        // the exact lists of the current positions, from the Verlet lists; or none, where the pair loop
+        // tests the Verlet lists' candidates itself
+        self.lists.narrowing = self.loop_narrows(interacting);
+        if self.lists.narrowing {
+            self.fill_interacts();
+            // (their memory, from the check for coincident particles or an evaluation that refined)
+            self.lists.cells.free_exact_lists();
+        } else {
+            self.refine_lists();
+        }
+        let t2 = Instant::now();
+        self.times.neighbours += t2 - t1;
+        if interacting {
+            if self.model.control.density == DensityUpdate::Summation {
+                self.summation_density();
+            }
+            self.fill_inverses();
+            self.gradients();
+            self.pair_loop(PairLoop::Fastest);
+        } else {
+            self.ballistic_rates();
+        }
+        self.count_neighbours(interacting);
+        self.zero_inactive_rates();
+        self.times.interactions += t2.elapsed();
+    }
+
+    /// Pressure and sound speed of every real particle from its equation of state.
+    fn update_eos(&mut self) {
+        let n = self.n_real;
+        let parts = &self.model.parts;
+        let p = &mut self.model.particles;
+        // (cut to one length, so that one bounds check serves every array)
+        let (part, rho, e, failed) = (&p.part[..n], &p.rho[..n], &p.e[..n], &p.failed[..n]);
+        let eos = |base: usize, len: usize, (pressure, sound_speed): (&mut [f64], &mut [f64])| {
+            // (the chunk's particles, cut to one length)
+            let (pressure, sound_speed) = (&mut pressure[..len], &mut sound_speed[..len]);
+            let (part, rho) = (&part[base..base + len], &rho[base..base + len]);
+            let (e, failed) = (&e[base..base + len], &failed[base..base + len]);
+            for k in 0..len {
+                let (pr, c) = eos_of(&parts[part[k]].material, rho[k], e[k], failed[k]);
+                pressure[k] = pr;
+                sound_speed[k] = c;
+            }
+        };
+        let out = (&mut p.p[..n], &mut p.c[..n]);
+        let min_len = task_len(self.threads.serial, self.threads.update_chunk);
+        for_chunks(0, n, min_len, out, &eos);
+    }
+
+    /// The ghosts and the neighbour lists for the current positions: the lists kept (the ghosts follow
+    /// their parents), a resumed run's lists rebuilt from the positions they were built at, or new ones.
+    /// Counts the time since `t0` to its phases; returns when it ended.
+    fn ghosts_and_lists(&mut self, t0: Instant) -> Instant {
+        let n = self.n_real;
         let stale = self.lists_stale();
         if self.lists.built && !stale {
             // the lists hold every pair within the support: the ghosts follow their parents
             self.refresh_ghosts();
-            t1 = Instant::now();
+            let t1 = Instant::now();
             self.times.eos_ghosts += t1 - t0;
+            t1
         } else if !self.lists.built && !self.lists.x.is_empty() && !stale {
             // a resumed run: the saved run's lists, rebuilt from the positions they were built at
-            let n = self.n_real;
             let p = &mut self.model.particles;
             p.truncate(n);
             std::mem::swap(&mut p.x, &mut self.lists.x);
@@ -89,10 +118,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             p.h.resize(n + ghosts, 1.0);
             self.lists.built = true;
             self.refresh_ghosts();
-            t1 = Instant::now();
+            let t1 = Instant::now();
             self.times.neighbours += t1 - t0;
+            t1
         } else {
-            let n = self.n_real;
             self.model.particles.truncate(n);
             let h_max = self.model.particles.h[..n]
                 .iter()
@@ -110,52 +139,40 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             self.lists.h.extend_from_slice(&p.h[..n]);
             self.lists.skin = skin;
             self.lists.built = true;
-            t1 = Instant::now();
+            let t1 = Instant::now();
             self.times.neighbours += t1 - tg;
+            t1
         }
-        // the exact lists of the current positions, from the Verlet lists; or none, where the pair loop
-        // tests the Verlet lists' candidates itself
-        self.lists.narrowing = self.loop_narrows(interacting);
-        if self.lists.narrowing {
-            self.fill_interacts();
-            // (their memory, from the check for coincident particles or an evaluation that refined)
-            self.lists.cells.free_exact_lists();
-        } else {
-            self.refine_lists();
-        }
-        let t2 = Instant::now();
-        self.times.neighbours += t2 - t1;
-        let control = &self.model.control;
-        if interacting && control.density == DensityUpdate::Summation {
-            self.summation_density();
-        }
-        if interacting {
-            self.fill_inverses();
-            self.gradients();
-        }
+    }
+
+    /// The rates outside the SPH's active time (before START, after the death time): gravity only.
+    fn ballistic_rates(&mut self) {
         let gravity = self.model.gravity_at(self.time);
-        if interacting {
-            self.pair_loop(PairLoop::Fastest);
-        } else {
-            for r in self.rates.iter_mut() {
-                *r = Rate {
-                    a: gravity,
-                    ..Rate::default()
-                };
-            }
-            for sr in self.stress_rates.iter_mut() {
-                *sr = StressRate::default();
-            }
-            self.dalpha.fill_zero();
+        for r in self.rates.iter_mut() {
+            *r = Rate {
+                a: gravity,
+                ..Rate::default()
+            };
         }
+        for sr in self.stress_rates.iter_mut() {
+            *sr = StressRate::default();
+        }
+        self.dalpha.fill_zero();
+    }
+
+    /// Every real particle's neighbour count and the evaluation's pair count (directed pairs, as full lists
+    /// count them). The half-pair loops counted them as they ran; without interactions they are counted
+    /// from the lists here.
+    fn count_neighbours(&mut self, interacting: bool) {
+        let n = self.n_real;
         let p = &mut self.model.particles;
-        if self.lists.cells.is_half() && !interacting {
-            // the half-pair loop did not run to count them
+        let cells = &self.lists.cells;
+        if cells.is_half() && !interacting {
             let counts = &mut p.neighbours[..n];
             counts.fill(0);
             let mut buf = RowBuf::default();
             for i in 0..n {
-                let exact = self.lists.cells.exact();
+                let exact = cells.exact();
                 counts[i] += exact.count(i) as u32;
                 let mut cursor = exact.start(i);
                 while let Some(row) = exact.next_chunk(&mut cursor, &mut buf) {
@@ -167,17 +184,21 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
             }
         }
-        if self.lists.cells.is_half() {
-            // (the half-pair loops counted them; directed pairs, as the full lists count them)
+        if cells.is_half() {
             self.pairs = p.neighbours[..n].iter().map(|&c| c as usize).sum();
         } else {
-            let exact = self.lists.cells.exact();
+            let exact = cells.exact();
             self.pairs = exact.pairs();
             for i in 0..n {
                 p.neighbours[i] = exact.count(i) as u32;
             }
         }
-        for i in 0..n {
+    }
+
+    /// An inactive particle has no rates.
+    fn zero_inactive_rates(&mut self) {
+        let p = &self.model.particles;
+        for i in 0..self.n_real {
             if !p.active[i] {
                 self.rates[i] = Rate::default();
                 if let Some(sr) = self.stress_rates.get_mut(i) {
@@ -188,7 +209,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 }
             }
         }
-        self.times.interactions += t2.elapsed();
     }
 
     /// The gradient pass's rates of real particle `i` (zero for models that have none).

@@ -1,7 +1,7 @@
 //! The gradient pass (renormalisation, velocity gradient, stress rates, viscous stress, artificial
 //! stress) and the neighbourhood's averaged pressure of the artificial stress.
 
-use rayon::prelude::*;
+use std::marker::PhantomData;
 
 use super::pair_arrays::{distance, FluidArrays, Inverses, RowDistances};
 use super::rates::{Rate, StressRate};
@@ -11,8 +11,10 @@ use crate::exec::{for_chunks, slab_waves, SlabOut};
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
 use crate::memory::room_for;
-use crate::neighbours::{RowBuf, Rows};
+use crate::model::Part;
+use crate::neighbours::{Exact, RowBuf, Rows};
 use crate::packed::{SymSliceMut, SymTensors};
+use crate::particles::Particles;
 use crate::types::Tensor;
 
 /// The gradient pass's per-particle results besides the stress rates, for every particle and ghost
@@ -74,205 +76,48 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if !(renorm || self.needs.solid || self.needs.viscous || self.needs.artificial) {
             return;
         }
-        let symmetric = form.base() == Iform::Symmetric;
-        let half = self.lists.cells.is_half();
         // the half lists' pass below sums M into `corr` and L₀ into the stress rates, and the averaged
         // pressure's sums into the rates when the model needs them (one sweep over the pairs for both)
-        let accumulate = half && (renorm || self.needs.viscous);
+        let accumulate = self.lists.cells.is_half() && (renorm || self.needs.viscous);
         let fused = accumulate && self.needs.artificial;
         if self.needs.artificial && !fused {
             self.smoothed_pressure();
         }
-        let list = self.lists.cells.exact();
-        let p = &self.model.particles;
-        let parts = &self.model.parts;
-        let inv = &self.scratch.inv;
-        let (inv_h, inv_rho) = (&inv.h, &inv.rho);
-        let total = p.len();
-        self.grad.corr.clear();
-        if renorm || accumulate {
-            room_for(&mut self.grad.corr, total);
-            self.grad.corr.resize(total, Tensor::<D>::identity());
-        }
-        self.grad.art.clear();
-        if self.needs.artificial {
-            self.grad.art.room_for(total);
-            self.grad.art.resize(total);
-        }
-        // 1/h of the kernel gradient of pair i, j as i sees it
-        let inv_h_of = |i: usize, j: usize| {
-            if symmetric {
-                1.0 / (0.5 * (p.h[i] + p.h[j]))
-            } else {
-                inv_h[i]
-            }
-        };
-        // M = Σ V (xⱼ − xᵢ) ⊗ ∇W and the plain velocity gradient L₀ = Σ V (vⱼ − vᵢ) ⊗ ∇W of viscous fluids
-        // (their forces need it now) and of solids with the renormalised forms (along with M); the
-        // renormalised gradient is L = L₀ Cᵀ. With the plain forms the pair loop sums the solids' L₀ itself:
-        // their forces need only the stress they have.
-        let needs_l_of = |i: usize| {
-            let material = &parts[p.part[i]].material;
-            if material.is_solid() {
-                renorm
-            } else {
-                material.viscosity() > 0.0
-            }
-        };
-        let sums = |i: usize| -> (Tensor<D>, Tensor<D>) {
-            let mut m = Tensor::<D>::zeros();
-            let mut l0 = Tensor::<D>::zeros();
-            let needs_l = needs_l_of(i);
-            if renorm || needs_l {
-                let xi = p.x[i];
-                let mut buf = RowBuf::default();
-                let mut cursor = list.start(i);
-                while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
-                    for &j in row {
-                        let j = j as usize;
-                        let xij = xi - p.x[j];
-                        let (r, inv_r) = distance(xij.norm_squared());
-                        let grad = xij * K::dw_dr_over_r(r, inv_r, inv_h_of(i, j), D);
-                        let gt = grad.transpose() * (p.mass[j] * inv_rho[j]);
-                        if renorm {
-                            m += (p.x[j] - xi) * gt;
-                        }
-                        if needs_l {
-                            l0 += (p.v[j] - p.v[i]) * gt;
-                        }
-                    }
-                }
-            }
-            (m, l0)
+        self.size_gradient_outputs(renorm || accumulate);
+        let pass = GradientPass::<D, K> {
+            p: &self.model.particles,
+            parts: &self.model.parts,
+            inv: &self.scratch.inv,
+            list: self.lists.cells.exact(),
+            slabs: &self.lists.slabs,
+            n,
+            renorm,
+            symmetric: form.base() == Iform::Symmetric,
+            fused,
+            _kernel: PhantomData,
         };
         if accumulate {
-            // half lists: each pair once, added to both, M into `corr` and L₀ into the stress rates' `ds`
-            // until the per-particle pass below turns them into Cᵢ and the rates (j sees xⱼᵢ = −xᵢⱼ,
-            // vⱼᵢ = −vᵢⱼ and its own gradient, ∇ⱼW = −xᵢⱼ W′(r, hⱼ)/r)
-            // (both sums for every pair: a branch per sum in this loop costs more than the sum)
-            let n_sums = |i: usize| renorm || needs_l_of(i);
-            let slab =
-                |s: usize,
-                 base: usize,
-                 (out_m, out_l, out_p): SlabOut<Tensor<D>, StressRate<D>, Rate<D>>| {
-                    let a = FluidArrays::of(p, inv);
-                    let mut buf = RowBuf::default();
-                    let mut dist = RowDistances::default();
-                    for i in self.lists.slabs[s]..self.lists.slabs[s + 1] {
-                        let (xi, vi) = (a.x[i], a.v[i]);
-                        // i's 1/h and gradient scale (the pair's mean h instead for the symmetric form)
-                        let (inv_hi, gi) = (a.inv_h[i], a.g[i]);
-                        let vol_i = a.mass[i] * a.inv_rho[i];
-                        let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
-                        let (mut p_sum, mut w_sum) = (0.0, 0.0);
-                        let mut cursor = list.start(i);
-                        while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
-                            let (_, rs, inv_rs) = dist.fill(row, a.x, &xi);
-                            for (&j, (&r, &inv_r)) in row.iter().zip(rs.iter().zip(inv_rs)) {
-                                let j = j as usize;
-                                if fused {
-                                    // the averaged pressure's sums, as [`Self::smoothed_pressure`] takes
-                                    // them (the same numbers, to the bit)
-                                    let w = K::w_of_inv_h(r, 2.0 / (a.h[i] + a.h[j]), D);
-                                    let own = (&mut p_sum, &mut w_sum);
-                                    let theirs = (n, base, &mut *out_p);
-                                    Self::pressure_pair(&a, (i, j), (vol_i, w), own, theirs);
-                                }
-                                let xij = xi - a.x[j];
-                                let vij = vi - a.v[j];
-                                let fi = if symmetric {
-                                    K::dw_dr_over_r(r, inv_r, 1.0 / (0.5 * (a.h[i] + a.h[j])), D)
-                                } else {
-                                    K::dw_dr_over_r_scaled(r, inv_r, inv_hi, gi)
-                                };
-                                let gt = (xij * fi).transpose() * (a.mass[j] * a.inv_rho[j]);
-                                m -= xij * gt;
-                                l0 -= vij * gt;
-                                if j < n && n_sums(j) {
-                                    let fj = if symmetric {
-                                        fi
-                                    } else {
-                                        K::dw_dr_over_r_scaled(r, inv_r, a.inv_h[j], a.g[j])
-                                    };
-                                    let gt_j = (xij * fj).transpose() * vol_i;
-                                    out_m[j - base] -= xij * gt_j;
-                                    out_l[j - base].ds -= vij * gt_j;
-                                }
-                            }
-                        }
-                        out_m[i - base] += m;
-                        out_l[i - base].ds += l0;
-                        if fused {
-                            out_p[i - base].drho += p_sum;
-                            out_p[i - base].de += w_sum;
-                        }
-                    }
-                };
             self.grad.corr[..n].fill(Tensor::<D>::zeros());
             for r in self.stress_rates[..n].iter_mut() {
                 r.ds = Tensor::<D>::zeros();
             }
             if fused {
-                Self::begin_pressure_sums(p, inv, &mut self.rates[..n]);
+                Self::begin_pressure_sums(pass.p, pass.inv, &mut self.rates[..n]);
             }
-            slab_waves(
-                &self.lists.slabs,
-                n,
-                self.threads.serial,
-                (&mut self.grad.corr, &mut self.stress_rates, &mut self.rates),
-                &slab,
+            let slab = |s: usize, base: usize, out: SlabOut<Tensor<D>, StressRate<D>, Rate<D>>| {
+                pass.half_slab(s, base, out)
+            };
+            let out = (
+                &mut self.grad.corr[..],
+                &mut self.stress_rates[..],
+                &mut self.rates[..],
             );
+            slab_waves(pass.slabs, n, self.threads.serial, out, &slab);
             if fused {
                 Self::end_pressure_sums(&mut self.rates[..n]);
             }
         }
         let rates = &self.rates;
-        // particle i's Cᵢ, Rᵢ, stress rates (the viscous stress for `*MAT_NULL` MU, moved to the particles
-        // below; L₀ of solids with the renormalised forms; zero otherwise: the solids' rates come after the
-        // pair loop) and whether its renormalisation fell back, from its sums
-        let eval = |i: usize,
-                    (m, l0): (Tensor<D>, Tensor<D>)|
-         -> (Tensor<D>, Tensor<D>, StressRate<D>, bool) {
-            let part = &parts[p.part[i]];
-            let material = &part.material;
-            let mu = material.viscosity();
-            let needs_l = needs_l_of(i);
-            let mut corr = Tensor::<D>::identity();
-            let mut fallback = false;
-            if renorm {
-                match crate::formulation::renormalisation(&m) {
-                    Some(c) => corr = c,
-                    None => fallback = true,
-                }
-            }
-            let mut s_out = Tensor::<D>::zeros();
-            if needs_l && material.is_solid() {
-                // L₀, for the stress rates after the pair loop
-                s_out = l0;
-            } else if needs_l {
-                let l = if renorm { l0 * corr.transpose() } else { l0 };
-                let d = (l + l.transpose()) * 0.5;
-                s_out = crate::solid::deviator(&d) * (2.0 * mu);
-            }
-            let eps = part.section.artificial_stress;
-            let art = if eps > 0.0 {
-                // with the neighbourhood's pressure: see [`Self::smoothed_pressure`]
-                let sigma =
-                    p.deviatoric_stress(i) - Tensor::<D>::identity() * Self::p_bar(rates, i);
-                crate::solid::artificial_stress(&sigma, p.rho[i], eps)
-            } else {
-                Tensor::<D>::zeros()
-            };
-            (
-                corr,
-                art,
-                StressRate {
-                    ds: s_out,
-                    ..StressRate::default()
-                },
-                fallback,
-            )
-        };
         // written in place, into the outputs the model has (the half lists' sums are read from them first)
         let write = |i: usize,
                      c: Option<&mut Tensor<D>>,
@@ -280,9 +125,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                      r: Option<&mut StressRate<D>>| {
             let summed = match (accumulate, c.as_deref(), r.as_deref()) {
                 (true, Some(&m), Some(r)) => (m, r.ds),
-                _ => sums(i),
+                _ => pass.sums(i),
             };
-            let (corr, art, rate, fallback) = eval(i, summed);
+            let (corr, art, rate, fallback) = pass.particle(i, summed, rates);
             if let Some(c) = c {
                 *c = corr;
             }
@@ -307,15 +152,51 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             ),
             &write,
         );
-        let p = &mut self.model.particles;
-        if self.needs.viscous {
-            for (i, rate) in self.stress_rates[..n].iter_mut().enumerate() {
-                let material = &parts[p.part[i]].material;
-                if !material.is_solid() && material.viscosity() > 0.0 {
-                    p.s.set(i, &std::mem::replace(&mut rate.ds, Tensor::<D>::zeros()));
-                }
+        self.move_viscous_stress();
+        self.reflect_gradients_to_ghosts();
+        self.grad.art_on.clear();
+        if self.needs.artificial {
+            room_for(&mut self.grad.art_on, self.model.particles.len());
+            self.grad.art_on.extend(self.grad.art.nonzero());
+        }
+    }
+
+    /// Clears the gradient pass's outputs and sizes them for every particle and ghost: C (identity) when
+    /// `corrections`, R with an artificial stress.
+    fn size_gradient_outputs(&mut self, corrections: bool) {
+        let total = self.model.particles.len();
+        self.grad.corr.clear();
+        if corrections {
+            room_for(&mut self.grad.corr, total);
+            self.grad.corr.resize(total, Tensor::<D>::identity());
+        }
+        self.grad.art.clear();
+        if self.needs.artificial {
+            self.grad.art.room_for(total);
+            self.grad.art.resize(total);
+        }
+    }
+
+    /// The viscous stress of `*MAT_NULL` MU, left in the stress rates by the pass, moved to the particles'
+    /// deviatoric stress.
+    fn move_viscous_stress(&mut self) {
+        if !self.needs.viscous {
+            return;
+        }
+        let (p, parts) = (&mut self.model.particles, &self.model.parts);
+        for (i, rate) in self.stress_rates[..self.n_real].iter_mut().enumerate() {
+            let material = &parts[p.part[i]].material;
+            if !material.is_solid() && material.viscosity() > 0.0 {
+                p.s.set(i, &std::mem::replace(&mut rate.ds, Tensor::<D>::zeros()));
             }
         }
+    }
+
+    /// Every ghost's C, R and viscous stress: its source's, reflected (R C Rᵀ with R the reflection that
+    /// made it).
+    fn reflect_gradients_to_ghosts(&mut self) {
+        let n = self.n_real;
+        let (p, parts) = (&mut self.model.particles, &self.model.parts);
         for (g, &src) in self.ghosts.of.iter().enumerate() {
             let r = self.ghosts.reflection[g];
             let k = n + g;
@@ -331,139 +212,197 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 p.s.set(k, &(r * p.s.get(src) * r.transpose()));
             }
         }
-        self.grad.art_on.clear();
-        if self.needs.artificial {
-            room_for(&mut self.grad.art_on, total);
-            self.grad.art_on.extend(self.grad.art.nonzero());
-        }
     }
+}
 
-    /// The pressure the artificial stress of particle i is computed with: the Shepard average over i and its
-    /// neighbours (ghosts included), p̄ᵢ = Σⱼ Vⱼ pⱼ Wᵢⱼ / Σⱼ Vⱼ Wᵢⱼ, with W at the pair's mean smoothing
-    /// length (so that a pair weighs the same both ways), kept until the pair loop in the rates (see
-    /// [`Self::p_bar`]).
-    ///
-    /// Monaghan's Rᵢ acts on the tensile principal stresses of σᵢ = −pᵢ I + Sᵢ. In a dense solid under
-    /// impact the particle pressures scatter about their mean (a 1 % scatter of the density is 1.4 GPa in
-    /// copper), so with pᵢ itself Rᵢ switches on and off from particle to particle in material that is in
-    /// compression, and the time-varying repulsion pumps energy into the lattice: the copper Taylor bar's
-    /// plastic work came out at 166 % of its kinetic energy. The averaged pressure keeps the remedy for
-    /// tension on the scale of the kernel, which is what the tensile instability is, and leaves the
-    /// particle-scale scatter alone (`validation/taylor_bar.md`).
-    pub(super) fn smoothed_pressure(&mut self) {
-        let n = self.n_real;
-        let p = &self.model.particles;
-        let (inv, list) = (&self.scratch.inv, self.lists.cells.exact());
-        let inv_rho = &inv.rho;
-        // the sums in the rates' `drho` (Σⱼ Vⱼ pⱼ Wᵢⱼ) and `de` (Σⱼ Vⱼ Wᵢⱼ), which hold nothing until the pair
-        // loop writes them: see [`Self::p_bar`]
-        let mut sums = std::mem::take(&mut self.rates);
-        Self::begin_pressure_sums(p, inv, &mut sums[..n]);
-        // W of each pair at the mean smoothing length, from r and 1/h̄ (the row's, see
-        // [`RowDistances::fill_mean_h`]: no division in the pair's own chain)
-        if self.lists.cells.is_half() {
-            // each pair once, added to both (a ghost's sums are not needed)
-            let slab = |s: usize, base: usize, (sums, _, _): SlabOut<Rate<D>, (), ()>| {
-                // (cut to one length: one bounds check on j for every array)
-                let q = FluidArrays::of(p, inv);
-                let mut buf = RowBuf::default();
-                let mut dist = RowDistances::default();
-                for i in self.lists.slabs[s]..self.lists.slabs[s + 1] {
-                    let vol_i = q.mass[i] * q.inv_rho[i];
-                    let (mut a, mut b) = (0.0, 0.0);
-                    let mut cursor = list.start(i);
-                    while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
-                        let (rs, inv_hs) = dist.fill_mean_h(row, (q.x, q.h), (&q.x[i], q.h[i]));
-                        for (&j, (&r, &inv_h)) in row.iter().zip(rs.iter().zip(inv_hs)) {
-                            let j = j as usize;
-                            let w = K::w_of_inv_h(r, inv_h, D);
-                            let theirs = (n, base, &mut *sums);
-                            Self::pressure_pair(&q, (i, j), (vol_i, w), (&mut a, &mut b), theirs);
-                        }
-                    }
-                    sums[i - base].drho += a;
-                    sums[i - base].de += b;
-                }
-            };
-            let (mut none_b, mut none_c) = (vec![(); n], vec![(); n]);
-            slab_waves(
-                &self.lists.slabs,
-                n,
-                self.threads.serial,
-                (&mut sums, &mut none_b, &mut none_c),
-                &slab,
-            );
-        } else {
-            sums[..n]
-                .par_iter_mut()
-                .with_min_len(task_len(self.threads.serial, 256))
-                .enumerate()
-                .for_each_init(Default::default, |(buf, dist), (i, r)| {
-                    let mut cursor = list.start(i);
-                    while let Some(row) = list.next_chunk(&mut cursor, buf) {
-                        let dist: &mut RowDistances = dist;
-                        let (rs, inv_hs) = dist.fill_mean_h(row, (&p.x, &p.h), (&p.x[i], p.h[i]));
-                        for (&j, (&rij, &inv_h)) in row.iter().zip(rs.iter().zip(inv_hs)) {
-                            let j = j as usize;
-                            let vw = p.mass[j] * inv_rho[j] * K::w_of_inv_h(rij, inv_h, D);
-                            r.drho += vw * p.p[j];
-                            r.de += vw;
-                        }
-                    }
-                });
-        }
-        Self::end_pressure_sums(&mut sums[..n]);
-        self.rates = sums;
-    }
+/// What the gradient pass reads, and its sums and per-particle results.
+struct GradientPass<'a, const D: usize, K: Kernel> {
+    p: &'a Particles<D>,
+    parts: &'a [Part],
+    inv: &'a Inverses,
+    list: Exact<'a>,
+    slabs: &'a [usize],
+    /// The real particles.
+    n: usize,
+    renorm: bool,
+    /// IFORM 2/3: the kernel gradient at the pair's mean smoothing length.
+    symmetric: bool,
+    /// Whether the half lists' sweep also sums the averaged pressure.
+    fused: bool,
+    _kernel: PhantomData<K>,
+}
 
-    /// Pair i, j's terms of the averaged pressure's sums over half lists, from i's volume `vol_i` and the
-    /// pair's W: Vⱼ pⱼ W and Vⱼ W into i's running sums `own`, and, when j is real (below `n`), Vᵢ pᵢ W and
-    /// Vᵢ W into j's `drho` and `de` in `sums`, which start at particle `base`. Both passes that take the
-    /// sums (their own sweep, or the gradient pass's) add them here, so they give the same numbers.
+impl<const D: usize, K: Kernel> GradientPass<'_, D, K> {
+    /// 1/h of the kernel gradient of pair i, j as i sees it.
     #[inline(always)]
-    pub(super) fn pressure_pair(
-        q: &FluidArrays<D>,
-        (i, j): (usize, usize),
-        (vol_i, w): (f64, f64),
-        (p_sum, w_sum): (&mut f64, &mut f64),
-        (n, base, sums): (usize, usize, &mut [Rate<D>]),
+    fn inv_h_of(&self, i: usize, j: usize) -> f64 {
+        if self.symmetric {
+            1.0 / (0.5 * (self.p.h[i] + self.p.h[j]))
+        } else {
+            self.inv.h[i]
+        }
+    }
+
+    /// Whether particle i sums the plain velocity gradient L₀ = Σ V (vⱼ − vᵢ) ⊗ ∇W here: viscous fluids
+    /// (their forces need it now) and solids with the renormalised forms (along with M; the renormalised
+    /// gradient is L = L₀ Cᵀ). With the plain forms the pair loop sums the solids' L₀ itself: their forces
+    /// need only the stress they have.
+    #[inline(always)]
+    fn needs_l(&self, i: usize) -> bool {
+        let material = &self.parts[self.p.part[i]].material;
+        if material.is_solid() {
+            self.renorm
+        } else {
+            material.viscosity() > 0.0
+        }
+    }
+
+    /// Mᵢ = Σ V (xⱼ − xᵢ) ⊗ ∇W and L₀ of particle i over its full list (zero where not needed).
+    fn sums(&self, i: usize) -> (Tensor<D>, Tensor<D>) {
+        let (p, list) = (self.p, self.list);
+        let inv_rho = &self.inv.rho;
+        let mut m = Tensor::<D>::zeros();
+        let mut l0 = Tensor::<D>::zeros();
+        let needs_l = self.needs_l(i);
+        if self.renorm || needs_l {
+            let xi = p.x[i];
+            let mut buf = RowBuf::default();
+            let mut cursor = list.start(i);
+            while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
+                for &j in row {
+                    let j = j as usize;
+                    let xij = xi - p.x[j];
+                    let (r, inv_r) = distance(xij.norm_squared());
+                    let grad = xij * K::dw_dr_over_r(r, inv_r, self.inv_h_of(i, j), D);
+                    let gt = grad.transpose() * (p.mass[j] * inv_rho[j]);
+                    if self.renorm {
+                        m += (p.x[j] - xi) * gt;
+                    }
+                    if needs_l {
+                        l0 += (p.v[j] - p.v[i]) * gt;
+                    }
+                }
+            }
+        }
+        (m, l0)
+    }
+
+    /// The half lists' sums of slab `s` (first particle `base`): each pair once, added to both, M into
+    /// `out_m` and L₀ into the stress rates' `ds` until [`Self::particle`] turns them into Cᵢ and the rates
+    /// (j sees xⱼᵢ = −xᵢⱼ, vⱼᵢ = −vᵢⱼ and its own gradient, ∇ⱼW = −xᵢⱼ W′(r, hⱼ)/r), and with `fused` the
+    /// averaged pressure's sums into `out_p`. (Both sums for every pair: a branch per sum in this loop costs
+    /// more than the sum.)
+    fn half_slab(
+        &self,
+        s: usize,
+        base: usize,
+        (out_m, out_l, out_p): SlabOut<Tensor<D>, StressRate<D>, Rate<D>>,
     ) {
-        let vw = q.mass[j] * q.inv_rho[j] * w;
-        *p_sum += vw * q.p[j];
-        *w_sum += vw;
-        if j < n {
-            let sj = &mut sums[j - base];
-            sj.drho += vol_i * w * q.p[i];
-            sj.de += vol_i * w;
+        let (list, n, symmetric, fused) = (self.list, self.n, self.symmetric, self.fused);
+        let a = FluidArrays::of(self.p, self.inv);
+        let mut buf = RowBuf::default();
+        let mut dist = RowDistances::default();
+        for i in self.slabs[s]..self.slabs[s + 1] {
+            let (xi, vi) = (a.x[i], a.v[i]);
+            // i's 1/h and gradient scale (the pair's mean h instead for the symmetric form)
+            let (inv_hi, gi) = (a.inv_h[i], a.g[i]);
+            let vol_i = a.mass[i] * a.inv_rho[i];
+            let (mut m, mut l0) = (Tensor::<D>::zeros(), Tensor::<D>::zeros());
+            let (mut p_sum, mut w_sum) = (0.0, 0.0);
+            let mut cursor = list.start(i);
+            while let Some(row) = list.next_chunk(&mut cursor, &mut buf) {
+                let (_, rs, inv_rs) = dist.fill(row, a.x, &xi);
+                for (&j, (&r, &inv_r)) in row.iter().zip(rs.iter().zip(inv_rs)) {
+                    let j = j as usize;
+                    if fused {
+                        // the averaged pressure's sums, as [`Simulation::smoothed_pressure`] takes them
+                        // (the same numbers, to the bit)
+                        let w = K::w_of_inv_h(r, 2.0 / (a.h[i] + a.h[j]), D);
+                        let own = (&mut p_sum, &mut w_sum);
+                        let theirs = (n, base, &mut *out_p);
+                        Simulation::<D, K>::pressure_pair(&a, (i, j), (vol_i, w), own, theirs);
+                    }
+                    let xij = xi - a.x[j];
+                    let vij = vi - a.v[j];
+                    let fi = if symmetric {
+                        K::dw_dr_over_r(r, inv_r, 1.0 / (0.5 * (a.h[i] + a.h[j])), D)
+                    } else {
+                        K::dw_dr_over_r_scaled(r, inv_r, inv_hi, gi)
+                    };
+                    let gt = (xij * fi).transpose() * (a.mass[j] * a.inv_rho[j]);
+                    m -= xij * gt;
+                    l0 -= vij * gt;
+                    if j < n && (self.renorm || self.needs_l(j)) {
+                        let fj = if symmetric {
+                            fi
+                        } else {
+                            K::dw_dr_over_r_scaled(r, inv_r, a.inv_h[j], a.g[j])
+                        };
+                        let gt_j = (xij * fj).transpose() * vol_i;
+                        out_m[j - base] -= xij * gt_j;
+                        out_l[j - base].ds -= vij * gt_j;
+                    }
+                }
+            }
+            out_m[i - base] += m;
+            out_l[i - base].ds += l0;
+            if fused {
+                out_p[i - base].drho += p_sum;
+                out_p[i - base].de += w_sum;
+            }
         }
     }
 
-    /// The averaged pressure's sums of [`Self::smoothed_pressure`] started with each particle's own weight:
-    /// `drho` = Vᵢ pᵢ W(0, hᵢ) and `de` = Vᵢ W(0, hᵢ) for the real particles `sums` holds.
-    pub(super) fn begin_pressure_sums(
-        p: &crate::particles::Particles<D>,
-        inv: &Inverses,
-        sums: &mut [Rate<D>],
-    ) {
-        for (i, r) in sums.iter_mut().enumerate() {
-            let own = p.mass[i] * inv.rho[i] * K::w(0.0, p.h[i], D);
-            r.drho = own * p.p[i];
-            r.de = own;
+    /// Particle i's Cᵢ, Rᵢ, stress rates (the viscous stress for `*MAT_NULL` MU, moved to the particles
+    /// later; L₀ of solids with the renormalised forms; zero otherwise: the solids' rates come after the
+    /// pair loop) and whether its renormalisation fell back, from its sums M and L₀ (`rates` hold the
+    /// averaged pressure).
+    #[inline(always)]
+    fn particle(
+        &self,
+        i: usize,
+        (m, l0): (Tensor<D>, Tensor<D>),
+        rates: &[Rate<D>],
+    ) -> (Tensor<D>, Tensor<D>, StressRate<D>, bool) {
+        let p = self.p;
+        let part = &self.parts[p.part[i]];
+        let material = &part.material;
+        let mu = material.viscosity();
+        let needs_l = self.needs_l(i);
+        let mut corr = Tensor::<D>::identity();
+        let mut fallback = false;
+        if self.renorm {
+            match crate::formulation::renormalisation(&m) {
+                Some(c) => corr = c,
+                None => fallback = true,
+            }
         }
-    }
-
-    /// p̄ᵢ = Σⱼ Vⱼ pⱼ Wᵢⱼ / Σⱼ Vⱼ Wᵢⱼ from the finished sums, into `drho` (the weight includes i's own, which
-    /// is positive).
-    pub(super) fn end_pressure_sums(sums: &mut [Rate<D>]) {
-        for r in sums.iter_mut() {
-            r.drho /= r.de;
+        let mut s_out = Tensor::<D>::zeros();
+        if needs_l && material.is_solid() {
+            // L₀, for the stress rates after the pair loop
+            s_out = l0;
+        } else if needs_l {
+            let l = if self.renorm {
+                l0 * corr.transpose()
+            } else {
+                l0
+            };
+            let d = (l + l.transpose()) * 0.5;
+            s_out = crate::solid::deviator(&d) * (2.0 * mu);
         }
-    }
-
-    /// p̄ᵢ of [`Self::smoothed_pressure`], between it and the pair loop (which overwrites the rates it is
-    /// kept in).
-    #[inline]
-    pub(super) fn p_bar(rates: &[Rate<D>], i: usize) -> f64 {
-        rates[i].drho
+        let eps = part.section.artificial_stress;
+        let art = if eps > 0.0 {
+            // with the neighbourhood's pressure: see [`Simulation::smoothed_pressure`]
+            let p_bar = Simulation::<D, K>::p_bar(rates, i);
+            let sigma = p.deviatoric_stress(i) - Tensor::<D>::identity() * p_bar;
+            crate::solid::artificial_stress(&sigma, p.rho[i], eps)
+        } else {
+            Tensor::<D>::zeros()
+        };
+        let rate = StressRate {
+            ds: s_out,
+            ..StressRate::default()
+        };
+        (corr, art, rate, fallback)
     }
 }

@@ -40,6 +40,7 @@
 //! `pair_arrays.rs`, with the terms they share in `pair_terms.rs`, and `exec.rs` the threads' chunks and
 //! slabs.
 
+mod averaged_pressure;
 mod corrector;
 mod evaluate;
 mod fluid_pairs;
