@@ -6,7 +6,7 @@ use std::marker::PhantomData;
 use rayon::prelude::*;
 
 use super::pair_arrays::{distance, FluidArrays, FluidSide, Inverses, RowDistances};
-use super::pair_terms::fluid_pair;
+use super::pair_terms::{continuity_term, fluid_pair};
 use super::rates::Rate;
 use super::Simulation;
 use crate::exec::slab_waves;
@@ -132,10 +132,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                         scale = sp * t.mj;
                         de -= t.mj * t.qi * t.fi * t.vr;
                     }
-                    drho += match form {
-                        Iform::Fluid => rhoi * t.mj * t.inv_rhoj * (t.fi * t.vr),
-                        _ => t.mj * (t.fi * t.vr),
-                    };
+                    drho += continuity_term(form, rhoi, t.mj, t.inv_rhoj, t.fi * t.vr);
                     div_v -= t.mj * t.inv_rhoj * (t.fi * t.vr);
                     scale -= visc_term * t.mj;
                     de += 0.5 * t.mj * visc_term * t.vr;
@@ -147,10 +144,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                         let scale_j = sp * mi - visc_term * mi;
                         rj.a -= t.xij * scale_j;
                         rj.de += 0.5 * mi * visc_term * t.vr - mi * t.qj * t.fj * t.vr;
-                        rj.drho += match form {
-                            Iform::Fluid => p.rho[j] * mi * inv_rhoi * (t.fj * t.vr),
-                            _ => mi * (t.fj * t.vr),
-                        };
+                        rj.drho += continuity_term(form, p.rho[j], mi, inv_rhoi, t.fj * t.vr);
                         rj.div_v -= mi * inv_rhoi * (t.fj * t.vr);
                         rj.mu_max = larger(rj.mu_max, mu);
                         counts[j - base] += 1;
@@ -215,10 +209,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                             de -= t.mj * t.qi * t.fi * t.vr;
                         }
                         let vg = t.fi * t.vr;
-                        drho += match form {
-                            Iform::Fluid => rhoi * t.mj * t.inv_rhoj * vg,
-                            _ => t.mj * vg,
-                        };
+                        drho += continuity_term(form, rhoi, t.mj, t.inv_rhoj, vg);
                         div_v -= t.mj * t.inv_rhoj * vg;
                         if t.vr < 0.0 {
                             let (pi, mu) = visc.pi(

@@ -6,7 +6,9 @@ use std::marker::PhantomData;
 use rayon::prelude::*;
 
 use super::pair_arrays::{FluidArrays, RowDistances};
-use super::pair_terms::gradient_factors;
+use super::pair_terms::{
+    artificial_stress_weight, continuity_term, energy_term, gradient_factors, stress_terms,
+};
 use super::rates::{Rate, StressRate};
 use super::Simulation;
 use crate::exec::task_len;
@@ -203,16 +205,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         } else {
             (ti * -me.p, tj * -p.p[j])
         };
-        let (phi_i, phi_j) = match self.form {
-            Iform::Fluid => {
-                let f = me.inv_rho * inv_rhoj;
-                (st_i * f, st_j * f)
-            }
-            _ => (
-                st_i * (me.inv_rho * me.inv_rho),
-                st_j * (inv_rhoj * inv_rhoj),
-            ),
-        };
+        let (phi_i, phi_j) = stress_terms(self.form, (st_i, st_j), (me.inv_rho, inv_rhoj));
         // a ghost is one-sided, with the rigid wall's rule
         let pulls_to_wall = self.walls
             && j >= self.n
@@ -230,8 +223,8 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         };
         if !pulls_to_wall {
             t.force = phi_i + phi_j;
-            t.wi = -vij.dot(&phi_i);
-            t.wj = -vij.dot(&phi_j);
+            t.wi = energy_term(&vij, &phi_i);
+            t.wj = energy_term(&vij, &phi_j);
         }
         let g_bar = (gi + gj) * 0.5;
         if self.artificial && (me.art_on || self.art_on[j]) {
@@ -244,11 +237,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
                     Some(n) => n,
                     None => 0.5 * (me.art_n + self.parts[self.part[j]].section.artificial_stress_n),
                 };
-                let fnn = if nn == 4.0 {
-                    (f * f) * (f * f)
-                } else {
-                    f.powf(nn)
-                };
+                let fnn = artificial_stress_weight(f, nn);
                 let phi = rsum * g_bar * fnn;
                 t.force += phi;
                 let w = 0.5 * vij.dot(&phi);
@@ -290,10 +279,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         }
         sum.a += t.force * mj;
         sum.de += mj * t.wi;
-        sum.drho += match self.form {
-            Iform::Fluid => me.rho * mj * inv_rhoj * t.vg_i,
-            _ => mj * t.vg_i,
-        };
+        sum.drho += continuity_term(self.form, me.rho, mj, inv_rhoj, t.vg_i);
         sum.div_v -= mj * inv_rhoj * t.vg_i;
         sum.mu_max = larger(sum.mu_max, t.mu);
     }
@@ -417,10 +403,8 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
                         let rj = &mut rates[j - base];
                         rj.a -= t.force * me.mass;
                         rj.de += me.mass * t.wj;
-                        rj.drho += match self.form {
-                            Iform::Fluid => p.rho[j] * me.mass * me.inv_rho * t.vg_j,
-                            _ => me.mass * t.vg_j,
-                        };
+                        rj.drho +=
+                            continuity_term(self.form, p.rho[j], me.mass, me.inv_rho, t.vg_j);
                         rj.div_v -= me.mass * me.inv_rho * t.vg_j;
                         rj.mu_max = larger(rj.mu_max, t.mu);
                         counts[j - base] += 1;
