@@ -2,7 +2,10 @@
 //!
 //! This facade re-exports the three libraries of the workspace: [`core`] (the solver), [`prepost`]
 //! (particle generation, LS-DYNA keyword files, the JSON case) and [`post`] (VTK/ParaView output,
-//! histories, summaries). The `sph` command-line program is built on them.
+//! histories, summaries). The `sph` command-line program is built on them, and on [`driver`], the run
+//! driver it shares with the tests and examples.
+
+pub mod driver;
 
 pub use sph_core as core;
 pub use sph_post as post;

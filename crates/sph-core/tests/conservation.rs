@@ -78,10 +78,7 @@ fn blocks_of(iform: Iform, solid: bool) -> Model<2> {
 fn run(iform: Iform, steps: usize) -> (f64, f64) {
     let mut sim = Simulation::<2>::new(blocks(iform)).expect("valid model");
     let d0 = sim.diagnostics();
-    let scale: f64 = {
-        let p = &sim.model().particles;
-        (0..p.len()).map(|i| p.mass[i] * p.v[i].norm()).sum()
-    };
+    let scale = sim.momentum_scale();
     let mut worst_p: f64 = 0.0;
     let mut d = d0;
     for _ in 0..steps {

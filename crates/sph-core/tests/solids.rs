@@ -135,12 +135,7 @@ fn colliding_elastic_blocks_conserve_momentum() {
             .collect();
         let mut sim = Simulation::<2>::new(model(p, parts, iform)).expect("valid model");
         let d0 = sim.diagnostics();
-        let scale: f64 = {
-            let p = sim.particles();
-            (0..sim.n_particles())
-                .map(|i| p.mass[i] * p.v[i].norm())
-                .sum()
-        };
+        let scale = sim.momentum_scale();
         let mut worst: f64 = 0.0;
         let mut d = d0;
         for _ in 0..300 {

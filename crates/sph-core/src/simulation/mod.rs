@@ -512,6 +512,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.times
     }
 
+    /// Σᵢ mᵢ |vᵢ| over the real particles: the scale against which a change of the total momentum is
+    /// judged (it is zero only when everything is at rest).
+    pub fn momentum_scale(&self) -> f64 {
+        let p = &self.model.particles;
+        (0..self.n_real).map(|i| p.mass[i] * p.v[i].norm()).sum()
+    }
+
     /// Diagnostics of the current state.
     pub fn diagnostics(&self) -> Diagnostics {
         Diagnostics::compute(

@@ -1,0 +1,115 @@
+//! The particle frames of a run: `particles_NNNNN.vtu` listed in `particles.pvd`, and with the `hdf5`
+//! feature `particles.h5` (a frame and the full state at every output); the history goes out with each.
+
+use std::path::Path;
+
+use sph_core::Simulation;
+use sph_post::{Encoding, Frame, History, PostError};
+use sph_prepost::case::schema::Case;
+
+/// What a run writes at each output time.
+pub(super) struct Frames<'a> {
+    dir: &'a Path,
+    #[cfg_attr(not(feature = "hdf5"), allow(dead_code))]
+    case_json: &'a str,
+    vtu: bool,
+    #[cfg(feature = "hdf5")]
+    h5: Option<sph_post::h5part::H5PartWriter>,
+    fields: Vec<&'a str>,
+    ghosts: bool,
+    encoding: Encoding,
+    count: usize,
+    pvd: Vec<(f64, String)>,
+    /// The history rows recorded so far.
+    pub(super) history: History,
+}
+
+impl<'a> Frames<'a> {
+    /// The frames `case` asks for, into `dir` (an HDF5 file is created now).
+    pub(super) fn create(
+        dir: &'a Path,
+        case: &'a Case,
+        case_json: &'a str,
+    ) -> Result<Self, PostError> {
+        let formats = &case.output.formats;
+        let fields: Vec<&str> = case
+            .output
+            .fields
+            .as_ref()
+            .map(|f| f.iter().map(|s| s.as_str()).collect())
+            .unwrap_or_else(|| sph_post::ALL_FIELDS.to_vec());
+        Ok(Self {
+            dir,
+            case_json,
+            vtu: formats.iter().any(|f| f == "vtu"),
+            #[cfg(feature = "hdf5")]
+            h5: if formats.iter().any(|f| f == "h5") {
+                let compression = (case.output.h5_compression != "none").then_some(1);
+                let mut w = sph_post::h5part::H5PartWriter::create_with(
+                    &dir.join("particles.h5"),
+                    compression,
+                )?;
+                w.set_case(case_json)?;
+                Some(w)
+            } else {
+                None
+            },
+            fields,
+            ghosts: case.output.ghosts,
+            encoding: if case.output.compression == "none" {
+                Encoding::Raw
+            } else {
+                Encoding::default()
+            },
+            count: 0,
+            pvd: Vec::new(),
+            history: History::default(),
+        })
+    }
+
+    /// Writes the current state of `sim` as the next frame, and the history so far.
+    pub(super) fn write<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), PostError> {
+        // real particles in id order (the solver sorts them by cell), then the ghosts if asked for
+        let n_real = sim.n_particles();
+        let ids = &sim.particles().id;
+        let mut indices: Vec<usize> = (0..n_real).collect();
+        indices.sort_by_key(|&i| ids[i]);
+        if self.ghosts {
+            indices.extend(n_real..n_real + sim.n_ghosts());
+        }
+        let frame = Frame::from_particles(
+            sim.model(),
+            sim.particles(),
+            &indices,
+            n_real,
+            sim.time(),
+            sim.step_count(),
+            &self.fields,
+        );
+        #[cfg(feature = "hdf5")]
+        if let Some(h5) = self.h5.as_mut() {
+            h5.write(&frame)?;
+            h5.write_state(&super::saved_state(sim, self.case_json))?;
+        }
+        let name = format!("particles_{:05}.vtu", self.count);
+        self.count += 1;
+        if self.vtu {
+            sph_post::write_vtu(&self.dir.join(&name), &frame, self.encoding)?;
+            self.pvd.push((sim.time(), name));
+            sph_post::pvd::write_pvd(&self.dir.join("particles.pvd"), &self.pvd)?;
+        }
+        self.history.write(&self.dir.join("history.csv"))
+    }
+
+    /// Closes the files that stay open during the run; returns the names of every particle file written.
+    pub(super) fn finish(self) -> Result<Vec<String>, PostError> {
+        #[allow(unused_mut)]
+        let mut outputs: Vec<String> = self.pvd.iter().map(|(_, f)| f.clone()).collect();
+        #[cfg(feature = "hdf5")]
+        if let Some(h5) = self.h5 {
+            h5.finish()?;
+            outputs.push("particles.h5".into());
+        }
+        Ok(outputs)
+    }
+}

@@ -1,0 +1,237 @@
+//! The run driver: what `sph run` does between a built simulation and its finished output folder, as a
+//! library that the binary, tests and examples share. A [`RunPlan`] holds the case and the folder; its
+//! [`RunPlan::run`] steps the simulation to the end time, writing the frames, the history and checkpoints
+//! on their schedules, then the last frame, the history plot and `summary.json`. The caller keeps what is
+//! the terminal's: parsing the command line, the signals and the progress bar, through an [`Observer`].
+
+mod checkpoints;
+mod frames;
+mod schedule;
+mod summary;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use sph_core::Simulation;
+use sph_post::state_file::SavedState;
+use sph_post::summary::fnv1a_hex;
+use sph_post::{PostError, Summary};
+use sph_prepost::case::schema::Case;
+
+use checkpoints::Checkpoints;
+use frames::Frames;
+use schedule::Schedule;
+use summary::{EnergyScale, SummaryInput};
+
+/// Why a run stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum DriverError {
+    /// Writing the output failed.
+    #[error(transparent)]
+    Output(#[from] PostError),
+    /// The case could not be serialised.
+    #[error("{path}: {source}")]
+    Json {
+        /// The file being written.
+        path: PathBuf,
+        /// What serde_json said.
+        source: serde_json::Error,
+    },
+}
+
+/// What the caller sees of a run while it goes on.
+pub trait Observer {
+    /// A signal that asks the run to stop after the current step (its number, e.g. SIGINT), or 0.
+    fn stop_requested(&self) -> usize {
+        0
+    }
+
+    /// Called after every step.
+    fn progress<const D: usize>(&mut self, _sim: &Simulation<D>, _end_time: f64) {}
+}
+
+/// An observer that sees nothing: the run goes to its end.
+pub struct Quiet;
+
+impl Observer for Quiet {}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Ending {
+    /// At the end time (or cycle).
+    Completed,
+    /// A step failed (the message); the last good state was written.
+    Failed(String),
+    /// The observer asked it to stop (the signal's number).
+    Interrupted(usize),
+}
+
+/// What a finished run gives its caller.
+#[derive(Debug)]
+pub struct Outcome {
+    /// How it ended.
+    pub ending: Ending,
+    /// The summary written to `summary.json`.
+    pub summary: Summary,
+    /// The last checkpoint written (its path), if any.
+    pub last_checkpoint: Option<PathBuf>,
+}
+
+/// A run of a case into a folder.
+pub struct RunPlan<'a> {
+    /// The case as it runs (with the time-step floor in effect).
+    pub case: Case,
+    /// The folder the output goes to; it must exist.
+    pub dir: &'a Path,
+    /// Warnings from building the model, carried into the summary.
+    pub warnings: Vec<String>,
+    /// A name for the signal numbers the observer gives (for the summary).
+    pub signal_name: fn(usize) -> String,
+}
+
+/// The saved form of the simulation's state, with the case it runs.
+pub fn saved_state<const D: usize>(sim: &Simulation<D>, case_json: &str) -> SavedState {
+    let st = sim.state();
+    SavedState {
+        dimension: D,
+        time: st.time,
+        step: st.step,
+        dt: st.dt,
+        case: case_json.to_string(),
+        columns: st.columns(),
+    }
+}
+
+impl RunPlan<'_> {
+    /// The plan of `case` for `sim` into `dir`: the case records the time-step floor the simulation runs
+    /// with (DTMIN × the first step of a fresh run), so that a restart from it stops where this run would.
+    pub fn new<'d, const D: usize>(case: &Case, sim: &Simulation<D>, dir: &'d Path) -> RunPlan<'d> {
+        let mut case = case.clone();
+        case.control.dt_min = sim.model().control.dt_min;
+        RunPlan {
+            case,
+            dir,
+            warnings: Vec::new(),
+            signal_name: |sig| format!("signal {sig}"),
+        }
+    }
+
+    /// Runs `sim` to the case's end: the resolved case first, the first frame, then the steps with their
+    /// outputs, and at the end the last frame, the history (CSV and plot) and the summary. A failed step
+    /// or a stop the observer asks for ends the loop early; the output is complete either way.
+    pub fn run<const D: usize>(
+        self,
+        sim: &mut Simulation<D>,
+        observer: &mut impl Observer,
+    ) -> Result<Outcome, DriverError> {
+        let (case, dir) = (&self.case, self.dir);
+        write_json(&dir.join("resolved_case.json"), case)?;
+        let case_json = serde_json::to_string(case).unwrap_or_default();
+        let mut frames = Frames::create(dir, case, &case_json)?;
+        let d0 = sim.diagnostics();
+        let mut momentum_scale = sim.momentum_scale();
+        let mut energy = EnergyScale::of(&d0);
+        frames.history.record(d0);
+        frames.write(sim)?;
+        let end_time = case.control.end_time;
+        let end_cycle = case.control.end_cycle;
+        let mut schedule = Schedule::new(case, sim.time());
+        let mut checkpoints = Checkpoints::of(&case.output);
+        let started = Instant::now();
+        let mut last = d0;
+        let mut ending = Ending::Completed;
+        while sim.time() < end_time * (1.0 - 1e-12)
+            && (end_cycle == 0 || sim.step_count() < end_cycle)
+        {
+            let signal = observer.stop_requested();
+            if signal != 0 {
+                ending = Ending::Interrupted(signal);
+                break;
+            }
+            sim.limit_dt(end_time - sim.time());
+            match sim.step() {
+                Ok(d) => {
+                    energy.see(&d);
+                    last = d;
+                }
+                Err(e) => {
+                    ending = Ending::Failed(e.to_string());
+                    break;
+                }
+            }
+            let t = sim.time();
+            if schedule.history_due(t) {
+                frames.history.record(last);
+            }
+            if schedule.output_due(t, end_time) {
+                frames.write(sim)?;
+            }
+            if checkpoints.due(sim.step_count()) {
+                checkpoints.write(dir, sim, &case_json)?;
+            }
+            observer.progress(sim, end_time);
+        }
+        let wall = started.elapsed().as_secs_f64();
+        momentum_scale = momentum_scale.max(sim.momentum_scale());
+        if frames.history.rows.last().map(|r| r.step) != Some(last.step) {
+            frames.history.record(last);
+        }
+        // the final (or last good) state; a checkpoint of it if checkpoints are on or the run did not finish
+        frames.write(sim)?;
+        if ending != Ending::Completed || checkpoints.enabled() {
+            checkpoints.write(dir, sim, &case_json)?;
+        }
+        let history = frames.history.clone();
+        let mut outputs = frames.finish()?;
+        outputs.extend(checkpoints.written.iter().cloned());
+        history.write(&dir.join("history.csv"))?;
+        sph_post::plot::write_history_png(&dir.join("history.png"), &history, &case.title)?;
+        let mut warnings = self.warnings;
+        if sim.renormalisation_fallbacks() > 0 {
+            let w = format!(
+                "IFORM {}: {} of {} particles had a near-singular renormalisation matrix in the last step and used the plain kernel gradient",
+                case.control.iform,
+                sim.renormalisation_fallbacks(),
+                sim.n_particles()
+            );
+            log::warn!("{w}");
+            warnings.push(w);
+        }
+        let (error, interrupted) = match &ending {
+            Ending::Completed => (None, None),
+            Ending::Failed(e) => (Some(e.clone()), None),
+            Ending::Interrupted(sig) => (None, Some((self.signal_name)(*sig))),
+        };
+        let summary = summary::make(SummaryInput {
+            title: &case.title,
+            d0: &d0,
+            last: &last,
+            momentum_scale,
+            energy_scale: energy.scale(),
+            steps: sim.step_count(),
+            wall,
+            particles: sim.n_particles(),
+            warnings,
+            outputs,
+            phases: summary::phases(sim),
+            case_hash: fnv1a_hex(case_json.as_bytes()),
+            error,
+            interrupted,
+        });
+        summary.write(&dir.join("summary.json"))?;
+        Ok(Outcome {
+            ending,
+            summary,
+            last_checkpoint: checkpoints.written.last().map(|n| dir.join(n)),
+        })
+    }
+}
+
+fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), DriverError> {
+    let text = serde_json::to_string_pretty(value).map_err(|source| DriverError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    sph_post::atomic::write_bytes(path, format!("{text}\n").as_bytes())?;
+    Ok(())
+}
