@@ -18,17 +18,12 @@
 //!   mesh: a bar of 32.4 mm length and 3.2 mm radius at 227 m/s, `*MAT_PLASTIC_KINEMATIC` with RO = 8930
 //!   kg/m³, E = 117 GPa, PR = 0.35, SIGY = 400 MPa, ETAN = 100 MPa, isotropic hardening, to 80 µs.
 //!
-//! The mesh and what it checks: `tests/common/axisym_fe.rs`.
-
-#[allow(dead_code)]
-#[path = "../tests/common/taylor.rs"]
-mod measure;
-
-#[path = "../tests/common/axisym_fe.rs"]
-mod fe;
+//! The mesh and what it checks: `crates/sph-reference/src/axisym_fe.rs`.
 
 use anyhow::{anyhow, bail, Context, Result};
 use sph::prepost::case::load_case;
+use sph_reference::axisym_fe as fe;
+use sph_reference::taylor as measure;
 
 fn main() -> std::process::ExitCode {
     match run() {

@@ -10,13 +10,11 @@
 //! data, if present), and where the impact's kinetic energy went: the internal energy, and the plastic work
 //! that the temperature rise counts (Σ m CP (T − TR)), in all and by 0.5 mm slice from the impact face.
 
-#[path = "../tests/common/taylor.rs"]
-mod measure;
-
 use anyhow::{anyhow, bail, Context, Result};
 use sph::core::{Material, Simulation};
 use sph::prepost::case::schema::GeometrySpec;
 use sph::prepost::case::{build_model, load_case};
+use sph_reference::taylor as measure;
 
 fn main() -> std::process::ExitCode {
     match study() {

@@ -7,11 +7,9 @@
 //! 1.022 instead of 1 (asserted in the kernel's tests), so every pressure force is 2 % too large at every
 //! resolution. The IFORM 5 numbers are printed next to IFORM 6 for the validation report.
 
-mod common;
-
-use common::riemann::{Riemann, State};
 use sph::core::Simulation;
 use sph::prepost::case::{build_model, load_case};
+use sph_reference::riemann::{Riemann, State};
 
 struct Result {
     l1: f64,

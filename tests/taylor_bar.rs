@@ -9,18 +9,12 @@
 //! The regular-lattice question of the seed: the LS-PrePost mesh bar of `examples/taylor_bar_mesh.json`
 //! (one particle per hexahedron, irregular) against the same bar from a generated lattice.
 
-#[path = "common/taylor.rs"]
-mod measure;
-
-// the example prints fields this test does not read
-#[allow(dead_code)]
-#[path = "common/axisym_fe.rs"]
-mod fe;
-
 use sph::core::Simulation;
 use sph::prepost::case::schema::{AxisSpec, GeometrySpec, RevolveSpec};
 use sph::prepost::case::{build_model, checked_case, load_case, LoadedCase};
 use sph::prepost::keyword::{deck_to_case, NoteKind};
+use sph_reference::axisym_fe as fe;
+use sph_reference::taylor as measure;
 
 fn example(name: &str) -> LoadedCase {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

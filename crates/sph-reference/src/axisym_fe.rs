@@ -14,7 +14,7 @@
 //! internal and hourglass energy account for the impact's kinetic energy less what the nodes that stop on
 //! the wall take with them.
 
-use sph::core::{Material, Tensor};
+use sph_core::{Material, Tensor};
 
 /// A bar: radius, length, impact speed (toward the wall) and material.
 pub struct Bar {
@@ -32,7 +32,7 @@ pub fn bilinear() -> Bar {
         radius: 3.2e-3,
         length: 32.4e-3,
         speed: 227.0,
-        material: Material::PlasticKinematic(sph::core::PlasticKinematic {
+        material: Material::PlasticKinematic(sph_core::PlasticKinematic {
             rho0: 8930.0,
             e: 117e9,
             pr: 0.35,
@@ -48,16 +48,16 @@ pub fn bilinear() -> Bar {
 
 /// The bar of a case whose first part is a revolved profile (as `examples/taylor_bar_copper.json`): its
 /// radius and length, the speed of its initial velocity and its material.
-pub fn from_case(loaded: &sph::prepost::case::LoadedCase) -> Result<Bar, String> {
+pub fn from_case(loaded: &sph_prepost::case::LoadedCase) -> Result<Bar, String> {
     let part = &loaded.case.parts[0];
-    let sph::prepost::case::schema::GeometrySpec::Revolve(revolve) = &part.geometry else {
+    let sph_prepost::case::schema::GeometrySpec::Revolve(revolve) = &part.geometry else {
         return Err("the bar is expected as a revolved profile".into());
     };
     let profile = revolve
         .profile
         .as_ref()
         .ok_or("the bar is expected with an inline profile")?;
-    let built = sph::prepost::case::build_model::<3>(loaded).map_err(|e| e.to_string())?;
+    let built = sph_prepost::case::build_model::<3>(loaded).map_err(|e| e.to_string())?;
     Ok(Bar {
         radius: profile.iter().map(|p| p[0]).fold(0.0, f64::max),
         length: profile.iter().map(|p| p[1]).fold(0.0, f64::max),
@@ -360,11 +360,11 @@ pub fn run(bar: &Bar, o: &Options) -> Result<Outcome, String> {
             };
             let s_old = mesh.s[k];
             let trial = s_old
-                + (sph::core::solid::deviator(&d) * (2.0 * shear)
-                    + sph::core::solid::jaumann(&s_old, &w))
+                + (sph_core::solid::deviator(&d) * (2.0 * shear)
+                    + sph_core::solid::jaumann(&s_old, &w))
                     * dt;
-            let alpha_trial = mesh.alpha[k] + sph::core::solid::jaumann(&mesh.alpha[k], &w) * dt;
-            let rate = sph::core::solid::effective_strain_rate(&d);
+            let alpha_trial = mesh.alpha[k] + sph_core::solid::jaumann(&mesh.alpha[k], &w) * dt;
+            let rate = sph_core::solid::effective_strain_rate(&d);
             let ret = bar.material.return_map::<3>(
                 trial,
                 alpha_trial,

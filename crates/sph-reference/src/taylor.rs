@@ -1,7 +1,7 @@
 //! How the Taylor bar's test and study measure a bar that has come to rest (shared by
 //! `tests/taylor_bar.rs` and `examples/taylor_study.rs`).
 
-use sph::core::{Material, Simulation, Vector};
+use sph_core::{Material, Simulation, Vector};
 
 /// What a bar at rest measures, in metres (the bar's axis along y, the wall at the low end).
 pub struct Shape {
