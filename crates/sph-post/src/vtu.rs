@@ -14,7 +14,6 @@
 use std::io::{Read, Write};
 use std::path::Path;
 
-use flate2::read::ZlibDecoder;
 use flate2::write::ZlibEncoder;
 use rayon::prelude::*;
 
@@ -191,13 +190,6 @@ pub fn write_vtu(path: &Path, frame: &Frame, enc: Encoding) -> Result<()> {
     })
 }
 
-fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
-    let key = format!(" {name}=\"");
-    let start = tag.find(&key)? + key.len();
-    let end = tag[start..].find('"')? + start;
-    Some(&tag[start..end])
-}
-
 /// Reads a `.vtu` written by [`write_vtu`] (raw appended binary, compressed or not) back into a frame.
 pub fn read_vtu(path: &Path) -> Result<Frame> {
     let mut bytes = Vec::new();
@@ -208,159 +200,109 @@ pub fn read_vtu(path: &Path) -> Result<Frame> {
         path: path.to_path_buf(),
         message: m,
     };
-    let marker = b"<AppendedData encoding=\"raw\">";
-    let pos = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .ok_or_else(|| {
-            bad("no raw <AppendedData> section (only sph's own .vtu layout is read)".into())
-        })?;
-    let head = std::str::from_utf8(&bytes[..pos]).map_err(|_| bad("header is not UTF-8".into()))?;
-    let underscore = bytes[pos..]
-        .iter()
-        .position(|&b| b == b'_')
-        .ok_or_else(|| bad("appended data has no leading '_'".into()))?;
-    let data = &bytes[pos + underscore + 1..];
-    let trimmed = data.trim_ascii_end();
-    if !trimmed.ends_with(b"</VTKFile>") {
+    if !bytes
+        .windows(29)
+        .any(|w| w == b"<AppendedData encoding=\"raw\">")
+    {
+        return Err(bad(
+            "no raw <AppendedData> section (only sph's own .vtu layout is read)".into(),
+        ));
+    }
+    let file = sph_vtu::Appended::parse(&bytes).map_err(bad)?;
+    let head = file.head();
+    if !file.data().trim_ascii_end().ends_with(b"</VTKFile>") {
         return Err(bad("file is truncated: no closing </VTKFile>".into()));
     }
-    if !head.contains("header_type=\"UInt64\"") || !head.contains("byte_order=\"LittleEndian\"") {
+    if !file.wide() || !head.contains("byte_order=\"LittleEndian\"") {
         return Err(bad(
             "expected header_type=\"UInt64\" and byte_order=\"LittleEndian\"".into(),
         ));
     }
-    let compressed = head.contains("vtkZLibDataCompressor");
     let n_points: usize = head
         .find("NumberOfPoints=\"")
-        .and_then(|k| attr(&head[k - 1..], "NumberOfPoints"))
+        .and_then(|k| sph_vtu::attr(&head[k - 1..], "NumberOfPoints"))
         .and_then(|s| s.parse().ok())
         .ok_or_else(|| bad("Piece has no NumberOfPoints".into()))?;
-    let u64_at = |k: usize| -> Result<u64> {
-        data.get(k..k + 8)
-            .map(|b| u64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
-            .ok_or_else(|| bad(format!("appended data ends early at byte {k}")))
-    };
-    let decode = |off: usize| -> Result<Vec<u8>> {
-        if !compressed {
-            let len = u64_at(off)? as usize;
-            return data
-                .get(off + 8..off + 8 + len)
-                .map(|s| s.to_vec())
-                .ok_or_else(|| bad(format!("array at offset {off} runs past the end")));
-        }
-        let nb = u64_at(off)? as usize;
-        if nb > data.len() / 8 {
-            return Err(bad(format!("array at offset {off} claims {nb} blocks")));
-        }
-        let mut out = Vec::new();
-        let mut cur = off + 24 + 8 * nb;
-        for b in 0..nb {
-            let c = u64_at(off + 24 + 8 * b)? as usize;
-            let block = data.get(cur..cur + c).ok_or_else(|| {
-                bad(format!(
-                    "block {b} of array at offset {off} runs past the end"
-                ))
-            })?;
-            ZlibDecoder::new(block)
-                .read_to_end(&mut out)
-                .map_err(|e| bad(format!("array at offset {off}: {e}")))?;
-            cur += c;
-        }
-        Ok(out)
-    };
     let mut frame = Frame {
         time: 0.0,
         step: 0,
         points: Vec::new(),
         fields: Vec::new(),
     };
-    let mut section = "";
-    let mut rest = head;
-    while let Some(k) = rest.find('<') {
-        rest = &rest[k..];
-        let end = rest
-            .find('>')
-            .ok_or_else(|| bad("unterminated tag".into()))?;
-        let tag = &rest[..=end];
-        rest = &rest[end + 1..];
-        for s in ["<FieldData", "<PointData", "<Points", "<Cells"] {
-            if tag.starts_with(s) {
-                section = s;
-            }
-        }
-        if !tag.starts_with("<DataArray") {
+    for array in file.arrays().map_err(bad)? {
+        if array.section == "Cells" {
             continue;
         }
-        let name = attr(tag, "Name").unwrap_or("");
-        let ty = attr(tag, "type").ok_or_else(|| bad(format!("DataArray {name} has no type")))?;
-        let comps: usize = attr(tag, "NumberOfComponents")
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(1);
-        let off: usize = attr(tag, "offset")
-            .and_then(|s| s.parse().ok())
-            .ok_or_else(|| bad(format!("DataArray {name} has no offset")))?;
-        let raw = decode(off)?;
-        if section == "<Cells" {
-            continue;
-        }
-        let f64s = || -> Vec<f64> {
-            raw.chunks_exact(8)
-                .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-                .collect()
-        };
-        match section {
-            "<FieldData" if name == "TimeValue" => {
-                frame.time = f64s().first().copied().unwrap_or(0.0);
-            }
-            "<Points" => {
-                let v = f64s();
-                if v.len() != 3 * n_points {
-                    return Err(bad(format!(
-                        "Points has {} values, expected {}",
-                        v.len(),
-                        3 * n_points
-                    )));
-                }
-                frame.points = v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-            }
-            "<PointData" => {
-                let values = match ty {
-                    "Float64" => FieldValues::F64 {
-                        components: comps,
-                        data: f64s(),
-                    },
-                    "Int64" => FieldValues::I64(
-                        raw.chunks_exact(8)
-                            .map(|c| i64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-                            .collect(),
-                    ),
-                    "Int32" => FieldValues::I32(
-                        raw.chunks_exact(4)
-                            .map(|c| i32::from_le_bytes(c.try_into().unwrap_or([0; 4])))
-                            .collect(),
-                    ),
-                    "UInt8" => FieldValues::U8(raw),
-                    other => return Err(bad(format!("DataArray {name}: type {other} not read"))),
-                };
-                if values.points() != n_points {
-                    return Err(bad(format!(
-                        "array {name} has {} tuples, expected {n_points}",
-                        values.points()
-                    )));
-                }
-                frame.fields.push(Field {
-                    name: name.to_string(),
-                    values,
-                });
-            }
-            _ => {}
-        }
+        let raw = file.bytes(array.offset).map_err(bad)?;
+        read_array(&mut frame, array, raw, n_points).map_err(bad)?;
     }
     if frame.points.len() != n_points {
         return Err(bad("no Points array".into()));
     }
     Ok(frame)
+}
+
+/// Puts one decoded array of a `.vtu` into `frame`: the time, the points, or a point field.
+fn read_array(
+    frame: &mut Frame,
+    array: sph_vtu::Array,
+    raw: Vec<u8>,
+    n_points: usize,
+) -> std::result::Result<(), String> {
+    let name = array.name;
+    let f64s = || -> Vec<f64> {
+        raw.chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+            .collect()
+    };
+    match array.section {
+        "FieldData" if name == "TimeValue" => {
+            frame.time = f64s().first().copied().unwrap_or(0.0);
+        }
+        "Points" => {
+            let v = f64s();
+            if v.len() != 3 * n_points {
+                return Err(format!(
+                    "Points has {} values, expected {}",
+                    v.len(),
+                    3 * n_points
+                ));
+            }
+            frame.points = v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        }
+        "PointData" => {
+            let values = match array.ty {
+                "Float64" => FieldValues::F64 {
+                    components: array.components,
+                    data: f64s(),
+                },
+                "Int64" => FieldValues::I64(
+                    raw.chunks_exact(8)
+                        .map(|c| i64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+                        .collect(),
+                ),
+                "Int32" => FieldValues::I32(
+                    raw.chunks_exact(4)
+                        .map(|c| i32::from_le_bytes(c.try_into().unwrap_or([0; 4])))
+                        .collect(),
+                ),
+                "UInt8" => FieldValues::U8(raw),
+                other => return Err(format!("DataArray {name}: type {other} not read")),
+            };
+            if values.points() != n_points {
+                return Err(format!(
+                    "array {name} has {} tuples, expected {n_points}",
+                    values.points()
+                ));
+            }
+            frame.fields.push(Field {
+                name: name.to_string(),
+                values,
+            });
+        }
+        _ => {}
+    }
+    Ok(())
 }
 
 #[cfg(test)]

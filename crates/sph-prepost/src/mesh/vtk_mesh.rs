@@ -11,7 +11,6 @@
 //! VTK_HEXAHEDRON (12) has LS-DYNA's node order; VTK_VOXEL (11) is reordered. Other cell types are counted
 //! in `skipped`. vtkio runs behind `catch_unwind`: a panic inside it on a malformed file becomes an error.
 
-use std::io::Read;
 use std::path::Path;
 
 use super::{Hex, HexMesh};
@@ -215,138 +214,22 @@ fn build(
     Ok(mesh)
 }
 
-fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
-    let key = format!(" {name}=\"");
-    let start = tag.find(&key)? + key.len();
-    let end = tag[start..].find('"')? + start;
-    Some(&tag[start..end])
-}
-
 /// Reads points and cells of an XML UnstructuredGrid with raw appended data.
 fn read_raw_vtu(path: &Path, bytes: &[u8]) -> Result<Geometry> {
-    let marker = b"<AppendedData";
-    let pos = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .ok_or_else(|| bad(path, "no <AppendedData> section"))?;
-    let head =
-        std::str::from_utf8(&bytes[..pos]).map_err(|_| bad(path, "XML header is not UTF-8"))?;
-    let us = bytes[pos..]
-        .iter()
-        .position(|&b| b == b'_')
-        .ok_or_else(|| bad(path, "appended data has no leading '_'"))?;
-    let data = &bytes[pos + us + 1..];
-    let vtkfile = head.find("<VTKFile").map(|k| &head[k..]).unwrap_or("");
-    if attr(vtkfile, "byte_order") == Some("BigEndian") {
-        return Err(bad(path, "big-endian .vtu files are not read"));
-    }
-    let wide = attr(vtkfile, "header_type") == Some("UInt64");
-    let compressed = attr(vtkfile, "compressor").is_some();
-    let word = if wide { 8 } else { 4 };
-    let header = |k: usize| -> Result<usize> {
-        let b = data
-            .get(k..k + word)
-            .ok_or_else(|| bad(path, "appended data ends early"))?;
-        Ok(if wide {
-            u64::from_le_bytes(b.try_into().unwrap_or([0; 8])) as usize
-        } else {
-            u32::from_le_bytes(b.try_into().unwrap_or([0; 4])) as usize
-        })
-    };
-    let decode = |off: usize| -> Result<Vec<u8>> {
-        if !compressed {
-            let len = header(off)?;
-            return data
-                .get(off + word..off + word + len)
-                .map(|s| s.to_vec())
-                .ok_or_else(|| {
-                    bad(
-                        path,
-                        format!("array at offset {off} runs past the end of the file"),
-                    )
-                });
-        }
-        let nb = header(off)?;
-        if nb > data.len() / word {
-            return Err(bad(
-                path,
-                format!("array at offset {off} claims {nb} blocks"),
-            ));
-        }
-        let mut out = Vec::new();
-        let mut cur = off + word * (3 + nb);
-        for b in 0..nb {
-            let c = header(off + word * (3 + b))?;
-            let block = data
-                .get(cur..cur + c)
-                .ok_or_else(|| bad(path, format!("block {b} at offset {off} runs past the end")))?;
-            flate2::read::ZlibDecoder::new(block)
-                .read_to_end(&mut out)
-                .map_err(|e| bad(path, format!("array at offset {off}: {e}")))?;
-            cur += c;
-        }
-        Ok(out)
-    };
-    let numbers = |raw: &[u8], ty: &str| -> Result<Vec<f64>> {
-        let v: Vec<f64> = match ty {
-            "Float64" => raw
-                .chunks_exact(8)
-                .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-                .collect(),
-            "Float32" => raw
-                .chunks_exact(4)
-                .map(|c| f32::from_le_bytes(c.try_into().unwrap_or([0; 4])) as f64)
-                .collect(),
-            "Int64" => raw
-                .chunks_exact(8)
-                .map(|c| i64::from_le_bytes(c.try_into().unwrap_or([0; 8])) as f64)
-                .collect(),
-            "UInt64" => raw
-                .chunks_exact(8)
-                .map(|c| u64::from_le_bytes(c.try_into().unwrap_or([0; 8])) as f64)
-                .collect(),
-            "Int32" => raw
-                .chunks_exact(4)
-                .map(|c| i32::from_le_bytes(c.try_into().unwrap_or([0; 4])) as f64)
-                .collect(),
-            "UInt32" => raw
-                .chunks_exact(4)
-                .map(|c| u32::from_le_bytes(c.try_into().unwrap_or([0; 4])) as f64)
-                .collect(),
-            "UInt8" | "Int8" => raw.iter().map(|&b| b as f64).collect(),
-            other => return Err(bad(path, format!("data type {other} is not read"))),
-        };
-        Ok(v)
-    };
-    let mut section = "";
+    let file = sph_vtu::Appended::parse(bytes).map_err(|m| bad(path, m))?;
     let mut points = None;
     let (mut conn, mut offs, mut types) = (None, None, None);
-    let mut rest = head;
-    while let Some(k) = rest.find('<') {
-        rest = &rest[k..];
-        let end = rest
-            .find('>')
-            .ok_or_else(|| bad(path, "unterminated XML tag"))?;
-        let tag = &rest[..=end];
-        rest = &rest[end + 1..];
-        for s in ["<PointData", "<CellData", "<Points", "<Cells", "<FieldData"] {
-            if tag.starts_with(s) {
-                section = s;
-            }
-        }
-        if !tag.starts_with("<DataArray") || (section != "<Points" && section != "<Cells") {
+    for array in file.arrays().map_err(|m| bad(path, m))? {
+        if array.section != "Points" && array.section != "Cells" {
             continue;
         }
-        let ty = attr(tag, "type").unwrap_or("");
-        let off: usize = attr(tag, "offset")
-            .and_then(|s| s.parse().ok())
-            .ok_or_else(|| bad(path, "a DataArray is not in appended format"))?;
-        let values = numbers(&decode(off)?, ty)?;
-        match (section, attr(tag, "Name")) {
-            ("<Points", _) => points = Some(values),
-            ("<Cells", Some("connectivity")) => conn = Some(values),
-            ("<Cells", Some("offsets")) => offs = Some(values),
-            ("<Cells", Some("types")) => types = Some(values),
+        let raw = file.bytes(array.offset).map_err(|m| bad(path, m))?;
+        let values = sph_vtu::numbers(&raw, array.ty).map_err(|m| bad(path, m))?;
+        match (array.section, array.name) {
+            ("Points", _) => points = Some(values),
+            ("Cells", "connectivity") => conn = Some(values),
+            ("Cells", "offsets") => offs = Some(values),
+            ("Cells", "types") => types = Some(values),
             _ => {}
         }
     }
