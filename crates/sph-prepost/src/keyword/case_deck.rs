@@ -208,244 +208,273 @@ pub fn write_case_deck<const D: usize>(
         card10(&mut s, &[r(case.output.history_interval)]);
     }
     for (k, part) in case.parts.iter().enumerate() {
-        let at = format!("parts[{k}]");
-        let pid = part.id as i64;
-        let has_eos = part.eos.is_some()
-            && matches!(
-                part.material,
-                MaterialSpec::Null(_) | MaterialSpec::JohnsonCook(_)
+        part_keywords(&mut s, case_path, k, part, &mut warnings)?;
+    }
+    boundary_cards(&mut s, case);
+    body_load_cards(&mut s, c);
+    let part_ids: Vec<u32> = case.parts.iter().map(|p| p.id).collect();
+    particle_cards(&mut s, model, &part_ids);
+    s.push_str("*END\n");
+    write_text(path, &s)?;
+    Ok(warnings)
+}
+
+/// `*PART`, `*SECTION_SPH`, the material and the EOS of part `k` of the case; notes in `warnings` what
+/// the deck does not carry, refuses what would run differently.
+fn part_keywords(
+    s: &mut String,
+    case_path: &Path,
+    k: usize,
+    part: &PartSpec,
+    warnings: &mut Vec<String>,
+) -> Result<()> {
+    let at = format!("parts[{k}]");
+    let pid = part.id as i64;
+    let has_eos = part.eos.is_some()
+        && matches!(
+            part.material,
+            MaterialSpec::Null(_) | MaterialSpec::JohnsonCook(_)
+        );
+    s.push_str("*PART\n");
+    // the heading as it is (a blank line for none)
+    let _ = writeln!(s, "{}", part.name.chars().take(70).collect::<String>());
+    s.push_str("$#     pid     secid       mid     eosid      hgid\n");
+    card10(
+        s,
+        &[
+            i(pid),
+            i(pid),
+            i(pid),
+            i(if has_eos { pid } else { 0 }),
+            i(0),
+        ],
+    );
+    let sec = &part.section;
+    s.push_str(
+        "*SECTION_SPH\n$#   secid      cslh      hmin      hmax    sphini     death     start\n",
+    );
+    card10(
+        s,
+        &[
+            i(pid),
+            r(sec.cslh),
+            r(sec.hmin),
+            r(sec.hmax),
+            r(sec.sphini),
+            r(defaults::SECTION_DEATH),
+            r(defaults::START),
+        ],
+    );
+    if sec.h_law != "divergence" {
+        warnings.push(format!(
+            "{at}.section.h_law = `{}`: a deck has LS-DYNA's dh/dt law only; left out",
+            sec.h_law
+        ));
+    }
+    let solid = !matches!(part.material, MaterialSpec::Null(_));
+    let default_as = if solid {
+        defaults::ARTIFICIAL_STRESS_SOLID
+    } else {
+        0.0
+    };
+    if sec.artificial_stress.unwrap_or(default_as) != default_as || sec.artificial_stress_n != 4.0 {
+        warnings.push(format!(
+            "{at}.section.artificial_stress: sph's own option, not in a deck (sph uses ε = {default_as}, n = 4 for decks)"
+        ));
+    }
+    material_cards(s, pid, &part.material);
+    if has_eos {
+        eos_cards(s, case_path, &at, pid, part)?;
+    }
+    if part.initial_internal_energy.is_some() || part.initial_pressure.is_some() {
+        return Err(not_expressible(
+            case_path,
+            &format!("{at}.initial_internal_energy"),
+            "an initial internal energy or pressure per part",
+        ));
+    }
+    Ok(())
+}
+
+/// The material keyword of a part (MID `pid`).
+fn material_cards(s: &mut String, pid: i64, material: &MaterialSpec) {
+    match material {
+        MaterialSpec::Null(m) => {
+            s.push_str("*MAT_NULL\n$#     mid        ro        pc        mu\n");
+            card10(s, &[i(pid), r(m.ro), r(m.pc), r(m.mu)]);
+        }
+        MaterialSpec::Elastic(m) => {
+            s.push_str("*MAT_ELASTIC\n$#     mid        ro         e        pr\n");
+            card10(s, &[i(pid), r(m.ro), r(m.e), r(m.pr)]);
+        }
+        MaterialSpec::PlasticKinematic(m) => {
+            s.push_str(
+                "*MAT_PLASTIC_KINEMATIC\n$#     mid        ro         e        pr      sigy      etan      beta\n",
             );
-        s.push_str("*PART\n");
-        // the heading as it is (a blank line for none)
-        let _ = writeln!(s, "{}", part.name.chars().take(70).collect::<String>());
-        s.push_str("$#     pid     secid       mid     eosid      hgid\n");
-        card10(
-            &mut s,
-            &[
-                i(pid),
-                i(pid),
-                i(pid),
-                i(if has_eos { pid } else { 0 }),
-                i(0),
-            ],
-        );
-        let sec = &part.section;
-        s.push_str("*SECTION_SPH\n$#   secid      cslh      hmin      hmax    sphini     death     start\n");
-        card10(
-            &mut s,
-            &[
-                i(pid),
-                r(sec.cslh),
-                r(sec.hmin),
-                r(sec.hmax),
-                r(sec.sphini),
-                r(defaults::SECTION_DEATH),
-                r(defaults::START),
-            ],
-        );
-        if sec.h_law != "divergence" {
-            warnings.push(format!(
-                "{at}.section.h_law = `{}`: a deck has LS-DYNA's dh/dt law only; left out",
-                sec.h_law
-            ));
+            card10(
+                s,
+                &[
+                    i(pid),
+                    r(m.ro),
+                    r(m.e),
+                    r(m.pr),
+                    r(m.sigy),
+                    r(m.etan),
+                    r(m.beta),
+                ],
+            );
+            s.push_str("$#     src       srp        fs\n");
+            card10(s, &[r(m.src), r(m.srp), r(m.fs)]);
         }
-        let solid = !matches!(part.material, MaterialSpec::Null(_));
-        let default_as = if solid {
-            defaults::ARTIFICIAL_STRESS_SOLID
-        } else {
-            0.0
-        };
-        if sec.artificial_stress.unwrap_or(default_as) != default_as
-            || sec.artificial_stress_n != 4.0
-        {
-            warnings.push(format!(
-                "{at}.section.artificial_stress: sph's own option, not in a deck (sph uses ε = {default_as}, n = 4 for decks)"
-            ));
-        }
-        match &part.material {
-            MaterialSpec::Null(m) => {
-                s.push_str("*MAT_NULL\n$#     mid        ro        pc        mu\n");
-                card10(&mut s, &[i(pid), r(m.ro), r(m.pc), r(m.mu)]);
-            }
-            MaterialSpec::Elastic(m) => {
-                s.push_str("*MAT_ELASTIC\n$#     mid        ro         e        pr\n");
-                card10(&mut s, &[i(pid), r(m.ro), r(m.e), r(m.pr)]);
-            }
-            MaterialSpec::PlasticKinematic(m) => {
-                s.push_str(
-                    "*MAT_PLASTIC_KINEMATIC\n$#     mid        ro         e        pr      sigy      etan      beta\n",
-                );
-                card10(
-                    &mut s,
-                    &[
-                        i(pid),
-                        r(m.ro),
-                        r(m.e),
-                        r(m.pr),
-                        r(m.sigy),
-                        r(m.etan),
-                        r(m.beta),
-                    ],
-                );
-                s.push_str("$#     src       srp        fs\n");
-                card10(&mut s, &[r(m.src), r(m.srp), r(m.fs)]);
-            }
-            MaterialSpec::JohnsonCook(m) => {
-                s.push_str(
-                    "*MAT_JOHNSON_COOK\n$#     mid        ro         g         e        pr\n",
-                );
-                card10(&mut s, &[i(pid), r(m.ro), r(m.g), r(m.e), r(m.pr)]);
-                s.push_str("$#       a         b         n         c         m        tm        tr      epso\n");
-                card10(
-                    &mut s,
-                    &[
-                        r(m.a),
-                        r(m.b),
-                        r(m.n),
-                        r(m.c),
-                        r(m.m),
-                        r(m.tm),
-                        r(m.tr),
-                        r(m.epso),
-                    ],
-                );
-                s.push_str(
-                    "$#      cp        pc     spall        it        d1        d2        d3        d4\n",
-                );
-                card10(
-                    &mut s,
-                    &[
-                        r(m.cp),
-                        r(m.pc),
-                        r(m.spall),
-                        r(0.0),
-                        r(m.d1),
-                        r(m.d2),
-                        r(m.d3),
-                        r(m.d4),
-                    ],
-                );
-                // EROD 1: a failed particle keeps carrying compression, as sph's do
-                let damage = [m.d1, m.d2, m.d3, m.d4, m.d5].iter().any(|d| *d != 0.0);
-                let erod = if damage { 1.0 } else { 0.0 };
-                s.push_str("$#      d5      c2/p      erod     efmin\n");
-                card10(&mut s, &[r(m.d5), r(0.0), r(erod), r(m.efmin)]);
-            }
-        }
-        if has_eos {
-            let rho0 = crate::case::build::material_density(&part.material);
-            match part.eos.as_ref() {
-                Some(EosSpec::LinearPolynomial(e)) => {
-                    s.push_str("*EOS_LINEAR_POLYNOMIAL\n$#   eosid        c0        c1        c2        c3        c4        c5        c6\n");
-                    card10(
-                        &mut s,
-                        &[
-                            i(pid),
-                            r(e.c0),
-                            r(e.c1),
-                            r(e.c2),
-                            r(e.c3),
-                            r(e.c4),
-                            r(e.c5),
-                            r(e.c6),
-                        ],
-                    );
-                    s.push_str("$#      e0        v0\n");
-                    card10(&mut s, &[r(e.e0), r(e.v0)]);
-                }
-                Some(EosSpec::Gruneisen(e)) => {
-                    s.push_str("*EOS_GRUNEISEN\n$#   eosid         c        s1        s2        s3     gamao         a        e0\n");
-                    card10(
-                        &mut s,
-                        &[
-                            i(pid),
-                            r(e.c),
-                            r(e.s1),
-                            r(e.s2),
-                            r(e.s3),
-                            r(e.gamma0),
-                            r(e.a),
-                            r(e.e0),
-                        ],
-                    );
-                    s.push_str("$#      v0\n");
-                    card10(&mut s, &[r(e.v0)]);
-                }
-                Some(EosSpec::Murnaghan(e)) => {
-                    let k0 =
-                        e.k0.unwrap_or_else(|| rho0 * e.c0.unwrap_or(0.0).powi(2) / e.gamma);
-                    s.push_str("*EOS_MURNAGHAN\n$#   eosid     gamma        k0        v0\n");
-                    card10(&mut s, &[i(pid), r(e.gamma), r(k0), r(1.0)]);
-                }
-                Some(EosSpec::IdealGas(_)) => {
-                    return Err(not_expressible(
-                        case_path,
-                        &format!("{at}.eos"),
-                        "the ideal-gas EOS of sph (γ-law on specific internal energy)",
-                    ))
-                }
-                None => {}
-            }
-        }
-        if part.initial_internal_energy.is_some() || part.initial_pressure.is_some() {
-            return Err(not_expressible(
-                case_path,
-                &format!("{at}.initial_internal_energy"),
-                "an initial internal energy or pressure per part",
-            ));
+        MaterialSpec::JohnsonCook(m) => {
+            s.push_str("*MAT_JOHNSON_COOK\n$#     mid        ro         g         e        pr\n");
+            card10(s, &[i(pid), r(m.ro), r(m.g), r(m.e), r(m.pr)]);
+            s.push_str("$#       a         b         n         c         m        tm        tr      epso\n");
+            card10(
+                s,
+                &[
+                    r(m.a),
+                    r(m.b),
+                    r(m.n),
+                    r(m.c),
+                    r(m.m),
+                    r(m.tm),
+                    r(m.tr),
+                    r(m.epso),
+                ],
+            );
+            s.push_str(
+                "$#      cp        pc     spall        it        d1        d2        d3        d4\n",
+            );
+            card10(
+                s,
+                &[
+                    r(m.cp),
+                    r(m.pc),
+                    r(m.spall),
+                    r(0.0),
+                    r(m.d1),
+                    r(m.d2),
+                    r(m.d3),
+                    r(m.d4),
+                ],
+            );
+            // EROD 1: a failed particle keeps carrying compression, as sph's do
+            let damage = [m.d1, m.d2, m.d3, m.d4, m.d5].iter().any(|d| *d != 0.0);
+            let erod = if damage { 1.0 } else { 0.0 };
+            s.push_str("$#      d5      c2/p      erod     efmin\n");
+            card10(s, &[r(m.d5), r(0.0), r(erod), r(m.efmin)]);
         }
     }
+}
+
+/// The EOS keyword of part `part` (EOSID `pid`, at JSON path `at`); the ideal gas has none.
+fn eos_cards(s: &mut String, case_path: &Path, at: &str, pid: i64, part: &PartSpec) -> Result<()> {
+    let rho0 = crate::case::build::material_density(&part.material);
+    match part.eos.as_ref() {
+        Some(EosSpec::LinearPolynomial(e)) => {
+            s.push_str("*EOS_LINEAR_POLYNOMIAL\n$#   eosid        c0        c1        c2        c3        c4        c5        c6\n");
+            card10(
+                s,
+                &[
+                    i(pid),
+                    r(e.c0),
+                    r(e.c1),
+                    r(e.c2),
+                    r(e.c3),
+                    r(e.c4),
+                    r(e.c5),
+                    r(e.c6),
+                ],
+            );
+            s.push_str("$#      e0        v0\n");
+            card10(s, &[r(e.e0), r(e.v0)]);
+        }
+        Some(EosSpec::Gruneisen(e)) => {
+            s.push_str("*EOS_GRUNEISEN\n$#   eosid         c        s1        s2        s3     gamao         a        e0\n");
+            card10(
+                s,
+                &[
+                    i(pid),
+                    r(e.c),
+                    r(e.s1),
+                    r(e.s2),
+                    r(e.s3),
+                    r(e.gamma0),
+                    r(e.a),
+                    r(e.e0),
+                ],
+            );
+            s.push_str("$#      v0\n");
+            card10(s, &[r(e.v0)]);
+        }
+        Some(EosSpec::Murnaghan(e)) => {
+            let k0 =
+                e.k0.unwrap_or_else(|| rho0 * e.c0.unwrap_or(0.0).powi(2) / e.gamma);
+            s.push_str("*EOS_MURNAGHAN\n$#   eosid     gamma        k0        v0\n");
+            card10(s, &[i(pid), r(e.gamma), r(k0), r(1.0)]);
+        }
+        Some(EosSpec::IdealGas(_)) => {
+            return Err(not_expressible(
+                case_path,
+                &format!("{at}.eos"),
+                "the ideal-gas EOS of sph (γ-law on specific internal energy)",
+            ))
+        }
+        None => {}
+    }
+    Ok(())
+}
+
+/// The symmetry planes and rigid walls.
+fn boundary_cards(s: &mut String, case: &Case) {
     for b in &case.boundaries {
         match b {
             BoundarySpec::SymmetryPlane(p) => {
                 s.push_str("*BOUNDARY_SPH_SYMMETRY_PLANE\n$#     vtx       vty       vtz       vhx       vhy       vhz\n");
                 let t = pad3(&p.tail);
                 let h = pad3(&p.head);
-                card10(
-                    &mut s,
-                    &[r(t[0]), r(t[1]), r(t[2]), r(h[0]), r(h[1]), r(h[2])],
-                );
+                card10(s, &[r(t[0]), r(t[1]), r(t[2]), r(h[0]), r(h[1]), r(h[2])]);
             }
             BoundarySpec::RigidWall(p) => {
                 s.push_str("*RIGIDWALL_PLANAR\n$#    nsid    nsidex     boxid\n");
-                card10(&mut s, &[i(0), i(0), i(0)]);
+                card10(s, &[i(0), i(0), i(0)]);
                 s.push_str(
                     "$#      xt        yt        zt        xh        yh        zh      fric\n",
                 );
                 let t = pad3(&p.tail);
                 let h = pad3(&p.head);
                 card10(
-                    &mut s,
+                    s,
                     &[r(t[0]), r(t[1]), r(t[2]), r(h[0]), r(h[1]), r(h[2]), r(0.0)],
                 );
             }
         }
     }
+}
+
+/// Gravity as `*LOAD_BODY_X/Y/Z` with its curve.
+fn body_load_cards(s: &mut String, c: &ControlSpec) {
     let g = pad3(&c.gravity);
     if g.iter().any(|x| *x != 0.0) {
         for (a, name) in ["X", "Y", "Z"].iter().enumerate() {
             if g[a] != 0.0 {
                 let _ = writeln!(s, "*LOAD_BODY_{name}\n$#    lcid        sf");
                 // LS-DYNA applies the body force opposite to the given acceleration
-                card10(&mut s, &[i(1), r(-g[a])]);
+                card10(s, &[i(1), r(-g[a])]);
             }
         }
         s.push_str("*DEFINE_CURVE\n$#    lcid      sidr       sfa       sfo      offa      offo\n");
-        card10(&mut s, &[i(1), i(0), r(1.0), r(1.0), r(0.0), r(0.0)]);
+        card10(s, &[i(1), i(0), r(1.0), r(1.0), r(0.0), r(0.0)]);
         let pts: Vec<[f64; 2]> = if c.gravity_curve.is_empty() {
             vec![[0.0, 1.0], [c.end_time, 1.0]]
         } else {
             c.gravity_curve.clone()
         };
         for p in pts {
-            card(&mut s, &[r(p[0]), r(p[1])], &[20, 20]);
+            card(s, &[r(p[0]), r(p[1])], &[20, 20]);
         }
     }
-    let part_ids: Vec<u32> = case.parts.iter().map(|p| p.id).collect();
-    particle_cards(&mut s, model, &part_ids);
-    s.push_str("*END\n");
-    write_text(path, &s)?;
-    Ok(warnings)
 }
 
 fn pad3(v: &[f64]) -> [f64; 3] {
