@@ -27,45 +27,7 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
     let mut o = String::new();
     let path = &a.file;
     if path.is_dir() {
-        let summary = path.join("summary.json");
-        let s = sph_post::Summary::read(&summary).map_err(|e| bad_input(anyhow!(e)))?;
-        if a.json {
-            say!(
-                o,
-                "{}",
-                serde_json::to_string_pretty(&s).unwrap_or_default()
-            );
-        } else {
-            say!(o, "run: {} ({})", s.title, s.status);
-            if let Some(e) = &s.error {
-                say!(o, "error: {e}");
-            }
-            say!(o, "particles: {}", s.particles);
-            say!(o, "steps: {} to t = {:e}", s.steps, s.end_time);
-            say!(
-                o,
-                "wall time: {:.3} s, {:.3e} particle-steps/s on {} thread(s)",
-                s.wall_seconds,
-                s.particle_steps_per_second,
-                s.threads
-            );
-            say!(
-                o,
-                "energy: initial {:e}, final {:e}, relative drift {:.3e}",
-                s.energy.initial,
-                s.energy.r#final,
-                s.energy.relative_drift
-            );
-            say!(
-                o,
-                "momentum: initial {:?}, final {:?}",
-                s.momentum.initial,
-                s.momentum.r#final
-            );
-            for w in &s.warnings {
-                say!(o, "warning: {w}");
-            }
-        }
+        run_folder(&mut o, a)?;
         return Ok(o);
     }
     if !path.is_file() {
@@ -80,58 +42,11 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
         .unwrap_or("")
         .to_ascii_lowercase();
     if ext == "json" {
-        let loaded = sph_prepost::case::load_case(path).map_err(|e| bad_input(anyhow!(e)))?;
-        let c = &loaded.case;
-        say!(
-            o,
-            "case: {} (schema {}, {}-D, IFORM {})",
-            c.title,
-            c.schema_version,
-            c.control.idim,
-            c.control.iform
-        );
-        say!(o, "end time: {:e}", c.control.end_time);
-        for p in &c.parts {
-            say!(o, "part {}: {}", p.id, p.name);
-        }
+        case_file(&mut o, path)?;
         return Ok(o);
     }
     if ext == "sphstate" {
-        let s = sph_post::state_file::read_state(path).map_err(|e| bad_input(anyhow!(e)))?;
-        let title = sph_prepost::case::parse_case(&s.case, path)
-            .map(|c| c.title)
-            .unwrap_or_default();
-        let n = s.columns.first().map(|c| c.data.rows()).unwrap_or(0);
-        if a.json {
-            let v = json!({
-                "file": path.display().to_string(),
-                "restart_state": true,
-                "dimension": s.dimension,
-                "particles": n,
-                "time": s.time,
-                "step": s.step,
-                "dt": s.dt,
-                "case_title": title,
-                "columns": s.columns.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
-            });
-            say!(
-                o,
-                "{}",
-                serde_json::to_string_pretty(&v).unwrap_or_default()
-            );
-        } else {
-            say!(o, "restart state: {}", path.display());
-            say!(o, "case: {title} ({}-D)", s.dimension);
-            say!(o, "particles: {n}");
-            say!(
-                o,
-                "time: {:e} after {} steps; next dt {:e}",
-                s.time,
-                s.step,
-                s.dt
-            );
-            say!(o, "continue with: sph run --restart {}", path.display());
-        }
+        restart_state(&mut o, a)?;
         return Ok(o);
     }
     #[cfg(feature = "hdf5")]
@@ -183,29 +98,151 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
     };
     let r = regularity(&set, a.cslh);
     if a.json {
+        say!(o, "{}", particles_json(path, &set, &r));
+    } else {
+        particles_text(&mut o, a, &set, &r);
+    }
+    Ok(o)
+}
+
+/// A run's folder: its `summary.json`.
+fn run_folder(o: &mut String, a: &InfoArgs) -> CmdResult {
+    let path = &a.file;
+    let summary = path.join("summary.json");
+    let s = sph_post::Summary::read(&summary).map_err(|e| bad_input(anyhow!(e)))?;
+    if a.json {
+        say!(
+            o,
+            "{}",
+            serde_json::to_string_pretty(&s).unwrap_or_default()
+        );
+    } else {
+        say!(o, "run: {} ({})", s.title, s.status);
+        if let Some(e) = &s.error {
+            say!(o, "error: {e}");
+        }
+        say!(o, "particles: {}", s.particles);
+        say!(o, "steps: {} to t = {:e}", s.steps, s.end_time);
+        say!(
+            o,
+            "wall time: {:.3} s, {:.3e} particle-steps/s on {} thread(s)",
+            s.wall_seconds,
+            s.particle_steps_per_second,
+            s.threads
+        );
+        say!(
+            o,
+            "energy: initial {:e}, final {:e}, relative drift {:.3e}",
+            s.energy.initial,
+            s.energy.r#final,
+            s.energy.relative_drift
+        );
+        say!(
+            o,
+            "momentum: initial {:?}, final {:?}",
+            s.momentum.initial,
+            s.momentum.r#final
+        );
+        for w in &s.warnings {
+            say!(o, "warning: {w}");
+        }
+    }
+    Ok(())
+}
+
+/// A case file: its title, dimension, form, end time and parts.
+fn case_file(o: &mut String, path: &std::path::Path) -> CmdResult {
+    let loaded = sph_prepost::case::load_case(path).map_err(|e| bad_input(anyhow!(e)))?;
+    let c = &loaded.case;
+    say!(
+        o,
+        "case: {} (schema {}, {}-D, IFORM {})",
+        c.title,
+        c.schema_version,
+        c.control.idim,
+        c.control.iform
+    );
+    say!(o, "end time: {:e}", c.control.end_time);
+    for p in &c.parts {
+        say!(o, "part {}: {}", p.id, p.name);
+    }
+    Ok(())
+}
+
+/// A restart state: its case, size and time.
+fn restart_state(o: &mut String, a: &InfoArgs) -> CmdResult {
+    let path = &a.file;
+    let s = sph_post::state_file::read_state(path).map_err(|e| bad_input(anyhow!(e)))?;
+    let title = sph_prepost::case::parse_case(&s.case, path)
+        .map(|c| c.title)
+        .unwrap_or_default();
+    let n = s.columns.first().map(|c| c.data.rows()).unwrap_or(0);
+    if a.json {
         let v = json!({
             "file": path.display().to_string(),
-            "dimension": set.dim,
-            "particles": r.count,
-            "total_mass": r.total_mass,
-            "total_volume": r.total_volume,
-            "bounding_box": { "min": r.bbox.0, "max": r.bbox.1 },
-            "spacing": r.spacing,
-            "nearest_neighbour": { "min": r.nn[0], "median": r.nn[1], "max": r.nn[2] },
-            "mass_cv": r.mass_cv,
-            "mass_ratio": r.mass_ratio,
-            "neighbours": { "min": r.neighbours[0], "mean": r.neighbours[1], "max": r.neighbours[2] },
-            "shepard": { "min": r.shepard[0], "mean": r.shepard[1], "max": r.shepard[2], "interior": r.interior },
-            "regular": r.is_regular(),
-            "reasons": r.reasons,
+            "restart_state": true,
+            "dimension": s.dimension,
+            "particles": n,
+            "time": s.time,
+            "step": s.step,
+            "dt": s.dt,
+            "case_title": title,
+            "columns": s.columns.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
         });
         say!(
             o,
             "{}",
             serde_json::to_string_pretty(&v).unwrap_or_default()
         );
-        return Ok(o);
+    } else {
+        say!(o, "restart state: {}", path.display());
+        say!(o, "case: {title} ({}-D)", s.dimension);
+        say!(o, "particles: {n}");
+        say!(
+            o,
+            "time: {:e} after {} steps; next dt {:e}",
+            s.time,
+            s.step,
+            s.dt
+        );
+        say!(o, "continue with: sph run --restart {}", path.display());
     }
+    Ok(())
+}
+
+/// A particle set's figures as JSON.
+fn particles_json(
+    path: &std::path::Path,
+    set: &sph_prepost::ParticleSet,
+    r: &sph_prepost::regularity::RegularityReport,
+) -> String {
+    let v = json!({
+        "file": path.display().to_string(),
+        "dimension": set.dim,
+        "particles": r.count,
+        "total_mass": r.total_mass,
+        "total_volume": r.total_volume,
+        "bounding_box": { "min": r.bbox.0, "max": r.bbox.1 },
+        "spacing": r.spacing,
+        "nearest_neighbour": { "min": r.nn[0], "median": r.nn[1], "max": r.nn[2] },
+        "mass_cv": r.mass_cv,
+        "mass_ratio": r.mass_ratio,
+        "neighbours": { "min": r.neighbours[0], "mean": r.neighbours[1], "max": r.neighbours[2] },
+        "shepard": { "min": r.shepard[0], "mean": r.shepard[1], "max": r.shepard[2], "interior": r.interior },
+        "regular": r.is_regular(),
+        "reasons": r.reasons,
+    });
+    serde_json::to_string_pretty(&v).unwrap_or_default()
+}
+
+/// A particle set's figures as text, with the verdict on its lattice.
+fn particles_text(
+    o: &mut String,
+    a: &InfoArgs,
+    set: &sph_prepost::ParticleSet,
+    r: &sph_prepost::regularity::RegularityReport,
+) {
+    let path = &a.file;
     let mut parts: Vec<(u32, usize)> = Vec::new();
     for &p in &set.parts {
         match parts.iter_mut().find(|(q, _)| *q == p) {
@@ -280,5 +317,4 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
             say!(o, "  - {reason}");
         }
     }
-    Ok(o)
 }
