@@ -165,6 +165,27 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
             ),
         ));
     }
+    let idim = validate_control(&ck, case)?;
+    if case.parts.is_empty() {
+        return Err(ck.invalid("parts", "expected at least one part"));
+    }
+    let mut seen: HashMap<u32, usize> = HashMap::new();
+    for (k, p) in case.parts.iter().enumerate() {
+        if let Some(first) = seen.insert(p.id, k) {
+            return Err(ck.invalid(
+                format!("parts[{k}].id"),
+                format!("duplicate part id {} (also at parts[{first}].id)", p.id),
+            ));
+        }
+        validate_part(&ck, dir, k, p, idim)?;
+    }
+    validate_boundaries(&ck, case, idim)?;
+    validate_output(&ck, &case.output)
+}
+
+/// Checks `control`; returns the dimension.
+fn validate_control(ck: &Checker, case: &Case) -> Result<usize> {
+    let path = ck.path;
     let c = &case.control;
     let idim = match c.idim {
         1..=3 => c.idim as usize,
@@ -242,107 +263,122 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
     if let Some(b) = v.beta {
         ck.non_negative("control.viscosity.beta", b)?;
     }
-    if case.parts.is_empty() {
-        return Err(ck.invalid("parts", "expected at least one part"));
+    Ok(idim)
+}
+
+/// Checks part `k`, `p`, of a case of dimension `idim`.
+fn validate_part(ck: &Checker, dir: &Path, k: usize, p: &PartSpec, idim: usize) -> Result<()> {
+    let at = |s: &str| format!("parts[{k}].{s}");
+    if p.id == 0 {
+        return Err(ck.invalid(at("id"), "part ids must be positive"));
     }
-    let mut seen: HashMap<u32, usize> = HashMap::new();
-    for (k, p) in case.parts.iter().enumerate() {
-        let at = |s: &str| format!("parts[{k}].{s}");
-        if p.id == 0 {
-            return Err(ck.invalid(at("id"), "part ids must be positive"));
+    validate_geometry(ck, dir, &p.geometry, idim, &at("geometry"))?;
+    validate_section(ck, &p.section, &at)?;
+    if let Some(c) = &p.initial_velocity_curve {
+        validate_velocity_curve(ck, c, idim, &at)?;
+    }
+    if let Some(bad) = p.fixed.chars().find(|c| !"xyz"[..idim].contains(*c)) {
+        return Err(ck.invalid(
+            at("fixed"),
+            format!(
+                "`{bad}` is not an axis of this {idim}-D case; expected letters of `{}`",
+                &"xyz"[..idim]
+            ),
+        ));
+    }
+    if !["divergence", "constant", "density"].contains(&p.section.h_law.as_str()) {
+        return Err(ck.invalid(
+            at("section.h_law"),
+            format!(
+                "unknown law `{}`; expected divergence, constant or density",
+                p.section.h_law
+            ),
+        ));
+    }
+    validate_material(ck, &p.material, &at("material"))?;
+    match (&p.material, &p.eos) {
+        (MaterialSpec::Null(_), None) => {
+            return Err(ck.invalid(at("eos"), "a null material needs an equation of state"))
         }
-        if let Some(first) = seen.insert(p.id, k) {
+        (_, Some(e)) => validate_eos(ck, e, &at("eos"))?,
+        _ => {}
+    }
+    ck.vector(&at("initial_velocity"), &p.initial_velocity, idim, true)?;
+    if p.initial_pressure.is_some() && p.initial_internal_energy.is_some() {
+        return Err(ck.invalid(
+            at("initial_pressure"),
+            "give initial_pressure or initial_internal_energy, not both",
+        ));
+    }
+    if let Some(e) = p.initial_internal_energy {
+        ck.finite(&at("initial_internal_energy"), &[e])?;
+    }
+    if let Some(pr) = p.initial_pressure {
+        ck.finite(&at("initial_pressure"), &[pr])?;
+    }
+    Ok(())
+}
+
+/// Checks a part's section (`at` its JSON path maker).
+fn validate_section(ck: &Checker, s: &SectionSpec, at: &dyn Fn(&str) -> String) -> Result<()> {
+    ck.positive(&at("section.cslh"), s.cslh)?;
+    if !(s.hmin > 0.0 && s.hmin <= 1.0) {
+        return Err(ck.invalid(
+            at("section.hmin"),
+            format!("expected 0 < HMIN <= 1, got {}", s.hmin),
+        ));
+    }
+    if !(s.hmax >= 1.0 && s.hmax.is_finite()) {
+        return Err(ck.invalid(
+            at("section.hmax"),
+            format!("expected HMAX >= 1, got {}", s.hmax),
+        ));
+    }
+    ck.non_negative(&at("section.sphini"), s.sphini)?;
+    if let Some(eps) = s.artificial_stress {
+        ck.non_negative(&at("section.artificial_stress"), eps)?;
+    }
+    ck.positive(&at("section.artificial_stress_n"), s.artificial_stress_n)?;
+    Ok(())
+}
+
+/// Checks a part's initial velocity curve (`at` its JSON path maker).
+fn validate_velocity_curve(
+    ck: &Checker,
+    c: &VelocityCurveSpec,
+    idim: usize,
+    at: &dyn Fn(&str) -> String,
+) -> Result<()> {
+    let axes = &"xyz"[..idim];
+    for (name, v) in [("along", &c.along), ("component", &c.component)] {
+        if v.len() != 1 || !axes.contains(v.as_str()) {
             return Err(ck.invalid(
-                at("id"),
-                format!("duplicate part id {} (also at parts[{first}].id)", p.id),
+                at(&format!("initial_velocity_curve.{name}")),
+                format!("expected one of the axes `{axes}`, got `{v}`"),
             ));
-        }
-        validate_geometry(&ck, dir, &p.geometry, idim, &at("geometry"))?;
-        let s = &p.section;
-        ck.positive(&at("section.cslh"), s.cslh)?;
-        if !(s.hmin > 0.0 && s.hmin <= 1.0) {
-            return Err(ck.invalid(
-                at("section.hmin"),
-                format!("expected 0 < HMIN <= 1, got {}", s.hmin),
-            ));
-        }
-        if !(s.hmax >= 1.0 && s.hmax.is_finite()) {
-            return Err(ck.invalid(
-                at("section.hmax"),
-                format!("expected HMAX >= 1, got {}", s.hmax),
-            ));
-        }
-        ck.non_negative(&at("section.sphini"), s.sphini)?;
-        if let Some(eps) = s.artificial_stress {
-            ck.non_negative(&at("section.artificial_stress"), eps)?;
-        }
-        ck.positive(&at("section.artificial_stress_n"), s.artificial_stress_n)?;
-        if let Some(c) = &p.initial_velocity_curve {
-            let axes = &"xyz"[..idim];
-            for (name, v) in [("along", &c.along), ("component", &c.component)] {
-                if v.len() != 1 || !axes.contains(v.as_str()) {
-                    return Err(ck.invalid(
-                        at(&format!("initial_velocity_curve.{name}")),
-                        format!("expected one of the axes `{axes}`, got `{v}`"),
-                    ));
-                }
-            }
-            if c.points.is_empty() {
-                return Err(ck.invalid(
-                    at("initial_velocity_curve.points"),
-                    "expected at least one point",
-                ));
-            }
-            for (k, w) in c.points.iter().enumerate() {
-                ck.finite(&at(&format!("initial_velocity_curve.points[{k}]")), w)?;
-                if k > 0 && !(w[0] > c.points[k - 1][0]) {
-                    return Err(ck.invalid(
-                        at(&format!("initial_velocity_curve.points[{k}][0]")),
-                        "coordinates must increase",
-                    ));
-                }
-            }
-        }
-        if let Some(bad) = p.fixed.chars().find(|c| !"xyz"[..idim].contains(*c)) {
-            return Err(ck.invalid(
-                at("fixed"),
-                format!(
-                    "`{bad}` is not an axis of this {idim}-D case; expected letters of `{}`",
-                    &"xyz"[..idim]
-                ),
-            ));
-        }
-        if !["divergence", "constant", "density"].contains(&s.h_law.as_str()) {
-            return Err(ck.invalid(
-                at("section.h_law"),
-                format!(
-                    "unknown law `{}`; expected divergence, constant or density",
-                    s.h_law
-                ),
-            ));
-        }
-        validate_material(&ck, &p.material, &at("material"))?;
-        match (&p.material, &p.eos) {
-            (MaterialSpec::Null(_), None) => {
-                return Err(ck.invalid(at("eos"), "a null material needs an equation of state"))
-            }
-            (_, Some(e)) => validate_eos(&ck, e, &at("eos"))?,
-            _ => {}
-        }
-        ck.vector(&at("initial_velocity"), &p.initial_velocity, idim, true)?;
-        if p.initial_pressure.is_some() && p.initial_internal_energy.is_some() {
-            return Err(ck.invalid(
-                at("initial_pressure"),
-                "give initial_pressure or initial_internal_energy, not both",
-            ));
-        }
-        if let Some(e) = p.initial_internal_energy {
-            ck.finite(&at("initial_internal_energy"), &[e])?;
-        }
-        if let Some(pr) = p.initial_pressure {
-            ck.finite(&at("initial_pressure"), &[pr])?;
         }
     }
+    if c.points.is_empty() {
+        return Err(ck.invalid(
+            at("initial_velocity_curve.points"),
+            "expected at least one point",
+        ));
+    }
+    for (k, w) in c.points.iter().enumerate() {
+        ck.finite(&at(&format!("initial_velocity_curve.points[{k}]")), w)?;
+        if k > 0 && !(w[0] > c.points[k - 1][0]) {
+            return Err(ck.invalid(
+                at(&format!("initial_velocity_curve.points[{k}][0]")),
+                "coordinates must increase",
+            ));
+        }
+    }
+
+    Ok(())
+}
+
+/// Checks the symmetry planes and rigid walls.
+fn validate_boundaries(ck: &Checker, case: &Case, idim: usize) -> Result<()> {
     for (k, b) in case.boundaries.iter().enumerate() {
         match b {
             BoundarySpec::SymmetryPlane(s) | BoundarySpec::RigidWall(s) => {
@@ -359,7 +395,11 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
             }
         }
     }
-    let o = &case.output;
+    Ok(())
+}
+
+/// Checks `output`.
+fn validate_output(ck: &Checker, o: &OutputSpec) -> Result<()> {
     if let Some(i) = o.interval {
         ck.positive("output.interval", i)?;
     }
