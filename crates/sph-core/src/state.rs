@@ -207,14 +207,93 @@ impl<const D: usize> State<D> {
     /// component count and the particle count of `id` (`next_order` may be empty; `list_x` and `list_h` may be
     /// empty or missing, as in states written before the solver kept them).
     pub fn from_columns(time: f64, step: u64, dt: f64, columns: &[Column]) -> Result<Self> {
-        let find = |name: &str| -> Result<&ColumnData> {
-            columns
-                .iter()
-                .find(|c| c.name == name)
-                .map(|c| &c.data)
-                .ok_or_else(|| bad(format!("column `{name}` is missing")))
+        let r = ColumnReader::new(columns)?;
+        let n = r.n;
+        let particles = Particles {
+            id: r.u64s("id")?,
+            part: r
+                .u64s("part")?
+                .into_iter()
+                .map(|k| usize::try_from(k).unwrap_or(usize::MAX))
+                .collect(),
+            x: r.vectors("x")?,
+            v: r.vectors("v")?,
+            mass: r.f64s("mass", 1)?,
+            rho: r.f64s("rho", 1)?,
+            e: r.f64s("e", 1)?,
+            h: r.f64s("h", 1)?,
+            h0: r.f64s("h0", 1)?,
+            p: r.f64s("p", 1)?,
+            c: r.f64s("c", 1)?,
+            s: packed(r.tensors("s")?),
+            alpha: packed(r.tensors("alpha")?),
+            eps_p: r.f64s("eps_p", 1)?,
+            temperature: r.f64s("temperature", 1)?,
+            // states written before Johnson–Cook damage existed have none: no damage
+            damage: if columns.iter().any(|c| c.name == "damage") {
+                r.f64s("damage", 1)?
+            } else {
+                vec![0.0; n]
+            },
+            failed: r.u8s("failed")?.into_iter().map(|a| a != 0).collect(),
+            constraint: r.u8s("constraint")?,
+            active: r.u8s("active")?.into_iter().map(|a| a != 0).collect(),
+            neighbours: r.u32s("neighbours", n)?,
         };
-        let n = match find("id")? {
+        let rates = Rates {
+            acceleration: r.vectors("rate_a")?,
+            density: r.f64s("rate_rho", 1)?,
+            energy: r.f64s("rate_e", 1)?,
+            velocity_divergence: r.f64s("rate_div_v", 1)?,
+            mu_max: r.f64s("rate_mu_max", 1)?,
+            stress: r.tensors("rate_s")?,
+            back_stress: r.tensors("rate_alpha")?,
+            strain_rate: r.f64s("rate_eps", 1)?,
+        };
+        let next_order = r.next_order()?;
+        // the positions the neighbour lists were built at: both with n rows, or none
+        let list_x: Vec<Vector<D>> = r
+            .optional("list_x", D)?
+            .chunks_exact(D)
+            .map(Vector::<D>::from_column_slice)
+            .collect();
+        let list_h = r.optional("list_h", 1)?;
+        if list_x.len() != list_h.len() {
+            return Err(bad(format!(
+                "columns `list_x` and `list_h` have {} and {} rows, expected the same",
+                list_x.len(),
+                list_h.len()
+            )));
+        }
+        if !(time.is_finite() && dt.is_finite() && dt > 0.0) {
+            return Err(bad(format!(
+                "time {time} and time step {dt} must be finite, the step positive"
+            )));
+        }
+        Ok(Self {
+            particles,
+            rates,
+            next_order,
+            time,
+            step,
+            dt,
+            list_x,
+            list_h,
+        })
+    }
+}
+
+/// Reads the columns of a state by name, each checked for its type, components and rows (`n`, those of
+/// `id`).
+struct ColumnReader<'a> {
+    columns: &'a [Column],
+    n: usize,
+}
+
+impl<'a> ColumnReader<'a> {
+    fn new(columns: &'a [Column]) -> Result<Self> {
+        let mut r = Self { columns, n: 0 };
+        r.n = match r.find("id")? {
             ColumnData::U64(v) => v.len(),
             other => {
                 return Err(bad(format!(
@@ -223,122 +302,108 @@ impl<const D: usize> State<D> {
                 )))
             }
         };
-        let f64s = |name: &str, components: usize| -> Result<Vec<f64>> {
-            match find(name)? {
-                ColumnData::F64 {
-                    components: c,
-                    data,
-                } if *c == components => {
-                    if data.len() != n * components {
-                        Err(bad(format!(
-                            "column `{name}` has {} values, expected {}",
-                            data.len(),
-                            n * components
-                        )))
-                    } else {
-                        Ok(data.clone())
-                    }
+        Ok(r)
+    }
+
+    fn find(&self, name: &str) -> Result<&'a ColumnData> {
+        self.columns
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| &c.data)
+            .ok_or_else(|| bad(format!("column `{name}` is missing")))
+    }
+
+    fn f64s(&self, name: &str, components: usize) -> Result<Vec<f64>> {
+        let n = self.n;
+        match self.find(name)? {
+            ColumnData::F64 {
+                components: c,
+                data,
+            } if *c == components => {
+                if data.len() != n * components {
+                    Err(bad(format!(
+                        "column `{name}` has {} values, expected {}",
+                        data.len(),
+                        n * components
+                    )))
+                } else {
+                    Ok(data.clone())
                 }
-                ColumnData::F64 { components: c, .. } => Err(bad(format!(
-                    "column `{name}` has {c} components, expected {components} (a state of another dimension?)"
-                ))),
-                other => Err(bad(format!(
-                    "column `{name}` is {}, expected f64",
-                    other.kind()
-                ))),
             }
-        };
-        fn rows<T: Clone>(name: &str, v: &[T], n: usize) -> Result<Vec<T>> {
-            if v.len() != n {
-                return Err(bad(format!(
-                    "column `{name}` has {} rows, expected {n}",
-                    v.len()
-                )));
-            }
-            Ok(v.to_vec())
+            ColumnData::F64 { components: c, .. } => Err(bad(format!(
+                "column `{name}` has {c} components, expected {components} (a state of another dimension?)"
+            ))),
+            other => Err(bad(format!(
+                "column `{name}` is {}, expected f64",
+                other.kind()
+            ))),
         }
-        let u64s = |name: &str| -> Result<Vec<u64>> {
-            match find(name)? {
-                ColumnData::U64(v) => rows(name, v, n),
-                other => Err(bad(format!(
-                    "column `{name}` is {}, expected u64",
-                    other.kind()
-                ))),
-            }
-        };
-        let u32s = |name: &str, len: usize| -> Result<Vec<u32>> {
-            match find(name)? {
-                ColumnData::U32(v) => rows(name, v, len),
-                other => Err(bad(format!(
-                    "column `{name}` is {}, expected u32",
-                    other.kind()
-                ))),
-            }
-        };
-        let vecs = |name: &str| -> Result<Vec<Vector<D>>> {
-            Ok(f64s(name, D)?
-                .chunks_exact(D)
-                .map(Vector::<D>::from_column_slice)
-                .collect())
-        };
-        let u8s = |name: &str| -> Result<Vec<u8>> {
-            match find(name)? {
-                ColumnData::U8(v) => rows(name, v, n),
-                other => Err(bad(format!(
-                    "column `{name}` is {}, expected u8",
-                    other.kind()
-                ))),
-            }
-        };
-        let active = u8s("active")?.into_iter().map(|a| a != 0).collect();
-        let tens = |name: &str| -> Result<Vec<Tensor<D>>> {
-            Ok(f64s(name, D * D)?
-                .chunks_exact(D * D)
-                .map(|c| Tensor::<D>::from_fn(|a, b| c[a * D + b]))
-                .collect())
-        };
-        let part = u64s("part")?
-            .into_iter()
-            .map(|k| usize::try_from(k).unwrap_or(usize::MAX))
-            .collect();
-        let particles = Particles {
-            id: u64s("id")?,
-            part,
-            x: vecs("x")?,
-            v: vecs("v")?,
-            mass: f64s("mass", 1)?,
-            rho: f64s("rho", 1)?,
-            e: f64s("e", 1)?,
-            h: f64s("h", 1)?,
-            h0: f64s("h0", 1)?,
-            p: f64s("p", 1)?,
-            c: f64s("c", 1)?,
-            s: packed(tens("s")?),
-            alpha: packed(tens("alpha")?),
-            eps_p: f64s("eps_p", 1)?,
-            temperature: f64s("temperature", 1)?,
-            // states written before Johnson–Cook damage existed have none: no damage
-            damage: if columns.iter().any(|c| c.name == "damage") {
-                f64s("damage", 1)?
-            } else {
-                vec![0.0; n]
-            },
-            failed: u8s("failed")?.into_iter().map(|a| a != 0).collect(),
-            constraint: u8s("constraint")?,
-            active,
-            neighbours: u32s("neighbours", n)?,
-        };
-        let rates = Rates {
-            acceleration: vecs("rate_a")?,
-            density: f64s("rate_rho", 1)?,
-            energy: f64s("rate_e", 1)?,
-            velocity_divergence: f64s("rate_div_v", 1)?,
-            mu_max: f64s("rate_mu_max", 1)?,
-            stress: tens("rate_s")?,
-            back_stress: tens("rate_alpha")?,
-            strain_rate: f64s("rate_eps", 1)?,
-        };
-        let next_order = match find("next_order")? {
+    }
+
+    fn u64s(&self, name: &str) -> Result<Vec<u64>> {
+        match self.find(name)? {
+            ColumnData::U64(v) => rows(name, v, self.n),
+            other => Err(bad(format!(
+                "column `{name}` is {}, expected u64",
+                other.kind()
+            ))),
+        }
+    }
+
+    fn u32s(&self, name: &str, len: usize) -> Result<Vec<u32>> {
+        match self.find(name)? {
+            ColumnData::U32(v) => rows(name, v, len),
+            other => Err(bad(format!(
+                "column `{name}` is {}, expected u32",
+                other.kind()
+            ))),
+        }
+    }
+
+    fn u8s(&self, name: &str) -> Result<Vec<u8>> {
+        match self.find(name)? {
+            ColumnData::U8(v) => rows(name, v, self.n),
+            other => Err(bad(format!(
+                "column `{name}` is {}, expected u8",
+                other.kind()
+            ))),
+        }
+    }
+
+    fn vectors<const D: usize>(&self, name: &str) -> Result<Vec<Vector<D>>> {
+        Ok(self
+            .f64s(name, D)?
+            .chunks_exact(D)
+            .map(Vector::<D>::from_column_slice)
+            .collect())
+    }
+
+    fn tensors<const D: usize>(&self, name: &str) -> Result<Vec<Tensor<D>>> {
+        Ok(self
+            .f64s(name, D * D)?
+            .chunks_exact(D * D)
+            .map(|c| Tensor::<D>::from_fn(|a, b| c[a * D + b]))
+            .collect())
+    }
+
+    /// A column that may be missing or empty (then empty), else of `n` rows.
+    fn optional(&self, name: &str, components: usize) -> Result<Vec<f64>> {
+        match self
+            .columns
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| &c.data)
+        {
+            None => Ok(Vec::new()),
+            Some(ColumnData::F64 { data, .. }) if data.is_empty() => Ok(Vec::new()),
+            Some(_) => self.f64s(name, components),
+        }
+    }
+
+    /// The cell order the next sort applies: empty, or a permutation of the `n` particles.
+    fn next_order(&self) -> Result<Vec<u32>> {
+        let n = self.n;
+        let next_order = match self.find("next_order")? {
             ColumnData::U32(v) if v.is_empty() || v.len() == n => v.clone(),
             ColumnData::U32(v) => {
                 return Err(bad(format!(
@@ -363,42 +428,19 @@ impl<const D: usize> State<D> {
                 seen[k] = true;
             }
         }
-        // the positions the neighbour lists were built at: both with n rows, or none
-        let optional = |name: &str, components: usize| -> Result<Vec<f64>> {
-            match columns.iter().find(|c| c.name == name).map(|c| &c.data) {
-                None => Ok(Vec::new()),
-                Some(ColumnData::F64 { data, .. }) if data.is_empty() => Ok(Vec::new()),
-                Some(_) => f64s(name, components),
-            }
-        };
-        let list_x: Vec<Vector<D>> = optional("list_x", D)?
-            .chunks_exact(D)
-            .map(Vector::<D>::from_column_slice)
-            .collect();
-        let list_h = optional("list_h", 1)?;
-        if list_x.len() != list_h.len() {
-            return Err(bad(format!(
-                "columns `list_x` and `list_h` have {} and {} rows, expected the same",
-                list_x.len(),
-                list_h.len()
-            )));
-        }
-        if !(time.is_finite() && dt.is_finite() && dt > 0.0) {
-            return Err(bad(format!(
-                "time {time} and time step {dt} must be finite, the step positive"
-            )));
-        }
-        Ok(Self {
-            particles,
-            rates,
-            next_order,
-            time,
-            step,
-            dt,
-            list_x,
-            list_h,
-        })
+        Ok(next_order)
     }
+}
+
+/// `v` as a column of `n` rows.
+fn rows<T: Clone>(name: &str, v: &[T], n: usize) -> Result<Vec<T>> {
+    if v.len() != n {
+        return Err(bad(format!(
+            "column `{name}` has {} rows, expected {n}",
+            v.len()
+        )));
+    }
+    Ok(v.to_vec())
 }
 
 fn bad(message: String) -> CoreError {
