@@ -104,7 +104,6 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
         .collect();
     let bbox = set.bounding_box().unwrap_or(([0.0; 3], [0.0; 3]));
     let mut reasons = Vec::new();
-    // nearest neighbours: search with a radius of about 2 spacings, widened until every particle has one
     let mut sp: Vec<f64> = set.spacing.iter().cloned().filter(|s| *s > 0.0).collect();
     let mut spacing = median(&mut sp);
     if !spacing.is_finite() {
@@ -115,22 +114,7 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
         spacing = (ext / n.max(1) as f64).powf(1.0 / D as f64);
     }
     let mut cells = CellList::<D>::new();
-    let mut nn = vec![f64::INFINITY; n];
-    let mut radius = 1.5 * spacing;
-    for _ in 0..8 {
-        let h = vec![radius; n];
-        cells.build_all(&x, &h, 1.0, n);
-        for i in 0..n {
-            for j in cells.list.of(i) {
-                let r = (x[i] - x[j as usize]).norm();
-                nn[i] = nn[i].min(r);
-            }
-        }
-        if nn.iter().all(|d| d.is_finite()) || n < 2 {
-            break;
-        }
-        radius *= 2.0;
-    }
+    let nn = nearest_neighbours(&x, spacing, &mut cells);
     let mut nn_sorted: Vec<f64> = nn.iter().cloned().filter(|d| d.is_finite()).collect();
     let nn_med = median(&mut nn_sorted);
     if set.spacing.iter().all(|s| *s <= 0.0) && nn_med.is_finite() {
@@ -158,7 +142,64 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
             closest_at[0], closest_at[1], closest_at[2]
         ));
     }
-    // masses
+    let (mean_m, var, mass_ratio) = mass_figures(set, &mut reasons);
+    let (mut nb, sh, interior) =
+        neighbours_and_shepard(set, &x, (spacing, cslh), &mut cells, &mut reasons);
+    if n == 0 {
+        nb = [0.0; 3];
+    }
+    RegularityReport {
+        count: n,
+        total_mass: set.total_mass(),
+        total_volume: set.total_volume(),
+        bbox,
+        spacing,
+        nn: [nn_min / spacing, nn_med / spacing, nn_max / spacing],
+        closest_at,
+        mass_cv: if mean_m > 0.0 {
+            var.sqrt() / mean_m
+        } else {
+            0.0
+        },
+        mass_ratio,
+        neighbours: nb,
+        shepard: sh,
+        interior,
+        reasons,
+    }
+}
+
+/// Every particle's nearest-neighbour distance: searched within about 2 spacings, the radius widened until
+/// every particle has one (infinite for a lone particle).
+fn nearest_neighbours<const D: usize>(
+    x: &[Vector<D>],
+    spacing: f64,
+    cells: &mut CellList<D>,
+) -> Vec<f64> {
+    let n = x.len();
+    let mut nn = vec![f64::INFINITY; n];
+    let mut radius = 1.5 * spacing;
+    for _ in 0..8 {
+        let h = vec![radius; n];
+        cells.build_all(x, &h, 1.0, n);
+        for i in 0..n {
+            for j in cells.list.of(i) {
+                let r = (x[i] - x[j as usize]).norm();
+                nn[i] = nn[i].min(r);
+            }
+        }
+        if nn.iter().all(|d| d.is_finite()) || n < 2 {
+            break;
+        }
+        radius *= 2.0;
+    }
+    nn
+}
+
+/// The mean mass, its variance and the ratio of the largest to the smallest; notes masses that vary by
+/// more than 2×.
+fn mass_figures(set: &ParticleSet, reasons: &mut Vec<String>) -> (f64, f64, f64) {
+    let n = set.len();
     let mean_m = set.total_mass() / n.max(1) as f64;
     let var = set.mass.iter().map(|m| (m - mean_m).powi(2)).sum::<f64>() / n.max(1) as f64;
     let (m_lo, m_hi) = set
@@ -182,6 +223,20 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
             at[0], at[1], at[2]
         ));
     }
+    (mean_m, var, mass_ratio)
+}
+
+/// The neighbour counts (min, mean, max) and the interior particles' Shepard sums (min, mean, max, NaN
+/// without interior particles) with h = CSLH × the local spacing, and how many are interior; notes sums
+/// outside [0.95, 1.05].
+fn neighbours_and_shepard<const D: usize>(
+    set: &ParticleSet,
+    x: &[Vector<D>],
+    (spacing, cslh): (f64, f64),
+    cells: &mut CellList<D>,
+    reasons: &mut Vec<String>,
+) -> ([f64; 3], [f64; 3], usize) {
+    let n = set.len();
     // neighbours and Shepard sums with h = cslh × local spacing
     let h: Vec<f64> = (0..n)
         .map(|i| {
@@ -201,7 +256,7 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
             }
         })
         .collect();
-    cells.build_all(&x, &h, CubicSpline::SUPPORT, n);
+    cells.build_all(x, &h, CubicSpline::SUPPORT, n);
     let mut nb = [f64::INFINITY, 0.0, 0.0];
     let mut sh = [f64::INFINITY, 0.0, f64::NEG_INFINITY];
     let mut interior = 0;
@@ -244,28 +299,7 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
     } else {
         sh = [f64::NAN; 3];
     }
-    if n == 0 {
-        nb = [0.0; 3];
-    }
-    RegularityReport {
-        count: n,
-        total_mass: set.total_mass(),
-        total_volume: set.total_volume(),
-        bbox,
-        spacing,
-        nn: [nn_min / spacing, nn_med / spacing, nn_max / spacing],
-        closest_at,
-        mass_cv: if mean_m > 0.0 {
-            var.sqrt() / mean_m
-        } else {
-            0.0
-        },
-        mass_ratio,
-        neighbours: nb,
-        shepard: sh,
-        interior,
-        reasons,
-    }
+    (nb, sh, interior)
 }
 
 #[cfg(test)]
