@@ -20,9 +20,9 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::cards::{positional, untitled};
+use super::cards::{positional, untitled, Card, Keyword};
 use super::deck::Deck;
-use super::fields::CardFields;
+use super::fields::{CardFields, Params};
 use crate::error::{PrepostError, Result};
 
 /// A set of ids: listed ids and inclusive ranges.
@@ -247,9 +247,7 @@ pub fn initial_velocities(
     index: &DeckIndex,
     t: &VelocityTarget,
 ) -> Result<Vec<[f64; 3]>> {
-    let n = t.ids.len();
-    let mut v = vec![[0.0; 3]; n];
-    let params = &deck.params;
+    let mut v = vec![[0.0; 3]; t.ids.len()];
     let mut by_id: Option<HashMap<u64, usize>> = None;
     let order = [
         "INITIAL_VELOCITY",
@@ -268,150 +266,187 @@ pub fn initial_velocities(
             } else {
                 positional(&kw.cards)
             };
+            let at = VelocityKeyword {
+                kw,
+                cards: &cards,
+                params: &deck.params,
+            };
             match pass {
-                0 => {
-                    if cards.len() < 2 {
-                        return Err(PrepostError::Parse {
-                            path: kw.file.clone(),
-                            line: kw.line,
-                            message: "*INITIAL_VELOCITY needs two cards (NSID … / VX VY VZ …)"
-                                .into(),
-                        });
-                    }
-                    let f = CardFields::new(cards[0], &kw.name, &[10; 5], kw.long, params);
-                    no_local_system(&f, 4)?;
-                    let nsid = f.int(0, "NSID", 0)?;
-                    let nsidex = f.int(1, "NSIDEX", 0)?;
-                    let boxid = f.int(2, "BOXID", 0)?;
-                    let set = if nsid != 0 {
-                        Some(index.node_set(nsid, &f)?)
-                    } else {
-                        None
-                    };
-                    let exempt = if nsidex != 0 {
-                        Some(index.node_set(nsidex, &f)?)
-                    } else {
-                        None
-                    };
-                    let bx = if boxid != 0 {
-                        Some(index.get_box(boxid, &f)?)
-                    } else {
-                        None
-                    };
-                    let g = CardFields::new(cards[1], &kw.name, &[10; 6], kw.long, params);
-                    let vel = [
-                        g.real(0, "VX", 0.0)?,
-                        g.real(1, "VY", 0.0)?,
-                        g.real(2, "VZ", 0.0)?,
-                    ];
-                    let vex = match (exempt, cards.get(2)) {
-                        (Some(_), Some(c)) => {
-                            let h = CardFields::new(c, &kw.name, &[10; 6], kw.long, params);
-                            Some([
-                                h.real(0, "VXE", 0.0)?,
-                                h.real(1, "VYE", 0.0)?,
-                                h.real(2, "VZE", 0.0)?,
-                            ])
-                        }
-                        (Some(_), None) => Some([0.0; 3]),
-                        _ => None,
-                    };
-                    for i in 0..n {
-                        let id = t.ids[i] as i64;
-                        if !set.is_none_or(|s| s.contains(id))
-                            || !bx.as_ref().is_none_or(|b| in_box(b, &t.x[i]))
-                        {
-                            continue;
-                        }
-                        v[i] = match (exempt, vex) {
-                            (Some(e), Some(ve)) if e.contains(id) => ve,
-                            _ => vel,
-                        };
-                    }
-                }
-                1 => {
-                    for pair in cards.chunks(2) {
-                        let f = CardFields::new(pair[0], &kw.name, &[10; 8], kw.long, params);
-                        let Some(second) = pair.get(1) else {
-                            return Err(f.error("the second card (XC YC ZC NX NY NZ …) is missing"));
-                        };
-                        no_local_system(&f, 7)?;
-                        let id = f.int(0, "ID", 0)?;
-                        let styp = f.int(1, "STYP", 0)?;
-                        let omega = f.real(2, "OMEGA", 0.0)?;
-                        let vel = [
-                            f.real(3, "VX", 0.0)?,
-                            f.real(4, "VY", 0.0)?,
-                            f.real(5, "VZ", 0.0)?,
-                        ];
-                        let g = CardFields::new(second, &kw.name, &[10; 8], kw.long, params);
-                        let xc = [
-                            g.real(0, "XC", 0.0)?,
-                            g.real(1, "YC", 0.0)?,
-                            g.real(2, "ZC", 0.0)?,
-                        ];
-                        let mut axis = [
-                            g.real(3, "NX", 0.0)?,
-                            g.real(4, "NY", 0.0)?,
-                            g.real(5, "NZ", 0.0)?,
-                        ];
-                        let len = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
-                        if omega != 0.0 {
-                            if len == 0.0 {
-                                return Err(g.error("OMEGA is given but the axis NX NY NZ is zero"));
-                            }
-                            axis.iter_mut().for_each(|a| *a /= len);
-                        }
-                        let selects: Box<dyn Fn(usize) -> bool> = match styp {
-                            1 => {
-                                let s = index.part_set(id, &f)?;
-                                Box::new(move |i| s.contains(t.parts[i] as i64))
-                            }
-                            2 => Box::new(move |i| t.parts[i] as i64 == id),
-                            3 => {
-                                let s = index.node_set(id, &f)?;
-                                Box::new(move |i| s.contains(t.ids[i] as i64))
-                            }
-                            other => {
-                                return Err(f.error(format!(
-                                    "STYP {other}: expected 1 (part set), 2 (part) or 3 (node set)"
-                                )))
-                            }
-                        };
-                        for i in 0..n {
-                            if !selects(i) {
-                                continue;
-                            }
-                            let r = [t.x[i][0] - xc[0], t.x[i][1] - xc[1], t.x[i][2] - xc[2]];
-                            let w = [omega * axis[0], omega * axis[1], omega * axis[2]];
-                            v[i] = [
-                                vel[0] + w[1] * r[2] - w[2] * r[1],
-                                vel[1] + w[2] * r[0] - w[0] * r[2],
-                                vel[2] + w[0] * r[1] - w[1] * r[0],
-                            ];
-                        }
-                    }
-                }
+                0 => at.by_set(index, t, &mut v)?,
+                1 => at.generation(index, t, &mut v)?,
                 _ => {
                     let map = by_id.get_or_insert_with(|| {
                         t.ids.iter().enumerate().map(|(i, &id)| (id, i)).collect()
                     });
-                    for card in cards {
-                        let f = CardFields::new(card, &kw.name, &[10; 8], kw.long, params);
-                        no_local_system(&f, 7)?;
-                        let nid = f.id(0, "NID")?;
-                        let vel = [
-                            f.real(1, "VX", 0.0)?,
-                            f.real(2, "VY", 0.0)?,
-                            f.real(3, "VZ", 0.0)?,
-                        ];
-                        if let Some(&i) = u64::try_from(nid).ok().and_then(|id| map.get(&id)) {
-                            v[i] = vel;
-                        }
-                    }
+                    at.by_node(map, &mut v)?
                 }
             }
         }
     }
     Ok(v)
+}
+
+/// One initial-velocity keyword and its cards.
+struct VelocityKeyword<'a> {
+    kw: &'a Keyword,
+    cards: &'a [&'a Card],
+    params: &'a Params,
+}
+
+impl VelocityKeyword<'_> {
+    /// `*INITIAL_VELOCITY`: NSID NSIDEX BOXID IRIGID ICID / VX VY VZ … / VXE VYE VZE: the velocity of the
+    /// nodes of the set (all without one) inside the box, the exempted ones' own.
+    fn by_set(&self, index: &DeckIndex, t: &VelocityTarget, v: &mut [[f64; 3]]) -> Result<()> {
+        let (kw, cards, params) = (self.kw, self.cards, self.params);
+        let n = t.ids.len();
+        if cards.len() < 2 {
+            return Err(PrepostError::Parse {
+                path: kw.file.clone(),
+                line: kw.line,
+                message: "*INITIAL_VELOCITY needs two cards (NSID … / VX VY VZ …)".into(),
+            });
+        }
+        let f = CardFields::new(cards[0], &kw.name, &[10; 5], kw.long, params);
+        no_local_system(&f, 4)?;
+        let nsid = f.int(0, "NSID", 0)?;
+        let nsidex = f.int(1, "NSIDEX", 0)?;
+        let boxid = f.int(2, "BOXID", 0)?;
+        let set = if nsid != 0 {
+            Some(index.node_set(nsid, &f)?)
+        } else {
+            None
+        };
+        let exempt = if nsidex != 0 {
+            Some(index.node_set(nsidex, &f)?)
+        } else {
+            None
+        };
+        let bx = if boxid != 0 {
+            Some(index.get_box(boxid, &f)?)
+        } else {
+            None
+        };
+        let g = CardFields::new(cards[1], &kw.name, &[10; 6], kw.long, params);
+        let vel = [
+            g.real(0, "VX", 0.0)?,
+            g.real(1, "VY", 0.0)?,
+            g.real(2, "VZ", 0.0)?,
+        ];
+        let vex = match (exempt, cards.get(2)) {
+            (Some(_), Some(c)) => {
+                let h = CardFields::new(c, &kw.name, &[10; 6], kw.long, params);
+                Some([
+                    h.real(0, "VXE", 0.0)?,
+                    h.real(1, "VYE", 0.0)?,
+                    h.real(2, "VZE", 0.0)?,
+                ])
+            }
+            (Some(_), None) => Some([0.0; 3]),
+            _ => None,
+        };
+        for i in 0..n {
+            let id = t.ids[i] as i64;
+            if !set.is_none_or(|s| s.contains(id))
+                || !bx.as_ref().is_none_or(|b| in_box(b, &t.x[i]))
+            {
+                continue;
+            }
+            v[i] = match (exempt, vex) {
+                (Some(e), Some(ve)) if e.contains(id) => ve,
+                _ => vel,
+            };
+        }
+
+        Ok(())
+    }
+
+    /// `*INITIAL_VELOCITY_GENERATION`: ID STYP OMEGA VX VY VZ IVATN ICID / XC YC ZC NX NY NZ …: a
+    /// translation and a rotation about an axis, of a part set, a part or a node set.
+    fn generation(&self, index: &DeckIndex, t: &VelocityTarget, v: &mut [[f64; 3]]) -> Result<()> {
+        let (kw, cards, params) = (self.kw, self.cards, self.params);
+        let n = t.ids.len();
+        for pair in cards.chunks(2) {
+            let f = CardFields::new(pair[0], &kw.name, &[10; 8], kw.long, params);
+            let Some(second) = pair.get(1) else {
+                return Err(f.error("the second card (XC YC ZC NX NY NZ …) is missing"));
+            };
+            no_local_system(&f, 7)?;
+            let id = f.int(0, "ID", 0)?;
+            let styp = f.int(1, "STYP", 0)?;
+            let omega = f.real(2, "OMEGA", 0.0)?;
+            let vel = [
+                f.real(3, "VX", 0.0)?,
+                f.real(4, "VY", 0.0)?,
+                f.real(5, "VZ", 0.0)?,
+            ];
+            let g = CardFields::new(second, &kw.name, &[10; 8], kw.long, params);
+            let xc = [
+                g.real(0, "XC", 0.0)?,
+                g.real(1, "YC", 0.0)?,
+                g.real(2, "ZC", 0.0)?,
+            ];
+            let mut axis = [
+                g.real(3, "NX", 0.0)?,
+                g.real(4, "NY", 0.0)?,
+                g.real(5, "NZ", 0.0)?,
+            ];
+            let len = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+            if omega != 0.0 {
+                if len == 0.0 {
+                    return Err(g.error("OMEGA is given but the axis NX NY NZ is zero"));
+                }
+                axis.iter_mut().for_each(|a| *a /= len);
+            }
+            let selects: Box<dyn Fn(usize) -> bool> = match styp {
+                1 => {
+                    let s = index.part_set(id, &f)?;
+                    Box::new(move |i| s.contains(t.parts[i] as i64))
+                }
+                2 => Box::new(move |i| t.parts[i] as i64 == id),
+                3 => {
+                    let s = index.node_set(id, &f)?;
+                    Box::new(move |i| s.contains(t.ids[i] as i64))
+                }
+                other => {
+                    return Err(f.error(format!(
+                        "STYP {other}: expected 1 (part set), 2 (part) or 3 (node set)"
+                    )))
+                }
+            };
+            for i in 0..n {
+                if !selects(i) {
+                    continue;
+                }
+                let r = [t.x[i][0] - xc[0], t.x[i][1] - xc[1], t.x[i][2] - xc[2]];
+                let w = [omega * axis[0], omega * axis[1], omega * axis[2]];
+                v[i] = [
+                    vel[0] + w[1] * r[2] - w[2] * r[1],
+                    vel[1] + w[2] * r[0] - w[0] * r[2],
+                    vel[2] + w[0] * r[1] - w[1] * r[0],
+                ];
+            }
+        }
+
+        Ok(())
+    }
+
+    /// `*INITIAL_VELOCITY_NODE`: NID VX VY VZ … per card (`map`: node id → particle).
+    fn by_node(&self, map: &HashMap<u64, usize>, v: &mut [[f64; 3]]) -> Result<()> {
+        let (kw, cards, params) = (self.kw, self.cards, self.params);
+        for card in cards {
+            let f = CardFields::new(card, &kw.name, &[10; 8], kw.long, params);
+            no_local_system(&f, 7)?;
+            let nid = f.id(0, "NID")?;
+            let vel = [
+                f.real(1, "VX", 0.0)?,
+                f.real(2, "VY", 0.0)?,
+                f.real(3, "VZ", 0.0)?,
+            ];
+            if let Some(&i) = u64::try_from(nid).ok().and_then(|id| map.get(&id)) {
+                v[i] = vel;
+            }
+        }
+
+        Ok(())
+    }
 }
