@@ -208,57 +208,10 @@ fn characteristic_length(g: &Geometry, x: &[[f64; 2]]) -> f64 {
 /// Runs `bar` to the end time on a mesh of `o.nr` elements across the radius; an error names the
 /// element that turned inside out.
 pub fn run(bar: &Bar, o: &Options) -> Result<Outcome, String> {
-    let (rho0, shear) = (bar.material.rho0(), bar.material.shear_modulus());
-    // room temperature and specific heat: the adiabatic heating of Johnson–Cook
-    let heating = match &bar.material {
-        Material::JohnsonCook(jc) => Some((jc.tr, jc.cp)),
-        _ => None,
-    };
-    let tr = heating.map_or(0.0, |h| h.0);
+    let mut mesh = Mesh::new(bar, o.nr)?;
+    let (nr, nz) = (o.nr, mesh.mass.len() / o.nr);
     let end = o.end;
-    let nr = o.nr;
-    let nz = ((bar.length / bar.radius) * nr as f64).round().max(1.0) as usize;
-    let mut mesh = Mesh {
-        nr,
-        x: Vec::new(),
-        v: Vec::new(),
-        node_mass: vec![0.0; (nr + 1) * (nz + 1)],
-        mass: Vec::new(),
-        s: vec![Tensor::<3>::zeros(); nr * nz],
-        alpha: vec![Tensor::<3>::zeros(); nr * nz],
-        p: vec![0.0; nr * nz],
-        q: vec![0.0; nr * nz],
-        rho: vec![rho0; nr * nz],
-        e: vec![0.0; nr * nz],
-        eps_p: vec![0.0; nr * nz],
-        temp: vec![tr; nr * nz],
-    };
-    for j in 0..=nz {
-        for i in 0..=nr {
-            mesh.x.push([
-                bar.radius * i as f64 / nr as f64,
-                bar.length * j as f64 / nz as f64,
-            ]);
-            mesh.v.push([0.0, -bar.speed]);
-        }
-    }
-    for k in 0..nr * nz {
-        let g = mesh.geometry(k, &mesh.x)?;
-        let m = rho0 * g.area * g.rc;
-        mesh.mass.push(m);
-        for n in g.nodes {
-            mesh.node_mass[n] += 0.25 * m;
-        }
-    }
-    for k in 0..nr * nz {
-        mesh.p[k] = bar.material.pressure(mesh.rho[k], mesh.e[k]).0;
-    }
-    let kinetic = |mesh: &Mesh| -> f64 {
-        (0..mesh.x.len())
-            .map(|n| 0.5 * mesh.node_mass[n] * (mesh.v[n][0].powi(2) + mesh.v[n][1].powi(2)))
-            .sum()
-    };
-    let ke0 = kinetic(&mesh);
+    let ke0 = mesh.kinetic();
     let (mut time, mut dt_prev, mut steps) = (0.0, 0.0, 0usize);
     let mut hourglass_work = 0.0;
     let nn = mesh.x.len();
@@ -274,11 +227,102 @@ pub fn run(bar: &Bar, o: &Options) -> Result<Outcome, String> {
     while time < end * (1.0 - 1e-12) {
         dt = dt.min(end - time);
         // forces at x^n from σ^n, hourglass forces from v^{n−½}
-        force.iter_mut().for_each(|f| *f = [0.0; 2]);
+        mesh.forces(bar, o, dt, &mut force, &mut hourglass_work)?;
+        // velocities to n+½, the axis and the wall, positions to n+1
+        let dt_v = if steps == 0 {
+            0.5 * dt
+        } else {
+            0.5 * (dt + dt_prev)
+        };
+        mesh.kick_and_drift(&force, (dt_v, dt), &mut x_mid);
+        // strain rates at n+½, stresses, energy and pressure at n+1
+        let mut dt_next = f64::INFINITY;
+        for k in 0..nr * nz {
+            dt_next = dt_next.min(mesh.update_element(k, bar, o, dt, &x_mid)?);
+        }
+        time += dt;
+        steps += 1;
+        dt_prev = dt;
+        dt = dt_next;
+    }
+    Ok(mesh.outcome(bar, (nr, nz), steps, ke0, hourglass_work))
+}
+
+/// Room temperature and specific heat: the adiabatic heating of Johnson–Cook.
+fn heating(material: &Material) -> Option<(f64, f64)> {
+    match material {
+        Material::JohnsonCook(jc) => Some((jc.tr, jc.cp)),
+        _ => None,
+    }
+}
+
+impl Mesh {
+    /// The undeformed bar on `nr` elements across the radius and as many along the axis as make them
+    /// square, moving at the impact speed.
+    fn new(bar: &Bar, nr: usize) -> Result<Self, String> {
+        let rho0 = bar.material.rho0();
+        let tr = heating(&bar.material).map_or(0.0, |h| h.0);
+        let nz = ((bar.length / bar.radius) * nr as f64).round().max(1.0) as usize;
+        let mut mesh = Mesh {
+            nr,
+            x: Vec::new(),
+            v: Vec::new(),
+            node_mass: vec![0.0; (nr + 1) * (nz + 1)],
+            mass: Vec::new(),
+            s: vec![Tensor::<3>::zeros(); nr * nz],
+            alpha: vec![Tensor::<3>::zeros(); nr * nz],
+            p: vec![0.0; nr * nz],
+            q: vec![0.0; nr * nz],
+            rho: vec![rho0; nr * nz],
+            e: vec![0.0; nr * nz],
+            eps_p: vec![0.0; nr * nz],
+            temp: vec![tr; nr * nz],
+        };
+        for j in 0..=nz {
+            for i in 0..=nr {
+                mesh.x.push([
+                    bar.radius * i as f64 / nr as f64,
+                    bar.length * j as f64 / nz as f64,
+                ]);
+                mesh.v.push([0.0, -bar.speed]);
+            }
+        }
         for k in 0..nr * nz {
             let g = mesh.geometry(k, &mesh.x)?;
-            let s = &mesh.s[k];
-            let pq = mesh.p[k] + mesh.q[k];
+            let m = rho0 * g.area * g.rc;
+            mesh.mass.push(m);
+            for n in g.nodes {
+                mesh.node_mass[n] += 0.25 * m;
+            }
+        }
+        for k in 0..nr * nz {
+            mesh.p[k] = bar.material.pressure(mesh.rho[k], mesh.e[k]).0;
+        }
+        Ok(mesh)
+    }
+
+    /// The kinetic energy (per radian).
+    fn kinetic(&self) -> f64 {
+        (0..self.x.len())
+            .map(|n| 0.5 * self.node_mass[n] * (self.v[n][0].powi(2) + self.v[n][1].powi(2)))
+            .sum()
+    }
+
+    /// The nodal forces of the stresses (and the hourglass forces, their work over `dt` added to
+    /// `hourglass_work`) into `force`.
+    fn forces(
+        &self,
+        bar: &Bar,
+        o: &Options,
+        dt: f64,
+        force: &mut [[f64; 2]],
+        hourglass_work: &mut f64,
+    ) -> Result<(), String> {
+        force.iter_mut().for_each(|f| *f = [0.0; 2]);
+        for k in 0..self.mass.len() {
+            let g = self.geometry(k, &self.x)?;
+            let s = &self.s[k];
+            let pq = self.p[k] + self.q[k];
             let (srr, szz, stt, srz) = (s[(0, 0)] - pq, s[(1, 1)] - pq, s[(2, 2)] - pq, s[(0, 1)]);
             let vol = g.area * g.rc;
             for a in 0..4 {
@@ -287,145 +331,168 @@ pub fn run(bar: &Bar, o: &Options) -> Result<Outcome, String> {
                 force[n][1] -= (srz * g.br[a] + szz * g.bz[a]) * vol;
             }
             if o.qh > 0.0 {
-                let gamma = hourglass_vector(&g, &mesh.x);
-                let c = bar.material.pressure(mesh.rho[k], mesh.e[k]).1;
-                let coefficient = 0.25 * o.qh * mesh.rho[k] * c * g.area.sqrt() * g.rc;
+                let gamma = hourglass_vector(&g, &self.x);
+                let c = bar.material.pressure(self.rho[k], self.e[k]).1;
+                let coefficient = 0.25 * o.qh * self.rho[k] * c * g.area.sqrt() * g.rc;
                 for d in 0..2 {
-                    let rate: f64 = (0..4).map(|a| gamma[a] * mesh.v[g.nodes[a]][d]).sum();
+                    let rate: f64 = (0..4).map(|a| gamma[a] * self.v[g.nodes[a]][d]).sum();
                     for a in 0..4 {
                         let f = coefficient * gamma[a] * rate;
                         force[g.nodes[a]][d] -= f;
-                        hourglass_work += f * mesh.v[g.nodes[a]][d] * dt;
+                        *hourglass_work += f * self.v[g.nodes[a]][d] * dt;
                     }
                 }
             }
         }
-        // velocities to n+½, the axis and the wall, positions to n+1
-        let dt_v = if steps == 0 {
-            0.5 * dt
-        } else {
-            0.5 * (dt + dt_prev)
-        };
-        for n in 0..nn {
+        Ok(())
+    }
+
+    /// Velocities to n+½ (over `dt_v`), held on the axis and stopped at the wall, positions to n+1 (over
+    /// `dt`) and at the half step into `x_mid`.
+    fn kick_and_drift(
+        &mut self,
+        force: &[[f64; 2]],
+        (dt_v, dt): (f64, f64),
+        x_mid: &mut [[f64; 2]],
+    ) {
+        for n in 0..self.x.len() {
             for d in 0..2 {
-                mesh.v[n][d] += dt_v * force[n][d] / mesh.node_mass[n];
+                self.v[n][d] += dt_v * force[n][d] / self.node_mass[n];
             }
-            if n % (nr + 1) == 0 {
-                mesh.v[n][0] = 0.0;
+            if n % (self.nr + 1) == 0 {
+                self.v[n][0] = 0.0;
             }
-            let z_new = mesh.x[n][1] + dt * mesh.v[n][1];
+            let z_new = self.x[n][1] + dt * self.v[n][1];
             if z_new < 0.0 {
-                mesh.v[n][1] = -mesh.x[n][1] / dt;
+                self.v[n][1] = -self.x[n][1] / dt;
             }
             x_mid[n] = [
-                mesh.x[n][0] + 0.5 * dt * mesh.v[n][0],
-                mesh.x[n][1] + 0.5 * dt * mesh.v[n][1],
+                self.x[n][0] + 0.5 * dt * self.v[n][0],
+                self.x[n][1] + 0.5 * dt * self.v[n][1],
             ];
-            mesh.x[n][0] += dt * mesh.v[n][0];
-            mesh.x[n][1] += dt * mesh.v[n][1];
+            self.x[n][0] += dt * self.v[n][0];
+            self.x[n][1] += dt * self.v[n][1];
         }
-        // strain rates at n+½, stresses, energy and pressure at n+1
-        let mut dt_next = f64::INFINITY;
-        for k in 0..nr * nz {
-            let gm = mesh.geometry(k, &x_mid)?;
-            let vr: [f64; 4] = gm.nodes.map(|n| mesh.v[n][0]);
-            let vz: [f64; 4] = gm.nodes.map(|n| mesh.v[n][1]);
-            let dot = |b: &[f64; 4], u: &[f64; 4]| (0..4).map(|a| b[a] * u[a]).sum::<f64>();
-            let (lrr, lrz, lzr, lzz) = (
-                dot(&gm.br, &vr),
-                dot(&gm.bz, &vr),
-                dot(&gm.br, &vz),
-                dot(&gm.bz, &vz),
-            );
-            let ltt = 0.25 * vr.iter().sum::<f64>() / gm.rc;
-            let mut d = Tensor::<3>::zeros();
-            d[(0, 0)] = lrr;
-            d[(1, 1)] = lzz;
-            d[(2, 2)] = ltt;
-            d[(0, 1)] = 0.5 * (lrz + lzr);
-            d[(1, 0)] = d[(0, 1)];
-            let mut w = Tensor::<3>::zeros();
-            w[(0, 1)] = 0.5 * (lrz - lzr);
-            w[(1, 0)] = -w[(0, 1)];
-            let g_new = mesh.geometry(k, &mesh.x)?;
-            let rho_mid = mesh.mass[k] / (gm.area * gm.rc);
-            let rho_new = mesh.mass[k] / (g_new.area * g_new.rc);
-            let trace = d.trace();
-            let c = bar.material.pressure(mesh.rho[k], mesh.e[k]).1;
-            let l = characteristic_length(&g_new, &mesh.x);
-            mesh.q[k] = if trace < 0.0 {
-                rho_mid * l * (o.q1 * o.q1 * l * trace * trace - o.q2 * c * trace)
-            } else {
-                0.0
-            };
-            let s_old = mesh.s[k];
-            let trial = s_old
-                + (sph_core::solid::deviator(&d) * (2.0 * shear)
-                    + sph_core::solid::jaumann(&s_old, &w))
-                    * dt;
-            let alpha_trial = mesh.alpha[k] + sph_core::solid::jaumann(&mesh.alpha[k], &w) * dt;
-            let rate = sph_core::solid::effective_strain_rate(&d);
-            let ret = bar.material.return_map::<3>(
-                trial,
-                alpha_trial,
-                mesh.eps_p[k],
-                rate,
-                mesh.temp[k],
-                false,
-            );
-            mesh.s[k] = ret.s;
-            mesh.alpha[k] = ret.alpha;
-            if ret.d_eps_p > 0.0 {
-                mesh.eps_p[k] += ret.d_eps_p;
-                if let Some((_, cp)) = heating {
-                    mesh.temp[k] += ret.yield_stress * ret.d_eps_p / (rho_new * cp);
-                }
-            }
-            // e: deviatoric work at the mean stress, volume work at the mean pressure (one correction)
-            let s_mean = (s_old + mesh.s[k]) * 0.5;
-            let deviatoric = s_mean.component_mul(&d).sum();
-            let e_predicted =
-                mesh.e[k] + dt / rho_mid * (deviatoric - (mesh.p[k] + mesh.q[k]) * trace);
-            let p_predicted = bar.material.pressure(rho_new, e_predicted).0;
-            let p_mean = 0.5 * (mesh.p[k] + p_predicted);
-            mesh.e[k] += dt / rho_mid * (deviatoric - (p_mean + mesh.q[k]) * trace);
-            let (p_new, c_new) = bar.material.pressure(rho_new, mesh.e[k]);
-            mesh.p[k] = p_new;
-            mesh.rho[k] = rho_new;
-            let qv = o.q1 * o.q1 * l * (-trace).max(0.0) + o.q2 * c_new;
-            dt_next = dt_next.min(o.tssfac * l / (qv + (qv * qv + c_new * c_new).sqrt()));
-        }
-        time += dt;
-        steps += 1;
-        dt_prev = dt;
-        dt = dt_next;
     }
-    let zmin = mesh.x.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
-    let zmax = mesh.x.iter().map(|x| x[1]).fold(0.0, f64::max);
-    let rmax = mesh.x.iter().map(|x| x[0]).fold(0.0, f64::max);
-    let heat = heating.map(|(tr, cp)| {
-        (0..nr * nz)
-            .map(|k| mesh.mass[k] * cp * (mesh.temp[k] - tr))
-            .sum()
-    });
-    Ok(Outcome {
-        nr,
-        nz,
-        steps,
-        length: zmax - zmin,
-        diameter: 2.0 * rmax,
-        eps_max: mesh.eps_p.iter().cloned().fold(0.0, f64::max),
-        t_max: heating.map(|_| mesh.temp.iter().cloned().fold(0.0, f64::max)),
-        kinetic0: ke0,
-        kinetic: kinetic(&mesh),
-        internal: (0..nr * nz).map(|k| mesh.mass[k] * mesh.e[k]).sum(),
-        hourglass: hourglass_work,
-        heat,
-        surface: (0..=nz)
-            .map(|j| {
-                let x = mesh.x[j * (nr + 1) + nr];
-                (x[1] - zmin, x[0])
-            })
-            .collect(),
-    })
+
+    /// Element `k`'s strain rate at the half step (`x_mid`), its stress returned to the yield surface, its
+    /// bulk viscosity, energy, pressure and density at n+1; returns the time step it allows.
+    fn update_element(
+        &mut self,
+        k: usize,
+        bar: &Bar,
+        o: &Options,
+        dt: f64,
+        x_mid: &[[f64; 2]],
+    ) -> Result<f64, String> {
+        let shear = bar.material.shear_modulus();
+        let heating = heating(&bar.material);
+        let gm = self.geometry(k, x_mid)?;
+        let vr: [f64; 4] = gm.nodes.map(|n| self.v[n][0]);
+        let vz: [f64; 4] = gm.nodes.map(|n| self.v[n][1]);
+        let dot = |b: &[f64; 4], u: &[f64; 4]| (0..4).map(|a| b[a] * u[a]).sum::<f64>();
+        let (lrr, lrz, lzr, lzz) = (
+            dot(&gm.br, &vr),
+            dot(&gm.bz, &vr),
+            dot(&gm.br, &vz),
+            dot(&gm.bz, &vz),
+        );
+        let ltt = 0.25 * vr.iter().sum::<f64>() / gm.rc;
+        let mut d = Tensor::<3>::zeros();
+        d[(0, 0)] = lrr;
+        d[(1, 1)] = lzz;
+        d[(2, 2)] = ltt;
+        d[(0, 1)] = 0.5 * (lrz + lzr);
+        d[(1, 0)] = d[(0, 1)];
+        let mut w = Tensor::<3>::zeros();
+        w[(0, 1)] = 0.5 * (lrz - lzr);
+        w[(1, 0)] = -w[(0, 1)];
+        let g_new = self.geometry(k, &self.x)?;
+        let rho_mid = self.mass[k] / (gm.area * gm.rc);
+        let rho_new = self.mass[k] / (g_new.area * g_new.rc);
+        let trace = d.trace();
+        let c = bar.material.pressure(self.rho[k], self.e[k]).1;
+        let l = characteristic_length(&g_new, &self.x);
+        self.q[k] = if trace < 0.0 {
+            rho_mid * l * (o.q1 * o.q1 * l * trace * trace - o.q2 * c * trace)
+        } else {
+            0.0
+        };
+        let s_old = self.s[k];
+        let trial = s_old
+            + (sph_core::solid::deviator(&d) * (2.0 * shear)
+                + sph_core::solid::jaumann(&s_old, &w))
+                * dt;
+        let alpha_trial = self.alpha[k] + sph_core::solid::jaumann(&self.alpha[k], &w) * dt;
+        let rate = sph_core::solid::effective_strain_rate(&d);
+        let ret = bar.material.return_map::<3>(
+            trial,
+            alpha_trial,
+            self.eps_p[k],
+            rate,
+            self.temp[k],
+            false,
+        );
+        self.s[k] = ret.s;
+        self.alpha[k] = ret.alpha;
+        if ret.d_eps_p > 0.0 {
+            self.eps_p[k] += ret.d_eps_p;
+            if let Some((_, cp)) = heating {
+                self.temp[k] += ret.yield_stress * ret.d_eps_p / (rho_new * cp);
+            }
+        }
+        // e: deviatoric work at the mean stress, volume work at the mean pressure (one correction)
+        let s_mean = (s_old + self.s[k]) * 0.5;
+        let deviatoric = s_mean.component_mul(&d).sum();
+        let e_predicted = self.e[k] + dt / rho_mid * (deviatoric - (self.p[k] + self.q[k]) * trace);
+        let p_predicted = bar.material.pressure(rho_new, e_predicted).0;
+        let p_mean = 0.5 * (self.p[k] + p_predicted);
+        self.e[k] += dt / rho_mid * (deviatoric - (p_mean + self.q[k]) * trace);
+        let (p_new, c_new) = bar.material.pressure(rho_new, self.e[k]);
+        self.p[k] = p_new;
+        self.rho[k] = rho_new;
+        let qv = o.q1 * o.q1 * l * (-trace).max(0.0) + o.q2 * c_new;
+        Ok(o.tssfac * l / (qv + (qv * qv + c_new * c_new).sqrt()))
+    }
+
+    /// What the run measured at its end.
+    fn outcome(
+        &self,
+        bar: &Bar,
+        (nr, nz): (usize, usize),
+        steps: usize,
+        ke0: f64,
+        hourglass_work: f64,
+    ) -> Outcome {
+        let mesh = self;
+        let heating = heating(&bar.material);
+        let zmin = mesh.x.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
+        let zmax = mesh.x.iter().map(|x| x[1]).fold(0.0, f64::max);
+        let rmax = mesh.x.iter().map(|x| x[0]).fold(0.0, f64::max);
+        let heat = heating.map(|(tr, cp)| {
+            (0..nr * nz)
+                .map(|k| mesh.mass[k] * cp * (mesh.temp[k] - tr))
+                .sum()
+        });
+        Outcome {
+            nr,
+            nz,
+            steps,
+            length: zmax - zmin,
+            diameter: 2.0 * rmax,
+            eps_max: mesh.eps_p.iter().cloned().fold(0.0, f64::max),
+            t_max: heating.map(|_| mesh.temp.iter().cloned().fold(0.0, f64::max)),
+            kinetic0: ke0,
+            kinetic: mesh.kinetic(),
+            internal: (0..nr * nz).map(|k| mesh.mass[k] * mesh.e[k]).sum(),
+            hourglass: hourglass_work,
+            heat,
+            surface: (0..=nz)
+                .map(|j| {
+                    let x = mesh.x[j * (nr + 1) + nr];
+                    (x[1] - zmin, x[0])
+                })
+                .collect(),
+        }
+    }
 }
