@@ -5,7 +5,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-use crate::{cargo, root};
+use crate::{build_release, root};
 
 /// One line of the throughput example's output: the value of `key`.
 fn json_field(line: &str, key: &str) -> f64 {
@@ -230,14 +230,7 @@ fn targets(runs: &[Run], lines: &[Option<String>], large: bool) -> String {
 
 pub fn bench() -> Result<(), String> {
     let large = std::env::args().any(|a| a == "--large");
-    cargo(&[
-        "build",
-        "--release",
-        "--bin",
-        "sph",
-        "--example",
-        "throughput",
-    ])?;
+    build_release()?;
     let exe = root().join("target/release/examples/throughput");
     // (case, sizes, what it is compared with)
     let mut sizes = vec![10_000usize, 100_000];

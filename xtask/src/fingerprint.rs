@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::{cargo, root};
+use crate::{build_release, root};
 
 /// Examples whose full run takes minutes, and the end time they are cut to.
 const CUT_SHORT: &[(&str, &str)] = &[("oscillating_plate", "0.05"), ("still_water", "0.3")];
@@ -130,14 +130,7 @@ pub fn fingerprint() -> Result<(), String> {
         .position(|a| a == "-o")
         .and_then(|i| args.get(i + 1))
         .map(PathBuf::from);
-    cargo(&[
-        "build",
-        "--release",
-        "--bin",
-        "sph",
-        "--example",
-        "throughput",
-    ])?;
+    build_release()?;
     let release = root().join("target/release");
     let scratch = root().join("target/fingerprint");
     let _ = std::fs::remove_dir_all(&scratch);

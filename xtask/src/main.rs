@@ -53,6 +53,18 @@ fn cargo_output(args: &[&str]) -> Result<(String, bool), String> {
     Ok((text, out.status.success()))
 }
 
+/// Builds the release binary and the throughput example the bench and the fingerprint run.
+fn build_release() -> Result<String, String> {
+    cargo(&[
+        "build",
+        "--release",
+        "--bin",
+        "sph",
+        "--example",
+        "throughput",
+    ])
+}
+
 fn ci() -> Result<(), String> {
     let status = Command::new("bash")
         .arg(".ci/run")

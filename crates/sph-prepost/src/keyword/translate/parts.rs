@@ -429,27 +429,31 @@ fn note_unused(b: &mut Builder, part_cards: &[PartCard], kept_pids: &[i64]) {
     };
     let (used_sec, used_mat, used_eos) = (used(|p| p.secid), used(|p| p.mid), used(|p| p.eosid));
     let mut unused: Vec<(usize, usize, String)> = Vec::new();
-    for (id, def) in &b.sections {
-        if !used_sec.contains(id) {
-            let what = format!("section {id} is used by no SPH part");
-            unused.push((def.kw, def.line, what));
-        }
-    }
-    for (id, def) in &b.materials {
-        if !used_mat.contains(id) {
-            let what = format!("material {id} is used by no SPH part");
-            unused.push((def.kw, def.line, what));
-        }
-    }
-    for (id, def) in &b.eoses {
-        if !used_eos.contains(id) {
-            let what = format!("equation of state {id} is used by no SPH part");
-            unused.push((def.kw, def.line, what));
-        }
-    }
+    unused_of(&b.sections, &used_sec, "section", &mut unused);
+    unused_of(&b.materials, &used_mat, "material", &mut unused);
+    unused_of(&b.eoses, &used_eos, "equation of state", &mut unused);
     unused.sort();
     for (k, line, what) in unused {
         b.notes.at(NoteKind::Ignored, b.keyword(k), line, what);
+    }
+}
+
+/// The definitions of `defs` whose ids are not in `used`, as (keyword, line, "WHAT ID is used by no SPH
+/// part").
+fn unused_of<T>(
+    defs: &HashMap<i64, Defined<T>>,
+    used: &[i64],
+    what: &str,
+    out: &mut Vec<(usize, usize, String)>,
+) {
+    for (id, def) in defs {
+        if !used.contains(id) {
+            out.push((
+                def.kw,
+                def.line,
+                format!("{what} {id} is used by no SPH part"),
+            ));
+        }
     }
 }
 
