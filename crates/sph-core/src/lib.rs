@@ -22,7 +22,7 @@ pub mod monaghan_viscosity;
 pub mod neighbours;
 pub mod packed;
 pub mod particles;
-pub mod permutation;
+pub(crate) mod permutation;
 pub mod simulation;
 pub mod smoothing_length;
 pub mod solid;

@@ -186,7 +186,7 @@ impl<const D: usize> SymTensors<D> {
 
     /// Reorders the tensors along the listed cycles of a permutation of `0..len` (see
     /// [`Cycles::apply`]), in place. (Tensors that are not carried stay so.)
-    pub fn permute_along(&mut self, cycles: &Cycles) {
+    pub(crate) fn permute_along(&mut self, cycles: &Cycles) {
         if self.is_empty() {
             return;
         }

@@ -235,7 +235,7 @@ impl<const D: usize> Particles<D> {
 
     /// [`Particles::permute`] in place, field by field along the listed cycles of a permutation: no
     /// allocation, and no second copy of the particles.
-    pub fn permute_along(&mut self, cycles: &Cycles) {
+    pub(crate) fn permute_along(&mut self, cycles: &Cycles) {
         cycles.apply(&mut self.id);
         cycles.apply(&mut self.part);
         cycles.apply(&mut self.x);

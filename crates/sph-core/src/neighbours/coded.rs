@@ -8,7 +8,7 @@ pub(super) const FAR: u16 = 0x8000;
 
 /// Neighbour lists in compressed sparse row form, each index coded as its difference from the one before it
 /// in the row (the first: from the query particle's own), in one 16-bit code when that difference is
-/// within ±32767, else as [`FAR`] and the index in two more codes. Particles are renumbered in cell order
+/// within ±32767, else as `FAR` (0x8000) and the index in two more codes. Particles are renumbered in cell order
 /// and a row lists its candidates cell by cell, so nearly all differences are small: a row takes a little
 /// more than half the memory of 32-bit indices. Rows are read with [`Rows`].
 #[derive(Debug, Clone, Default)]
