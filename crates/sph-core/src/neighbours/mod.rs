@@ -12,8 +12,8 @@
 //! With a skin ([`CellList::set_skin`]) a build makes Verlet lists of the pairs within the range plus the
 //! skin, and [`CellList::refine`] marks in them the exact lists of the current positions with one distance
 //! test per listed pair, at every step until the particles have moved too far for the skin. The exact lists
-//! are a bit per Verlet candidate, not a second copy of the indices: at a tenth of the support as skin a
-//! solid's exact half lists took about 120 bytes a particle, their bits take 5. A pass reads them as
+//! are a bit per Verlet candidate, not a second copy of the indices (BENCH.md's log measures the two). A
+//! pass reads them as
 //! [`Exact`] rows, the marked candidates in the Verlet lists' order. A pass that is the only one to read the
 //! lists can instead apply the same test ([`Within`]) to each candidate as it reads it: the same pairs in
 //! the same order, without even the bits.

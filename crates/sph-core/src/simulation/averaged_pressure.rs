@@ -19,10 +19,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Monaghan's Rᵢ acts on the tensile principal stresses of σᵢ = −pᵢ I + Sᵢ. In a dense solid under
     /// impact the particle pressures scatter about their mean (a 1 % scatter of the density is 1.4 GPa in
     /// copper), so with pᵢ itself Rᵢ switches on and off from particle to particle in material that is in
-    /// compression, and the time-varying repulsion pumps energy into the lattice: the copper Taylor bar's
-    /// plastic work came out at 166 % of its kinetic energy. The averaged pressure keeps the remedy for
-    /// tension on the scale of the kernel, which is what the tensile instability is, and leaves the
-    /// particle-scale scatter alone (`validation/taylor_bar.md`).
+    /// compression, and the time-varying repulsion pumps energy into the lattice (the copper Taylor bar's
+    /// plastic work: `validation/taylor_bar.md`). The averaged pressure keeps the remedy for tension on the
+    /// scale of the kernel, which is what the tensile instability is, and leaves the particle-scale scatter
+    /// alone.
     pub(super) fn smoothed_pressure(&mut self) {
         let n = self.n_real;
         let p = &self.model.particles;

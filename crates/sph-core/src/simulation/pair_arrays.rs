@@ -98,11 +98,10 @@ impl<const D: usize> FluidSide<D> {
 }
 
 /// The distances of a row of pairs i, j: r², r and 1/r of every entry, computed for the whole row before the
-/// pairs' terms are. A pair's square root and the division after it take some 30 cycles, one after the
-/// other; in a loop that does a hundred cycles of other work on every pair, the next pair's cannot start
-/// early enough to hide them (about a third of the plain-fluid half loop's time waited on them), while
-/// over a row of independent entries they overlap, two to a register. Each value is the one the pair
-/// would have computed itself, to the bit.
+/// pairs' terms are. A pair's square root and the division after it depend on each other; inside a loop
+/// that does much other work on every pair the next pair's cannot start early enough to hide them, while
+/// over a row of independent entries they overlap (BENCH.md's log has the measurement). Each value is the
+/// one the pair would have computed itself, to the bit.
 pub(super) struct RowDistances {
     pub(super) r2: [f64; ROW_BUF],
     pub(super) r: [f64; ROW_BUF],
