@@ -28,11 +28,7 @@ pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
             a.input.display()
         )));
     }
-    let json = |p: &std::path::Path| {
-        p.extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-    };
+    let json = |p: &std::path::Path| crate::paths::extension(p) == "json";
     if crate::deck::is_deck(&a.input) && json(&a.output) {
         return crate::deck::deck_to_json(&a.input, &a.output, a.allow_unsupported, quiet);
     }

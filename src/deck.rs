@@ -7,16 +7,12 @@ use anyhow::anyhow;
 use sph_prepost::case::{build_model, checked_case, load_case, LoadedCase};
 use sph_prepost::keyword::{deck_to_case, write_case_deck, write_particle_file, NoteKind};
 
+use crate::failure::input_error;
 use crate::failure::{bad_input, CmdResult};
-use crate::run::input_error;
 
 /// Whether `path` names an LS-DYNA keyword file.
 pub fn is_deck(path: &Path) -> bool {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
+    let ext = crate::paths::extension(path);
     matches!(ext.as_str(), "k" | "key" | "dyn")
 }
 

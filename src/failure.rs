@@ -52,3 +52,8 @@ pub fn run_failed(error: impl Into<anyhow::Error>) -> Failure {
 
 /// Result of a command.
 pub type CmdResult<T = ()> = Result<T, Failure>;
+
+/// A pre-processor error: bad input, exit 2 (including "not supported yet").
+pub fn input_error(e: sph_prepost::PrepostError) -> Failure {
+    bad_input(anyhow::anyhow!(e))
+}

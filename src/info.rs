@@ -36,11 +36,7 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
             path.display()
         )));
     }
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
+    let ext = crate::paths::extension(path);
     if ext == "json" {
         case_file(&mut o, path)?;
         return Ok(o);

@@ -8,6 +8,7 @@ mod generate;
 mod info;
 mod output_dir;
 mod particle_io;
+mod paths;
 mod run;
 
 use std::process::ExitCode;

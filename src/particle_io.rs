@@ -10,12 +10,7 @@ use sph_prepost::ParticleSet;
 
 use crate::failure::{bad_input, run_failed, CmdResult};
 
-fn ext(path: &Path) -> String {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase()
-}
+use crate::paths::extension as ext;
 
 /// Writes a particle set; h = `cslh` × spacing goes into `.vtu` files and the `*SECTION_SPH` of decks.
 pub fn write_particles(path: &Path, set: &ParticleSet, cslh: f64, title: &str) -> CmdResult {

@@ -16,24 +16,14 @@ use sph_post::state_file::SavedState;
 use sph_prepost::case::{
     build_model, build_model_without_particles, load_case, saved_case, LoadedCase,
 };
-use sph_prepost::PrepostError;
 
 use crate::cli::RunArgs;
-use crate::failure::{bad_input, run_failed, CmdResult};
+use crate::failure::{bad_input, input_error, run_failed, CmdResult};
 use crate::output_dir;
-
-/// Maps a pre-processor error to exit code 2 (bad input, including "not supported yet").
-pub fn input_error(e: PrepostError) -> crate::failure::Failure {
-    bad_input(anyhow!(e))
-}
 
 /// Reads a restart state: a `.sphstate` checkpoint, or an H5Part file's `/Step#N/restart` group.
 fn read_saved(path: &Path, step: Option<usize>) -> CmdResult<SavedState> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
+    let ext = crate::paths::extension(path);
     if ext == "h5" || ext == "hdf5" || ext == "h5part" {
         #[cfg(feature = "hdf5")]
         return sph_post::h5part::read_state(path, step).map_err(|e| bad_input(anyhow!(e)));
