@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 use sph_core::defaults;
 
-use super::super::cards::data_cards;
+use super::super::cards::{data_cards, Keyword};
 use super::super::particles::read_sph_particles;
 use super::builder::{Builder, Defined, EosDef, Kw, Mat, PartCard, Section, SphSection};
 use super::notes::NoteKind;
@@ -346,11 +346,7 @@ fn material(b: &mut Builder, pc: &PartCard, n: usize) -> Result<Option<MaterialS
             Ok(Some(m))
         }
         Mat::Other(what) => {
-            let what = format!(
-                "*{what} is not supported yet: SPH part {} ({n} particles) is left out",
-                pc.pid
-            );
-            b.notes.at(NoteKind::Unsupported, kw, line, what);
+            left_out(b, (kw, line), &what, pc, n);
             Ok(None)
         }
     }
@@ -394,14 +390,20 @@ fn equation_of_state(
             }
         }
         EosDef::Other(what) => {
-            let what = format!(
-                "*{what} is not supported yet: SPH part {} ({n} particles) is left out",
-                pc.pid
-            );
-            b.notes.at(NoteKind::Unsupported, kw, line, what);
+            left_out(b, (kw, line), &what, pc, n);
             Ok(None)
         }
     }
+}
+
+/// Notes that SPH part `pc` (with `n` particles) is left out for the definition `*WHAT` (keyword `kw`
+/// at `line`) that sph does not have.
+fn left_out(b: &mut Builder, (kw, line): (&Keyword, usize), what: &str, pc: &PartCard, n: usize) {
+    let what = format!(
+        "*{what} is not supported yet: SPH part {} ({n} particles) is left out",
+        pc.pid
+    );
+    b.notes.at(NoteKind::Unsupported, kw, line, what);
 }
 
 /// Q1, Q2 of part card `pc`: the global ones, replaced by its `*HOURGLASS`'s where it gives them.
