@@ -28,17 +28,18 @@
 //! stress from the neighbourhood's averaged pressure; only when the model needs them) → interactions →
 //! time step. With the density from the continuity equation the lists are half lists, and the gradient
 //! pass and the pair loop take each pair of real particles once and add it to both, slab by slab
-//! (`exec.rs`); the summation density reads full lists, and its pair loop gathers, each particle
+//! (`crate::exec`); the summation density reads full lists, and its pair loop gathers, each particle
 //! writing only its own rates. Both are rayon-parallel, and nothing in a step depends on the number of
 //! threads.
 //!
-//! The rooms: this file holds the [`Simulation`] and its public API (construction, resume, state,
-//! accessors, the memory report); `step.rs` the predictor and corrector, `evaluate.rs` the phase order,
-//! `timestep.rs` the CFL step, `rollback.rs` the saved start of a step and the checks after it, `lists.rs`
-//! the Verlet lists, `ghosts.rs` the mirror and wall ghosts, `gradients.rs` the gradient pass and the
-//! averaged pressure, `fluid_pairs.rs` and `general_pairs.rs` the two families of pair loops over
-//! `pair_arrays.rs`, with the terms they share in `pair_terms.rs`, and `exec.rs` the threads' chunks and
-//! slabs.
+//! The rooms: this file holds the [`Simulation`] with its fields grouped by what fills them, and its public
+//! API (construction, resume, state, accessors, the memory report); `step.rs` the step as a sequence,
+//! `predictor.rs` and `corrector.rs` its two halves, `evaluate.rs` the phase order, `timestep.rs` the CFL
+//! step, `rollback.rs` the saved start of a step and the checks after it, `lists.rs` the Verlet lists,
+//! `ghosts.rs` the mirror and wall ghosts, `gradients.rs` the gradient pass, `averaged_pressure.rs` the
+//! artificial stress's pressure, `fluid_pairs.rs` and `general_pairs.rs` the two families of pair loops
+//! over `pair_arrays.rs`, with the physics of one pair in `pair_terms.rs`; the threads' chunks and slabs
+//! are `crate::exec`'s.
 
 mod averaged_pressure;
 mod corrector;
