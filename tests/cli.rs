@@ -473,23 +473,22 @@ fn text_of(o: &Output) -> String {
     text(o).1
 }
 
-fn shared_input(name: &str) -> Option<PathBuf> {
+/// A real input file written by another tool (`tests/data/inputs/`, see `tests/data/SOURCES.md`).
+fn shared_input(name: &str) -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/reference/inputs")
+        .join("tests/data/inputs")
         .join(name);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipping: {} is absent", p.display());
-        None
-    }
+    assert!(
+        p.is_file(),
+        "{} is missing from the repository",
+        p.display()
+    );
+    p
 }
 
 #[test]
 fn convert_meshes_to_particles_and_between_formats() {
-    let Some(mesh) = shared_input("taylor_bar_mesh.k") else {
-        return;
-    };
+    let mesh = shared_input("taylor_bar_mesh.k");
     let dir = temp_dir("convert");
     let k = dir.join("bar.k");
     let o = sph(&[
@@ -607,9 +606,7 @@ fn convert_meshes_to_particles_and_between_formats() {
 
 #[test]
 fn a_case_part_from_a_mesh() {
-    let Some(mesh) = shared_input("taylor_bar_mesh.k") else {
-        return;
-    };
+    let mesh = shared_input("taylor_bar_mesh.k");
     let dir = temp_dir("meshcase");
     let case = format!(
         r#"{{ "schema_version": 1, "control": {{ "idim": 3, "end_time": 1e-6 }},

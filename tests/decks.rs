@@ -10,9 +10,7 @@ use cli::*;
 
 #[test]
 fn the_bird_deck_is_refused_with_the_list_then_runs_when_allowed() {
-    let Some(bird) = shared_input("bird.k") else {
-        return;
-    };
+    let bird = shared_input("bird.k");
     let dir = temp_dir("bird");
     let out = dir.join("run");
     let o = sph(&["run", s(&bird), "-o", s(&out)]);
@@ -56,9 +54,7 @@ fn the_bird_deck_is_refused_with_the_list_then_runs_when_allowed() {
 
 #[test]
 fn the_incompressible_deck_is_refused_clearly() {
-    let Some(isph) = shared_input("isph.k") else {
-        return;
-    };
+    let isph = shared_input("isph.k");
     for extra in [&[][..], &["--allow-unsupported"][..]] {
         let mut args = vec!["run", s(&isph)];
         args.extend_from_slice(extra);

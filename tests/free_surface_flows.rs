@@ -39,31 +39,28 @@ fn interp(table: &[(f64, f64)], x: f64) -> f64 {
     f64::NAN
 }
 
-fn table(name: &str) -> Option<Vec<(f64, f64)>> {
+/// A published reference of `tests/data/validation/` (`x,y` rows after a header).
+fn table(name: &str) -> Vec<(f64, f64)> {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/reference/validation")
+        .join("tests/data/validation")
         .join(name);
-    let text = std::fs::read_to_string(p).ok()?;
-    Some(
-        text.lines()
-            .skip(1)
-            .filter_map(|l| {
-                let mut it = l.split(',').map(|s| s.trim().parse::<f64>());
-                Some((it.next()?.ok()?, it.next()?.ok()?))
-            })
-            .collect(),
-    )
+    let text = std::fs::read_to_string(&p)
+        .unwrap_or_else(|e| panic!("{}: {e} (it belongs to the repository)", p.display()));
+    text.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let mut it = l.split(',').map(|s| s.trim().parse::<f64>());
+            Some((it.next()?.ok()?, it.next()?.ok()?))
+        })
+        .collect()
 }
 
 #[test]
 fn dam_break_front_follows_the_references() {
-    let (Some(mps), Some(exp)) = (
+    let (mps, exp) = (
         table("koshizuka_oka_mps.csv"),
         table("martin_moyce_n2_2_a2.25in.csv"),
-    ) else {
-        eprintln!("skipping: ../shared/reference/validation is absent");
-        return;
-    };
+    );
     // column L = 0.25 m; 20 x 40 particles (40 x 80 in `cargo xtask validate`)
     let l: f64 = 0.25;
     let mut sim = example("dam_break_2d.json", if full() { 0.00625 } else { 0.0125 });

@@ -135,16 +135,10 @@ fn exact_riemann_solver_matches_the_published_star_state() {
     assert!((l - 0.426319).abs() < 1e-6 && (rr - 0.265574).abs() < 1e-6);
     assert!((0.5 + 0.2 * r.right_shock_speed() - 0.850431).abs() < 1e-6);
     // the published table at t = 0.2
-    let table = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../shared/reference/validation/sod_t0.20.csv"),
-    );
-    let Ok(table) = table else {
-        eprintln!(
-            "skipping the table comparison: ../shared/reference/validation/sod_t0.20.csv is absent"
-        );
-        return;
-    };
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/validation/sod_t0.20.csv");
+    let table = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (it belongs to the repository)", path.display()));
     for line in table.lines().skip(1) {
         let v: Vec<f64> = line
             .split(',')

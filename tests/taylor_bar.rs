@@ -51,10 +51,13 @@ fn run(loaded: &LoadedCase, spacing: f64) -> (f64, f64, f64) {
     (s.length, s.diameter, s.eps_max)
 }
 
-/// The digitised profile of the recovered copper bar, if the shared validation data are present.
-fn measured_profile() -> Option<Vec<(f64, f64)>> {
+/// The digitised profile of the recovered copper bar (`tests/data/validation/`).
+fn measured_profile() -> Vec<(f64, f64)> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    measure::read_profile(&measure::profile_path(root)).expect("profile data")
+    let path = measure::profile_path(root);
+    measure::read_profile(&path)
+        .expect("profile data")
+        .unwrap_or_else(|| panic!("{} is missing from the repository", path.display()))
 }
 
 #[test]
@@ -71,9 +74,8 @@ fn copper_taylor_bar_matches_the_experiment() {
     let (l, d, eps) = (shape.length * 1e3, shape.diameter * 1e3, shape.eps_max);
     let (el, ed) = (l / 16.21 - 1.0, d / 13.56 - 1.0);
     // the profile's distance from the experiment (a stretch goal, reported: 0.3 mm)
-    let rms = measured_profile()
-        .and_then(|m| measure::profile_rms(&shape.profile, &m))
-        .map_or("(profile data not present)".to_string(), |r| {
+    let rms = measure::profile_rms(&shape.profile, &measured_profile())
+        .map_or("(no profile point within the bar)".to_string(), |r| {
             format!("profile RMS distance {:.2} mm", r * 1e3)
         });
     println!(

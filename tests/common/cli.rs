@@ -30,15 +30,16 @@ pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// A file of the shared reference inputs, or `None` (with a note) where they are absent.
-pub fn shared_input(name: &str) -> Option<PathBuf> {
-    let p = root().join("../shared/reference/inputs").join(name);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipping: {} is absent", p.display());
-        None
-    }
+/// A real input file written by another tool (`tests/data/inputs/`, with its source and licence in
+/// `tests/data/SOURCES.md`); a test that needs it fails when it is missing.
+pub fn shared_input(name: &str) -> PathBuf {
+    let p = root().join("tests/data/inputs").join(name);
+    assert!(
+        p.is_file(),
+        "{} is missing from the repository",
+        p.display()
+    );
+    p
 }
 
 /// A path as a command-line argument.

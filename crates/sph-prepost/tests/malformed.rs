@@ -238,12 +238,9 @@ fn fuzz_seeds(n: u64) -> std::ops::Range<u64> {
 
 #[test]
 fn mutated_reference_files_never_panic() {
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference/inputs");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/inputs");
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    if !base.exists() {
-        eprintln!("skipping: {} is absent", base.display());
-        return;
-    }
+    assert!(base.is_dir(), "{} is missing", base.display());
     let d = dir("fuzz");
     let mut cases = 0;
     let mut errors = 0;

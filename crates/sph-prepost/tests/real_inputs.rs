@@ -1,21 +1,22 @@
-//! Every real file of the shared reference inputs (written by LS-PrePost, meshio, pyvista, VTK) is read and
-//! converted. Skips with a message when `../shared` is not beside the checkout.
+//! Every real input file of `tests/data/inputs/` (written by LS-PrePost, meshio, pyvista, VTK) is read and
+//! converted.
 
 use std::path::{Path, PathBuf};
 
 use sph_prepost::keyword::{read_deck, read_deck_with, read_sph_particles};
 use sph_prepost::mesh::{hex_to_particles, read_keyword_mesh, read_mesh, HexMesh};
 
-fn input(name: &str) -> Option<PathBuf> {
+/// A real input file of `tests/data/inputs/` (its source and licence in `tests/data/SOURCES.md`).
+fn input(name: &str) -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/reference/inputs")
+        .join("../../tests/data/inputs")
         .join(name);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipping: {} is absent", p.display());
-        None
-    }
+    assert!(
+        p.is_file(),
+        "{} is missing from the repository",
+        p.display()
+    );
+    p
 }
 
 fn particles(mesh: &HexMesh, n: u32) -> sph_prepost::ParticleSet {
@@ -28,9 +29,7 @@ fn count_part(set: &sph_prepost::ParticleSet, part: u32) -> usize {
 
 #[test]
 fn taylor_bar_mesh_from_ls_prepost() {
-    let Some(p) = input("taylor_bar_mesh.k") else {
-        return;
-    };
+    let p = input("taylor_bar_mesh.k");
     let mesh = read_mesh(&p).expect("reads");
     assert_eq!(mesh.elements.len(), 768);
     assert_eq!(mesh.nodes.len(), 1122);
@@ -63,7 +62,7 @@ fn legacy_and_xml_vtk_meshes() {
         ("Hexahedron.vtu", 7),
         ("hexbeam.vtk", 40),
     ] {
-        let Some(p) = input(name) else { return };
+        let p = input(name);
         let mesh = read_mesh(&p).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(mesh.elements.len(), cells, "{name}");
         let set = particles(&mesh, 1);
@@ -71,15 +70,13 @@ fn legacy_and_xml_vtk_meshes() {
         assert!(set.total_volume() > 0.0, "{name}");
     }
     // hexa.vtk fills [0, 0.9565]^3 and Hexahedron.vtu [-1, 1]^3
-    let Some(p) = input("hexa.vtk") else { return };
+    let p = input("hexa.vtk");
     let v = particles(&read_mesh(&p).expect("reads"), 1).total_volume();
     assert!(
         (v - 0.9565f64.powi(3)).abs() < 1e-3 * v,
         "hexa.vtk volume {v}"
     );
-    let Some(p) = input("Hexahedron.vtu") else {
-        return;
-    };
+    let p = input("Hexahedron.vtu");
     let mesh = read_mesh(&p).expect("reads");
     for node in &mesh.nodes {
         assert!(node.iter().all(|c| (-1.0..=1.0).contains(c)), "{node:?}");
@@ -88,7 +85,7 @@ fn legacy_and_xml_vtk_meshes() {
 
 #[test]
 fn birdball_keeps_its_parts() {
-    let Some(p) = input("birdball.k") else { return };
+    let p = input("birdball.k");
     let mesh = read_keyword_mesh(&p).expect("reads");
     let set = particles(&mesh, 1);
     assert_eq!(count_part(&set, 1), 216);
@@ -102,9 +99,7 @@ fn birdball_keeps_its_parts() {
 
 #[test]
 fn include_chain_with_a_search_path() {
-    let Some(p) = input("expand_test/bird_B.k") else {
-        return;
-    };
+    let p = input("expand_test/bird_B.k");
     // mesh.k sits in fol/: without a search path the include is an error naming file and line
     let err = read_deck(&p).expect_err("mesh.k is not beside control_cards.k");
     let msg = err.to_string();
@@ -125,7 +120,7 @@ fn include_chain_with_a_search_path() {
 
 #[test]
 fn bird_sph_particles_with_their_mass() {
-    let Some(p) = input("bird.k") else { return };
+    let p = input("bird.k");
     let deck = read_deck(&p).expect("reads");
     let raw = read_sph_particles(&deck).expect("particles");
     let set = raw.into_set(|_| Some(1000.0)).expect("masses");
@@ -138,7 +133,7 @@ fn bird_sph_particles_with_their_mass() {
 
 #[test]
 fn isph_deck_reads_without_particles() {
-    let Some(p) = input("isph.k") else { return };
+    let p = input("isph.k");
     let deck = read_deck(&p).expect("reads");
     assert!(deck.keywords.iter().any(|k| k.name == "CONTROL_SPH"));
     let raw = read_sph_particles(&deck).expect("no *ELEMENT_SPH is not an error here");

@@ -77,8 +77,8 @@ pub fn profile_rms(profile: &[(f64, f64)], measured: &[(f64, f64)]) -> Option<f6
     Some((d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt())
 }
 
-/// The digitised profile of the recovered copper bar (Zerilli & Armstrong 1987) in the shared validation
-/// data, as (r, z) in metres; None where the data are not present, an error naming the line where a line
+/// The digitised profile of the recovered copper bar (Zerilli & Armstrong 1987) in the repository's
+/// validation data, as (r, z) in metres; None where the data are not present, an error naming the line where a line
 /// is not `r_mm,z_mm`.
 pub fn read_profile(path: &std::path::Path) -> Result<Option<Vec<(f64, f64)>>, String> {
     let Ok(text) = std::fs::read_to_string(path) else {
@@ -101,9 +101,9 @@ pub fn read_profile(path: &std::path::Path) -> Result<Option<Vec<(f64, f64)>>, S
     Ok(Some(points))
 }
 
-/// Where the shared validation data keep the digitised profile, from the repository's root.
+/// Where the repository keeps the digitised profile (`tests/data/validation/`), from its root.
 pub fn profile_path(root: &std::path::Path) -> std::path::PathBuf {
-    root.join("../shared/reference/validation/taylor_cu_190ms_profile.csv")
+    root.join("tests/data/validation/taylor_cu_190ms_profile.csv")
 }
 
 /// The bar's kinetic energy (J).
