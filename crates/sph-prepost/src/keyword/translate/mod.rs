@@ -8,7 +8,7 @@
 //! approximation or kernel sph does not have). Values are taken in the deck's units, unconverted.
 //!
 //! The rooms: `table.rs` lists every keyword the translator knows, once, with what it does with it; the
-//! handlers it names read a keyword into a [`builder::Builder`] and say field by field how LS-DYNA's
+//! handlers it names read a keyword into a `Builder` (`builder.rs`) and say field by field how LS-DYNA's
 //! fields map onto the case's (`control.rs`, `parts.rs`, `materials.rs`, `boundaries.rs`, `loads.rs`);
 //! [`translate`] runs them in the deck's order and then assembles the parts, walls and body loads, which
 //! need the whole deck. Initial velocities, sets, boxes and curves are read by their own readers (`sets.rs`,
