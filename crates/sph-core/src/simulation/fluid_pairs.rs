@@ -6,7 +6,7 @@ use std::marker::PhantomData;
 use rayon::prelude::*;
 
 use super::pair_arrays::{distance, FluidArrays, FluidSide, Inverses, RowDistances};
-use super::pair_terms::{continuity_term, fluid_pair};
+use super::pair_terms::{continuity_term, fluid_pair, fluid_viscosity};
 use super::rates::Rate;
 use super::Simulation;
 use crate::exec::slab_waves;
@@ -112,13 +112,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                     let sp = t.qi * t.fi + t.qj * t.fj;
                     let (mut visc_term, mut mu) = (0.0, 0.0);
                     if t.vr < 0.0 {
-                        let (pi, m) = visc.pi(
-                            t.vr,
-                            t.r2,
-                            t.h_bar,
-                            0.5 * (ci + p.c[j]),
-                            0.5 * (rhoi + p.rho[j]),
-                        );
+                        let (pi, m) = fluid_viscosity(&visc, &t, (ci, p.c[j]), (rhoi, p.rho[j]));
                         visc_term = 0.5 * (t.fi + t.fj) * pi;
                         mu = m.abs();
                     }
@@ -212,13 +206,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         drho += continuity_term(form, rhoi, t.mj, t.inv_rhoj, vg);
                         div_v -= t.mj * t.inv_rhoj * vg;
                         if t.vr < 0.0 {
-                            let (pi, mu) = visc.pi(
-                                t.vr,
-                                t.r2,
-                                t.h_bar,
-                                0.5 * (ci + p.c[j]),
-                                0.5 * (rhoi + p.rho[j]),
-                            );
+                            let (pi, mu) =
+                                fluid_viscosity(&visc, &t, (ci, p.c[j]), (rhoi, p.rho[j]));
                             let f_bar = 0.5 * (t.fi + t.fj);
                             scale -= f_bar * t.mj * pi;
                             de += 0.5 * t.mj * pi * f_bar * t.vr;

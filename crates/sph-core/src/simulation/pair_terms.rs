@@ -9,6 +9,7 @@ use std::ops::Mul;
 use super::pair_arrays::{FluidArrays, FluidSide};
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
+use crate::monaghan_viscosity::MonaghanViscosity;
 use crate::types::Vector;
 
 /// The stress terms Φᵢ, Φⱼ of pair i, j, with dvᵢ/dt = Σⱼ mⱼ (Φᵢ + Φⱼ), from σᵢ·tᵢ and σⱼ·tⱼ (`st`: each
@@ -48,6 +49,18 @@ pub(super) fn continuity_term(form: Iform, rho_i: f64, mj: f64, inv_rho_j: f64, 
         Iform::Fluid => rho_i * mj * inv_rho_j * vg,
         _ => mj * vg,
     }
+}
+
+/// Monaghan's Πᵢⱼ and μᵢⱼ of a plain-fluid pair at the pair's mean sound speed and density (both zero
+/// when the particles separate).
+#[inline(always)]
+pub(super) fn fluid_viscosity<const D: usize>(
+    visc: &MonaghanViscosity,
+    t: &FluidPair<D>,
+    (ci, cj): (f64, f64),
+    (rhoi, rhoj): (f64, f64),
+) -> (f64, f64) {
+    visc.pi(t.vr, t.r2, t.h_bar, 0.5 * (ci + cj), 0.5 * (rhoi + rhoj))
 }
 
 /// The weight fⁿ of Monaghan's (2000) artificial stress, f = W(r)/W(Δp) (n = 4 by two squarings, the same
