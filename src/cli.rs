@@ -47,7 +47,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub allow_unsupported: bool,
     /// Continue from a restart state instead: a checkpoint (.sphstate) or a run's particles.h5 (needs the
-    /// hdf5 feature). The case is read from the file; output goes to DIR-restart beside its run folder DIR.
+    /// hdf5 feature). The case is read from the file; the run's series goes on in the file's folder.
     #[arg(long, value_name = "FILE")]
     pub restart: Option<PathBuf>,
     /// With --restart on an HDF5 file: continue from its /Step#N [default: the last step with a state].
@@ -56,7 +56,7 @@ pub struct RunArgs {
     /// Output folder [default: a folder named after the case, next to it].
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
-    /// Write into an output folder even if it holds files that are not an earlier run's output.
+    /// Replace the earlier run's output in the output folder (other files there are kept).
     #[arg(long)]
     pub overwrite: bool,
     /// Worker threads [default: all cores].

@@ -6,6 +6,7 @@ use sph_prepost::regularity::regularity;
 
 use crate::cli::InfoArgs;
 use crate::failure::{bad_input, CmdResult};
+use crate::human;
 use crate::particle_io::{is_mesh, read_particles};
 
 /// Entry point of `sph info`: the report goes to stdout in one write (a closed pipe is not an error).
@@ -117,33 +118,72 @@ fn run_folder(o: &mut String, a: &InfoArgs) -> CmdResult {
         if let Some(e) = &s.error {
             say!(o, "error: {e}");
         }
-        say!(o, "particles: {}", s.particles);
-        say!(o, "steps: {} to t = {:e}", s.steps, s.end_time);
+        let units = run_units(path);
+        say!(o, "particles: {}", human::count(s.particles as u128));
         say!(
             o,
-            "wall time: {:.3} s, {:.3e} particle-steps/s on {} thread(s)",
-            s.wall_seconds,
-            s.particle_steps_per_second,
-            s.threads
+            "steps: {} to t = {}",
+            s.steps,
+            human::time(s.end_time, units.map(|u| u.time_unit()))
         );
+        for r in &s.restarts {
+            say!(o, "restarted from {} at step {}", r.file, r.step);
+        }
         say!(
             o,
-            "energy: initial {:e}, final {:e}, relative drift {:.3e}",
-            s.energy.initial,
-            s.energy.r#final,
-            s.energy.relative_drift
+            "wall time: {} s, {} particle-steps/s on {} thread{}",
+            human::number(s.wall_seconds),
+            human::number(s.particle_steps_per_second),
+            s.threads,
+            if s.threads == 1 { "" } else { "s" }
         );
+        let energy_unit = units.map(|u| u.unit(sph_prepost::case::units::ENERGY));
         say!(
             o,
-            "momentum: initial {:?}, final {:?}",
-            s.momentum.initial,
-            s.momentum.r#final
+            "energy: initial {}, final {}, put in by a changing body force {}; drift {} of the scale {}",
+            human::quantity(s.energy.initial, energy_unit),
+            human::quantity(s.energy.r#final, energy_unit),
+            human::quantity(s.energy.work_in, energy_unit),
+            human::number(s.energy.relative_drift),
+            human::quantity(s.energy.scale, energy_unit),
+        );
+        let m = &s.momentum;
+        let vector = |v: &[f64; 3]| {
+            format!(
+                "({})",
+                v.iter()
+                    .map(|c| human::number(*c))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        say!(
+            o,
+            "momentum: initial {}, final {}, body-force impulse {}; {}",
+            vector(&m.initial),
+            vector(&m.r#final),
+            vector(&m.body_impulse),
+            match m.relative_change {
+                Some(c) => format!(
+                    "change in the {} direction(s) no boundary pushes along {} of the scale {}",
+                    m.free_directions,
+                    human::number(c),
+                    human::number(m.scale)
+                ),
+                None => "not judged: symmetry planes or walls push along every direction".into(),
+            }
         );
         for w in &s.warnings {
             say!(o, "warning: {w}");
         }
     }
     Ok(())
+}
+
+/// The unit system of the case a run folder ran (its `resolved_case.json`), if it has one.
+fn run_units(dir: &std::path::Path) -> Option<sph_prepost::case::Units> {
+    let text = std::fs::read_to_string(dir.join("resolved_case.json")).ok()?;
+    sph_prepost::case::parse_case(&text, dir).ok()?.units
 }
 
 /// A case file: its title, dimension, form, end time and parts.

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
-use sph::driver::{Ending, Observer, RunPlan};
+use sph::driver::{Continuation, Ending, Observer, RunPlan};
 use sph_core::Simulation;
 use sph_post::state_file::SavedState;
 use sph_prepost::case::{
@@ -19,7 +19,42 @@ use sph_prepost::case::{
 
 use crate::cli::RunArgs;
 use crate::failure::{bad_input, input_error, run_failed, CmdResult};
-use crate::output_dir;
+use crate::{human, output_dir};
+
+/// Where a restart writes: its run's folder, continuing the series (unless `-o` names another folder,
+/// which then starts its own); `None` when the state is already at the end and there is nothing to do.
+fn restart_folder<const D: usize>(
+    loaded: &LoadedCase,
+    sim: &Simulation<D>,
+    args: &RunArgs,
+    units: Option<&str>,
+) -> CmdResult<Option<(std::path::PathBuf, Option<Continuation>)>> {
+    let control = &loaded.case.control;
+    let at_end = sim.time() >= control.end_time * (1.0 - 1e-12)
+        || (control.end_cycle > 0 && sim.step_count() >= control.end_cycle);
+    if at_end {
+        eprintln!(
+            "nothing to do: {} is at t = {} (step {}), which is the case's end; nothing was written. \
+             Pass --end-time T to go further",
+            loaded.path.display(),
+            human::time(sim.time(), units),
+            sim.step_count()
+        );
+        return Ok(None);
+    }
+    let own = output_dir::folder_of(&loaded.path);
+    let dir = args.output.clone().unwrap_or_else(|| own.clone());
+    if !output_dir::same_folder(&dir, &own) {
+        output_dir::prepare(&dir, args.overwrite)?;
+        return Ok(Some((dir, None)));
+    }
+    let (continuation, later) =
+        Continuation::read(&dir, sim.time(), sim.step_count(), &loaded.path)
+            .map_err(|e| bad_input(anyhow!("cannot continue the run in {}: {e}", dir.display())))?;
+    output_dir::replace_later(&dir, &later, sim.time(), args.overwrite)?;
+    output_dir::check_writable(&dir)?;
+    Ok(Some((dir, Some(continuation))))
+}
 
 /// Reads a restart state: a `.sphstate` checkpoint, or an H5Part file's `/Step#N/restart` group.
 fn read_saved(path: &Path, step: Option<usize>) -> CmdResult<SavedState> {
@@ -133,17 +168,25 @@ fn run_dim<const D: usize>(
             (sim, Vec::new())
         }
     };
-    let dir = args.output.clone().unwrap_or_else(|| {
-        if restarting {
-            output_dir::default_for_restart(&loaded.path)
-        } else {
-            output_dir::default_for(&loaded.path)
+    let units = loaded.case.units.as_ref().map(|u| u.time_unit());
+    let plan_dir = if restarting {
+        match restart_folder(loaded, &sim, args, units)? {
+            Some(found) => found,
+            None => return Ok(()),
         }
-    });
-    output_dir::prepare(&dir, args.overwrite)?;
+    } else {
+        let dir = args
+            .output
+            .clone()
+            .unwrap_or_else(|| output_dir::default_for(&loaded.path));
+        output_dir::prepare(&dir, args.overwrite)?;
+        (dir, None)
+    };
+    let (dir, continuation) = plan_dir;
     let mut plan = RunPlan::new(&loaded.case, &sim, &dir);
     plan.warnings = warnings;
     plan.signal_name = signal_name;
+    plan.continuation = continuation;
     let mut terminal = Terminal::new(quiet, sim.n_particles());
     let outcome = plan
         .run(&mut sim, &mut terminal)
@@ -185,13 +228,16 @@ fn run_dim<const D: usize>(
         Ending::Completed => {
             if !quiet {
                 println!(
-                    "{} steps to t = {:.4e} in {:.2} s ({:.3e} particle-steps/s, {} particles); energy drift {:.2e}; output in {}",
+                    "{} steps to t = {} in {} s ({} particle-steps/s, {} particles on {} thread{}); \
+                     energy drift {} of its scale; output in {}",
                     summary.steps,
-                    sim.time(),
-                    summary.wall_seconds,
-                    summary.particle_steps_per_second,
-                    summary.particles,
-                    summary.energy.relative_drift,
+                    human::time(sim.time(), units),
+                    human::number(summary.wall_seconds),
+                    human::number(summary.particle_steps_per_second),
+                    human::count(summary.particles as u128),
+                    summary.threads,
+                    if summary.threads == 1 { "" } else { "s" },
+                    human::number(summary.energy.relative_drift),
                     dir.display()
                 );
             }

@@ -268,30 +268,76 @@ fn run_writes_its_outputs_and_refuses_foreign_folders() {
         resolved["control"]["viscosity"]["alpha"].as_f64(),
         Some(0.06)
     );
-    // a second run into the same folder is fine: it only holds run output
-    assert!(sph(&["run", case.to_str().expect("utf-8"), "-q"])
-        .status
-        .success());
+    // a second run into the same folder is refused, and leaves the earlier run byte for byte
+    let snapshot = |d: &Path| -> Vec<(String, Vec<u8>)> {
+        let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
+            .expect("dir")
+            .flatten()
+            .map(|e| {
+                let name = e.file_name().to_string_lossy().to_string();
+                (name, std::fs::read(e.path()).expect("read"))
+            })
+            .collect();
+        files.sort();
+        files
+    };
+    let before = snapshot(&out);
+    let o = sph(&["run", case.to_str().expect("utf-8"), "-q"]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(out.to_str().expect("utf-8"))
+            && err.contains("earlier run")
+            && err.contains("--overwrite")
+            && err.contains("-o DIR"),
+        "{err}"
+    );
+    assert!(
+        before == snapshot(&out),
+        "a refused run changed the earlier output"
+    );
     // a folder with someone else's file is refused and left alone
     std::fs::write(out.join("notes.txt"), "mine").expect("write");
-    let o = sph(&["run", case.to_str().expect("utf-8"), "-q"]);
+    let fresh = dir.join("fresh");
+    std::fs::create_dir_all(&fresh).expect("mkdir");
+    std::fs::write(fresh.join("notes.txt"), "mine").expect("write");
+    let o = sph(&[
+        "run",
+        case.to_str().expect("utf-8"),
+        "-q",
+        "-o",
+        fresh.to_str().expect("utf-8"),
+    ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).1.contains("notes.txt"));
-    assert!(
-        out.join("summary.json").is_file(),
-        "earlier output was destroyed"
-    );
+    assert!(text(&o).1.contains("notes.txt"), "{}", text(&o).1);
     assert_eq!(
         std::fs::read_to_string(out.join("notes.txt")).expect("kept"),
         "mine"
     );
-    // unless asked
+    // unless asked: the earlier run is replaced, the user's file stays
     assert!(
         sph(&["run", case.to_str().expect("utf-8"), "-q", "--overwrite"])
             .status
             .success()
     );
     assert!(out.join("notes.txt").is_file());
+    // an output folder that cannot be made is bad input (exit 2), named
+    let blocked = dir.join("a-file");
+    std::fs::write(&blocked, "x").expect("write");
+    let target = blocked.join("sub");
+    let o = sph(&[
+        "run",
+        case.to_str().expect("utf-8"),
+        "-q",
+        "-o",
+        target.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).1.contains("cannot create the output folder"),
+        "{}",
+        text(&o).1
+    );
     // bad input never touches earlier output
     let bad = dir.join("bad.json");
     std::fs::write(&bad, GOOD.replace("1000.0", "0.0")).expect("write");

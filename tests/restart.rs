@@ -125,41 +125,137 @@ fn a_run_restarted_from_a_checkpoint_ends_bit_for_bit_where_the_whole_run_ends()
             && info.contains(&format!("after {step} steps")),
         "{info}"
     );
-    // the default output folder is beside the run folder; the case comes from the checkpoint
-    run(&["run", "--restart", &s(&from), "-q"]);
-    let restarted = dir.join("whole-restart");
-    assert!(restarted.join("summary.json").is_file());
-    let a = last_frame(&whole);
-    let b = last_frame(&restarted);
+    // a restart continues the series in its run's folder. This copy of the run went on past the
+    // checkpoint, so continuing from it is refused, and nothing changes
+    let series = dir.join("series");
+    copy_dir(&whole, &series);
+    let from = series.join(&kept[0]);
+    let before = snapshot(&series);
+    let o = sph(&["run", "--restart", &s(&from), "-q"]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(
-        a == b,
+        err(&o).contains("went on past") && err(&o).contains("--overwrite"),
+        "{}",
+        err(&o)
+    );
+    assert!(
+        before == snapshot(&series),
+        "a refused restart changed the run"
+    );
+    // told to, it replaces what followed the checkpoint, ending bit for bit where the whole run ends,
+    // with the same frames (names and times) and the same history rows
+    run(&["run", "--restart", &s(&from), "-q", "--overwrite"]);
+    assert!(
+        last_frame(&whole) == last_frame(&series),
         "the restarted run's last frame differs from the whole run's"
     );
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(restarted.join("summary.json")).expect("summary"),
-    )
-    .expect("json");
+    assert_eq!(pvd_entries(&series), pvd_entries(&whole));
+    assert_eq!(history_steps(&series), history_steps(&whole));
+    let summary = json(&series.join("summary.json"));
     assert_eq!(summary["steps"].as_u64(), Some(steps));
-    // it started where the checkpoint left off, not from the beginning
-    assert_eq!(first_history_step(&restarted), step);
-    // and it can go on past the original end time
+    assert_eq!(summary["restarts"][0]["step"].as_u64(), Some(step));
+    assert_eq!(
+        summary["energy"]["initial"],
+        json(&whole.join("summary.json"))["energy"]["initial"],
+        "the series' initial energy is its first state's"
+    );
+    // a restart from the end has nothing to do, says so, and writes nothing
+    let end = series.join(format!("checkpoint_{steps:08}.sphstate"));
+    let before = snapshot(&series);
+    let o = sph(&["run", "--restart", &s(&end)]);
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(err(&o).contains("nothing to do"), "{}", err(&o));
+    assert!(
+        before == snapshot(&series),
+        "a restart with nothing to do wrote"
+    );
+    // going on past the end time: frame numbers, particles.pvd and history.csv go on
+    let frames_before = pvd_entries(&series);
+    run(&["run", "--restart", &s(&end), "-q", "--end-time", "0.012"]);
+    let frames_after = pvd_entries(&series);
+    assert_eq!(frames_after[..frames_before.len()], frames_before[..]);
+    assert!(frames_after.len() > frames_before.len(), "{frames_after:?}");
+    assert_eq!(
+        frames_after[frames_before.len()].1,
+        format!("particles_{:05}.vtu", frames_before.len())
+    );
+    let rows = history_steps(&series);
+    assert!(
+        rows.windows(2).all(|w| w[0] < w[1]),
+        "history rows repeat: {rows:?}"
+    );
+    assert_eq!(rows[0], 0);
+    let summary = json(&series.join("summary.json"));
+    assert!((summary["end_time"].as_f64().unwrap_or(0.0) - 0.012).abs() < 1e-12);
+    assert_eq!(summary["restarts"].as_array().map(|r| r.len()), Some(2));
+    // into another folder, a restart starts a series of its own there
     let longer = dir.join("longer");
     run(&[
         "run",
         "--restart",
-        &s(&from),
+        &s(&whole.join(&kept[0])),
         "-q",
         "--end-time",
         "0.012",
         "-o",
         &s(&longer),
     ]);
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(longer.join("summary.json")).expect("summary"),
-    )
-    .expect("json");
+    let summary = json(&longer.join("summary.json"));
     assert!((summary["end_time"].as_f64().unwrap_or(0.0) - 0.012).abs() < 1e-12);
+    assert_eq!(first_history_step(&longer), step);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).expect("file")).expect("json")
+}
+
+/// Every file of a folder with its bytes, by name.
+fn snapshot(d: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
+        .expect("dir")
+        .flatten()
+        .map(|e| {
+            let name = e.file_name().to_string_lossy().to_string();
+            (name, std::fs::read(e.path()).expect("read"))
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for e in std::fs::read_dir(from).expect("dir").flatten() {
+        std::fs::copy(e.path(), to.join(e.file_name())).expect("copy");
+    }
+}
+
+/// The (time, file) entries of a run's particles.pvd.
+fn pvd_entries(dir: &Path) -> Vec<(String, String)> {
+    let pvd = std::fs::read_to_string(dir.join("particles.pvd")).expect("pvd");
+    pvd.lines()
+        .filter(|l| l.contains("<DataSet"))
+        .map(|l| {
+            let attr = |name: &str| {
+                l.split(&format!("{name}=\""))
+                    .nth(1)
+                    .and_then(|r| r.split('"').next())
+                    .expect("attribute")
+                    .to_string()
+            };
+            (attr("timestep"), attr("file"))
+        })
+        .collect()
+}
+
+/// The step column of a run's history.csv.
+fn history_steps(dir: &Path) -> Vec<u64> {
+    let text = std::fs::read_to_string(dir.join("history.csv")).expect("history");
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).expect("step").parse().expect("number"))
+        .collect()
 }
 
 #[test]
@@ -258,6 +354,22 @@ fn a_run_restarted_from_its_hdf5_file_ends_bit_for_bit_where_the_whole_run_ends(
             "restart from Step#{step}: the last frame differs"
         );
     }
+    // continued in its own folder, the HDF5 series keeps its steps up to the restart and goes on
+    let series = dir.join("series");
+    copy_dir(&whole, &series);
+    run(&[
+        "run",
+        "--restart",
+        &s(&series.join("particles.h5")),
+        "--step",
+        "2",
+        "-q",
+        "--overwrite",
+    ]);
+    let steps = |d: &Path| sph::post::h5part::steps(&d.join("particles.h5")).expect("steps");
+    assert_eq!(steps(&series), steps(&whole));
+    assert!(last_frame(&whole) == last_frame(&series));
+    assert_eq!(pvd_entries(&series), pvd_entries(&whole));
     let o = sph(&["run", "--restart", &s(&h5), "--step", "999"]);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("Step#999"), "{}", err(&o));

@@ -7,6 +7,8 @@ use sph_core::Simulation;
 use sph_post::{Encoding, Frame, History, PostError};
 use sph_prepost::case::schema::Case;
 
+use super::series::Continuation;
+
 /// What a run writes at each output time.
 pub(super) struct Frames<'a> {
     dir: &'a Path,
@@ -25,11 +27,13 @@ pub(super) struct Frames<'a> {
 }
 
 impl<'a> Frames<'a> {
-    /// The frames `case` asks for, into `dir` (an HDF5 file is created now).
+    /// The frames `case` asks for, into `dir` (an HDF5 file is created now), after those of the series a
+    /// restart continues.
     pub(super) fn create(
         dir: &'a Path,
         case: &'a Case,
         case_json: &'a str,
+        continuation: Option<&Continuation>,
     ) -> Result<Self, PostError> {
         let formats = &case.output.formats;
         let fields: Vec<&str> = case
@@ -45,10 +49,15 @@ impl<'a> Frames<'a> {
             #[cfg(feature = "hdf5")]
             h5: if formats.iter().any(|f| f == "h5") {
                 let compression = (case.output.h5_compression != "none").then_some(1);
-                let mut w = sph_post::h5part::H5PartWriter::create_with(
-                    &dir.join("particles.h5"),
-                    compression,
-                )?;
+                let path = dir.join("particles.h5");
+                let mut w = match continuation {
+                    Some(c) if path.is_file() => sph_post::h5part::H5PartWriter::continue_from(
+                        &path,
+                        compression,
+                        c.h5_steps,
+                    )?,
+                    _ => sph_post::h5part::H5PartWriter::create_with(&path, compression)?,
+                };
                 w.set_case(case_json)?;
                 Some(w)
             } else {
@@ -61,9 +70,9 @@ impl<'a> Frames<'a> {
             } else {
                 Encoding::default()
             },
-            count: 0,
-            pvd: Vec::new(),
-            history: History::default(),
+            count: continuation.map_or(0, |c| c.next_frame),
+            pvd: continuation.map_or_else(Vec::new, |c| c.frames.clone()),
+            history: continuation.map_or_else(History::default, |c| c.history.clone()),
         })
     }
 

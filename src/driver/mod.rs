@@ -7,6 +7,7 @@
 mod checkpoints;
 mod frames;
 mod schedule;
+mod series;
 mod summary;
 
 use std::path::{Path, PathBuf};
@@ -21,7 +22,9 @@ use sph_prepost::case::schema::Case;
 use checkpoints::Checkpoints;
 use frames::Frames;
 use schedule::Schedule;
-use summary::{EnergyScale, SummaryInput};
+use summary::{Ledger, SummaryInput};
+
+pub use series::Continuation;
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -87,6 +90,8 @@ pub struct RunPlan<'a> {
     pub warnings: Vec<String>,
     /// A name for the signal numbers the observer gives (for the summary).
     pub signal_name: fn(usize) -> String,
+    /// The earlier series a restart continues in the same folder, if it does.
+    pub continuation: Option<Continuation>,
 }
 
 /// The saved form of the simulation's state, with the case it runs.
@@ -113,6 +118,7 @@ impl RunPlan<'_> {
             dir,
             warnings: Vec::new(),
             signal_name: |sig| format!("signal {sig}"),
+            continuation: None,
         }
     }
 
@@ -127,12 +133,28 @@ impl RunPlan<'_> {
         let (case, dir) = (&self.case, self.dir);
         write_json(&dir.join("resolved_case.json"), case)?;
         let case_json = serde_json::to_string(case).unwrap_or_default();
-        let mut frames = Frames::create(dir, case, &case_json)?;
+        let continuation = self.continuation.as_ref();
+        let mut frames = Frames::create(dir, case, &case_json, continuation)?;
         let d0 = sim.diagnostics();
-        let mut momentum_scale = sim.momentum_scale();
-        let mut energy = EnergyScale::of(&d0);
-        frames.history.record(d0);
-        frames.write(sim)?;
+        let mass: f64 = sim.particles().mass[..sim.n_particles()].iter().sum();
+        let (series_d0, mut ledger, mut momentum_scale) = match continuation {
+            Some(c) => c.opening(&d0, mass),
+            None => (d0, Ledger::open(&d0, mass), 0.0),
+        };
+        momentum_scale = f64::max(momentum_scale, sim.momentum_scale());
+        if frames.history.rows.last().map(|r| r.step) != Some(d0.step) {
+            frames.history.record(d0);
+        }
+        if !continuation.is_some_and(|c| c.has_frames()) {
+            frames.write(sim)?;
+        }
+        // (the body force apart from the simulation, which each step borrows)
+        let (g_vector, g_curve) = (sim.model().gravity, sim.model().gravity_curve.clone());
+        let gravity = |t: f64| {
+            let scale = sph_core::model::curve_value(&g_curve, t);
+            std::array::from_fn(|a| if a < D { g_vector[a] * scale } else { 0.0 })
+        };
+        let start_step = sim.step_count();
         let end_time = case.control.end_time;
         let end_cycle = case.control.end_cycle;
         let mut schedule = Schedule::new(case, sim.time());
@@ -151,7 +173,7 @@ impl RunPlan<'_> {
             sim.limit_dt(end_time - sim.time());
             match sim.step() {
                 Ok(d) => {
-                    energy.see(&d);
+                    ledger.step(&d, gravity);
                     last = d;
                 }
                 Err(e) => {
@@ -204,11 +226,21 @@ impl RunPlan<'_> {
         };
         let summary = summary::make(SummaryInput {
             title: &case.title,
-            d0: &d0,
+            d0: &series_d0,
             last: &last,
             momentum_scale,
-            energy_scale: energy.scale(),
+            ledger,
+            normals: sim
+                .model()
+                .planes
+                .iter()
+                .map(|p| std::array::from_fn(|a| if a < D { p.normal[a] } else { 0.0 }))
+                .collect(),
+            dim: D,
+            parallel_steps: sim.parallel_steps(),
             steps: sim.step_count(),
+            steps_here: sim.step_count() - start_step,
+            restarts: continuation.map(|c| c.restarts()).unwrap_or_default(),
             wall,
             particles: sim.n_particles(),
             warnings,

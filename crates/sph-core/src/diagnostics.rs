@@ -24,6 +24,9 @@ pub struct Diagnostics {
     pub total: f64,
     /// Σ m v (3 components, zero-padded below 3-D).
     pub momentum: [f64; 3],
+    /// Σ m x, the mass times the centre of mass (zero-padded; not in `history.csv`). A body force that
+    /// changes in time puts in −ġ·Σ m x per unit time.
+    pub mass_moment: [f64; 3],
     /// Active particles.
     pub active: usize,
     /// Smallest and largest density.
@@ -57,6 +60,7 @@ impl Diagnostics {
             potential: 0.0,
             total: 0.0,
             momentum: [0.0; 3],
+            mass_moment: [0.0; 3],
             active: 0,
             rho_min: f64::INFINITY,
             rho_max: f64::NEG_INFINITY,
@@ -78,6 +82,7 @@ impl Diagnostics {
             d.potential -= m * gravity.dot(&x[i]);
             for a in 0..D {
                 d.momentum[a] += m * v[i][a];
+                d.mass_moment[a] += m * x[i][a];
             }
             if active[i] {
                 d.active += 1;

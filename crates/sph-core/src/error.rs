@@ -20,9 +20,23 @@ pub enum CoreError {
     /// A particle field that must be finite is not.
     #[error("particle {id}: {field} is not finite")]
     NonFiniteInput { field: &'static str, id: u64 },
-    /// Two particles sit on top of each other.
-    #[error("particles {a} and {b} are {distance:e} apart, closer than 1e-6 of their spacing (coincident)")]
-    Coincident { a: u64, b: u64, distance: f64 },
+    /// Two particles sit on top of each other (of the parts named, which overlap when they differ).
+    #[error(
+        "particles {a} (of {part_a}) and {b} (of {part_b}) are {distance:e} apart, closer than 1e-6 of \
+         their spacing: {}",
+        if part_a == part_b {
+            format!("{part_a} has particles on top of each other (a lattice generated twice?)")
+        } else {
+            format!("{part_a} and {part_b} overlap; move one of them, or cut it where they meet")
+        }
+    )]
+    Coincident {
+        a: u64,
+        b: u64,
+        distance: f64,
+        part_a: String,
+        part_b: String,
+    },
     /// A particle refers to a part that does not exist.
     #[error("particle {id} refers to part index {part}, but the model has {parts} parts")]
     UnknownPart { id: u64, part: usize, parts: usize },

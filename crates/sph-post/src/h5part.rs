@@ -55,6 +55,31 @@ impl H5PartWriter {
         })
     }
 
+    /// Continues the series of the file at `path`: a copy of it is written under the temporary name with
+    /// its first `keep` steps (those after are left out), and new steps follow them. The file at `path`
+    /// stays as it was until [`H5PartWriter::finish`] moves the continued copy over it.
+    pub fn continue_from(path: &Path, deflate: Option<u8>, keep: usize) -> Result<Self> {
+        let tmp = temp_name(path);
+        std::fs::copy(path, &tmp).map_err(|e| PostError::io(path, e))?;
+        let file = hdf5::File::open_rw(&tmp).map_err(|e| h5err(path, e))?;
+        for (k, _) in step_groups(&file, path)? {
+            if k >= keep {
+                file.unlink(&format!("Step#{k}"))
+                    .map_err(|e| h5err(path, e))?;
+            }
+        }
+        if file.attr("sph_case").is_ok() {
+            file.delete_attr("sph_case").map_err(|e| h5err(path, e))?;
+        }
+        Ok(Self {
+            file: Some(file),
+            tmp,
+            path: path.to_path_buf(),
+            steps: keep,
+            deflate: deflate.map(|l| l.min(9)),
+        })
+    }
+
     /// Appends one output time as `/Step#N`.
     pub fn write(&mut self, frame: &Frame) -> Result<()> {
         let path = self.path.clone();

@@ -7,27 +7,58 @@ use serde::{Deserialize, Serialize};
 use crate::atomic::write_bytes;
 use crate::error::{PostError, Result};
 
-/// Initial and final energy with the relative drift (final − initial) / |initial|.
+/// Initial and final energy, the energy put in from outside, and the drift against a stated scale.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct EnergySummary {
     /// Total energy (kinetic + internal + potential) at the start.
     pub initial: f64,
     /// Total energy at the end.
     pub r#final: f64,
-    /// (final − initial) / E_scale, E_scale the largest |kinetic| + |internal| + |potential| of the run
-    /// (= |initial| when all energies are positive and start largest).
+    /// Energy put in by a body force that changes in time (a ramped gravity: ∫ −ġ·Σ m x dt); 0 for a
+    /// constant one, whose work is already the change of the potential energy.
+    #[serde(default)]
+    pub work_in: f64,
+    /// The scale of the drift: the largest |kinetic| + |internal| + |potential| seen (at the start, the
+    /// end and every history row), or |work_in| if larger. It is 0 only for a run where nothing moves.
+    #[serde(default)]
+    pub scale: f64,
+    /// (final − initial − work_in) / scale: the energy the scheme made or lost, as a fraction of the run's
+    /// energies (0 when the scale is 0).
     pub relative_drift: f64,
 }
 
-/// Initial and final linear momentum.
+/// Initial and final linear momentum, what the body force gave, and the change no boundary explains.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct MomentumSummary {
     /// Σ m v at the start.
     pub initial: [f64; 3],
     /// Σ m v at the end.
     pub r#final: [f64; 3],
-    /// |final − initial| / max(Σ m |v| at the start, tiny).
-    pub relative_change: f64,
+    /// The largest Σ m |v| at the start or the end, the scale of `relative_change`.
+    #[serde(default)]
+    pub scale: f64,
+    /// ∫ Σ m g dt: the impulse of the body force.
+    #[serde(default)]
+    pub body_impulse: [f64; 3],
+    /// How many directions no symmetry plane or rigid wall pushes along (the dimension less the rank of
+    /// their normals): the directions in which momentum must be conserved.
+    #[serde(default)]
+    pub free_directions: usize,
+    /// |final − initial − body_impulse| in those directions / the momentum scale, the largest Σ m |v| at
+    /// the start or the end; `null` when boundaries push along every direction (the change is then their
+    /// impulse, not an error).
+    pub relative_change: Option<f64>,
+}
+
+/// A restart of the series: the state it continued from.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RestartRecord {
+    /// The restart file, as given.
+    pub file: String,
+    /// Its time.
+    pub time: f64,
+    /// Its step number.
+    pub step: u64,
 }
 
 /// Contents of `summary.json`.
@@ -40,22 +71,26 @@ pub struct Summary {
     pub error: Option<String>,
     /// Case title.
     pub title: String,
-    /// Time steps taken.
+    /// The step number reached (counted from the start of the series, restarts included).
     pub steps: u64,
     /// Simulated time reached.
     pub end_time: f64,
-    /// Wall-clock seconds of the run loop.
+    /// Wall-clock seconds of this invocation's run loop.
     pub wall_seconds: f64,
-    /// particles × steps / wall seconds.
+    /// particles × the steps this invocation took / its wall seconds.
     pub particle_steps_per_second: f64,
     /// Number of real particles.
     pub particles: usize,
-    /// Rayon threads used.
+    /// Threads the steps ran on: 1 when every step was too small to split (see sph-core's
+    /// `Simulation::parallel_steps`), else the size of the thread pool.
     pub threads: usize,
     /// Energies.
     pub energy: EnergySummary,
     /// Momentum.
     pub momentum: MomentumSummary,
+    /// The restarts the series went through, oldest first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub restarts: Vec<RestartRecord>,
     /// Warnings raised while building and running the case.
     pub warnings: Vec<String>,
     /// Output files written (relative to the run folder).

@@ -176,6 +176,8 @@ struct ThreadPolicy {
     /// The smallest chunk of particles the step's updates give a thread ([`UPDATE_CHUNK`]; the tests make
     /// small models split).
     update_chunk: usize,
+    /// The steps that split their passes among threads (the rest ran on the calling thread alone).
+    parallel_steps: u64,
 }
 
 /// The default Verlet skin: a tenth of the largest support radius.
@@ -338,6 +340,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 serial: false,
                 parallel_pairs: PARALLEL_PAIRS,
                 update_chunk: UPDATE_CHUNK,
+                parallel_steps: 0,
             },
             time: 0.0,
             step: 0,
@@ -551,10 +554,21 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let j = j as usize;
                     let r = (p.x[i] - p.x[j]).norm();
                     if r < 1e-6 * 0.5 * (p.h[i] + p.h[j]) {
+                        let name = |k: usize| {
+                            let part = &self.model.parts[p.part[k]];
+                            let plain = format!("part {}", part.id);
+                            if part.name == plain || part.name.is_empty() {
+                                plain
+                            } else {
+                                format!("{plain} \"{}\"", part.name)
+                            }
+                        };
                         return Err(CoreError::Coincident {
                             a: p.id[i],
                             b: p.id[j],
                             distance: r,
+                            part_a: name(i),
+                            part_b: name(j),
                         });
                     }
                 }

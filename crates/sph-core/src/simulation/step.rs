@@ -23,10 +23,17 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         if self.threads.serial {
             self.step_in_pool()
         } else {
+            self.threads.parallel_steps += 1;
             // the whole step on one of rayon's threads: its parallel passes then start from inside the
             // pool, instead of each handing its work to the pool and sleeping until it is done
             rayon::scope(|_| self.step_in_pool())
         }
+    }
+
+    /// How many of this simulation's steps split their passes among threads (0: every step ran on one
+    /// thread, as small models do).
+    pub fn parallel_steps(&self) -> u64 {
+        self.threads.parallel_steps
     }
 
     /// Sets the fewest directed pairs of real particles (counted in the last evaluation) for which a step

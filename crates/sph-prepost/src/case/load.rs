@@ -127,10 +127,12 @@ impl Checker<'_> {
             return Ok(());
         }
         if v.len() != idim && v.len() != 3 {
-            return Err(self.invalid(
-                json_path,
-                format!("expected {idim} components (or 3), got {}", v.len()),
-            ));
+            let expected = if idim == 3 {
+                "3 components".to_string()
+            } else {
+                format!("{idim} components (or 3, the last {} zero)", 3 - idim)
+            };
+            return Err(self.invalid(json_path, format!("expected {expected}, got {}", v.len())));
         }
         self.finite(json_path, v)?;
         if v.len() == 3 && idim < 3 {
@@ -180,7 +182,12 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
         validate_part(&ck, dir, k, p, idim)?;
     }
     validate_boundaries(&ck, case, idim)?;
-    validate_output(&ck, &case.output)
+    validate_output(&ck, &case.output)?;
+    if let Some(units) = case.units {
+        super::units::check_plausible(case, units)
+            .map_err(|(json_path, message)| ck.invalid(json_path, message))?;
+    }
+    Ok(())
 }
 
 /// Checks `control`; returns the dimension.

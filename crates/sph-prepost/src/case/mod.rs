@@ -4,7 +4,9 @@
 pub mod build;
 pub mod load;
 pub mod schema;
+pub mod units;
 
 pub use build::{build_model, build_model_without_particles, BuiltModel};
 pub use load::{checked_case, load_case, parse_case, saved_case, LoadedCase};
 pub use schema::{Case, SCHEMA_VERSION};
+pub use units::Units;

@@ -18,6 +18,10 @@ pub struct Case {
     /// A title for output headers.
     #[serde(default)]
     pub title: String,
+    /// The unit system the numbers are in (`"si"`, `"kg-mm-ms"`, `"t-mm-s"`, `"g-mm-ms"`, `"g-cm-us"`,
+    /// `"g-cm-s"`); with it, materials and speeds are checked against real ones. Optional.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<super::units::Units>,
     /// Global controls (`*CONTROL_SPH`, `*CONTROL_TERMINATION`, `*CONTROL_TIMESTEP`).
     pub control: ControlSpec,
     /// The SPH parts.

@@ -119,6 +119,7 @@ fn finish(mut b: Builder, assembled: parts::Assembled, end_time: Option<f64>) ->
         .collect();
     let case = Case {
         schema_version: SCHEMA_VERSION,
+        units: None,
         title: b.deck.title(),
         control,
         parts,
