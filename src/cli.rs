@@ -103,13 +103,13 @@ pub struct CubeArgs {
     /// Density (mass / length^D).
     #[arg(long, value_name = "RHO")]
     pub density: f64,
-    /// Part id of the particles [default: 1].
+    /// Part id of the particles.
     #[arg(long, value_name = "ID", default_value_t = 1)]
     pub part: u32,
-    /// Id of the first particle [default: 1].
+    /// Id of the first particle.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub first_id: u64,
-    /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing [default: 1.2].
+    /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing.
     #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
     pub cslh: f64,
     /// Fill only part of the box along this axis (LS-PrePost's fill percentage) [default: none].
@@ -138,16 +138,16 @@ pub struct RevolveArgs {
     /// Density (mass / length³).
     #[arg(long, value_name = "RHO")]
     pub density: f64,
-    /// Sector angle in degrees [default: 360].
+    /// Sector angle in degrees.
     #[arg(long, value_name = "DEG", default_value_t = 360.0)]
     pub angle: f64,
-    /// Part id of the particles [default: 1].
+    /// Part id of the particles.
     #[arg(long, value_name = "ID", default_value_t = 1)]
     pub part: u32,
-    /// Id of the first particle [default: 1].
+    /// Id of the first particle.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub first_id: u64,
-    /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing [default: 1.2].
+    /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing.
     #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
     pub cslh: f64,
     /// Output file: .k or .vtu.
@@ -179,13 +179,13 @@ pub struct ConvertArgs {
     /// Density (mass / length^3), for meshes and for particles given by volume.
     #[arg(long, value_name = "RHO")]
     pub density: Option<f64>,
-    /// n: n³ particles per hexahedron, each with the exact volume of its sub-cell [default: 1, the element centre].
+    /// n: n³ particles per hexahedron, each with the exact volume of its sub-cell (1: the element centre).
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub per_element: u32,
     /// Extra folder to look for *INCLUDE files of a .k mesh in (repeatable).
     #[arg(long, value_name = "DIR")]
     pub include_path: Vec<PathBuf>,
-    /// CSLH for h = CSLH × particle spacing in the output [default: 1.2].
+    /// CSLH for h = CSLH × particle spacing in the output.
     #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
     pub cslh: f64,
     /// Output file: .k or .vtu.
@@ -198,9 +198,12 @@ pub struct ConvertArgs {
 pub struct InfoArgs {
     /// A particle file (.k, .vtu), a case (.json) or a run folder.
     pub file: PathBuf,
-    /// CSLH used for the neighbour and Shepard measures [default: 1.2].
+    /// CSLH used for the neighbour and Shepard measures.
     #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
     pub cslh: f64,
+    /// Density of a .k particle file's parts (which hold masses only), for the particles' volumes.
+    #[arg(long, value_name = "RHO")]
+    pub density: Option<f64>,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,

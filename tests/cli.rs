@@ -65,12 +65,20 @@ fn help_lists_every_command_and_option() {
             &["convert", "--help"],
             &["--density", "--per-element", "--output"],
         ),
-        (&["info", "--help"], &["--cslh", "--json"]),
+        (&["info", "--help"], &["--cslh", "--json", "--density"]),
     ];
     for (args, words) in cases {
         let o = sph(args);
         assert!(o.status.success(), "{args:?}");
         let (out, _) = text(&o);
+        // each default said once: by clap, not again in the text
+        for line in out.lines() {
+            assert!(
+                line.matches("[default:").count() <= 1,
+                "`sph {}` says a default twice: {line}",
+                args.join(" ")
+            );
+        }
         for w in *words {
             assert!(
                 out.contains(w),

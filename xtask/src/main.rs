@@ -160,6 +160,7 @@ fn fuzz() -> Result<(), String> {
     let deadline = Instant::now() + std::time::Duration::from_secs_f64(minutes * 60.0);
     cargo(&[
         "test",
+        "--release",
         "-p",
         "sph-prepost",
         "--test",
@@ -174,6 +175,7 @@ fn fuzz() -> Result<(), String> {
             .args([
                 "test",
                 "-q",
+                "--release",
                 "-p",
                 "sph-prepost",
                 "--test",

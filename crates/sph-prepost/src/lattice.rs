@@ -30,8 +30,18 @@ pub enum LatticeError {
     #[error("spacing {0} must be positive and finite")]
     BadSpacing(f64),
     /// The lattice would be absurdly large.
-    #[error("the lattice would have {0:.3e} particles (more than the 1e8 a generator makes; about 1 kB each in a run)")]
+    #[error("the lattice would have {0:.3e} particles, more than the 1e8 a generator makes (about 1 kB each in a run); use a larger spacing")]
     TooMany(f64),
+    /// The spacing exceeds the box along an axis (the box would hold less than one particle there).
+    #[error(
+        "spacing {spacing} is larger than the box along axis {axis} ({length}): it would hold less than \
+         one particle there; use a spacing of at most {length}"
+    )]
+    SpacingLargerThanBox {
+        axis: usize,
+        spacing: f64,
+        length: f64,
+    },
     /// A count is zero.
     #[error("counts must be at least 1 along every axis")]
     ZeroCount,
@@ -64,12 +74,21 @@ impl BoxLattice {
                     max: max[a],
                 });
             }
+            // (a spacing within round-off of the length still gives one layer)
+            if d > l * (1.0 + 1e-9) {
+                return Err(LatticeError::SpacingLargerThanBox {
+                    axis: a,
+                    spacing: d,
+                    length: l,
+                });
+            }
+            // the whole product, so that the count refused is the count asked for
             let n = (l / d).round().max(1.0);
             total *= n;
-            if total > crate::MAX_GENERATED_PARTICLES {
-                return Err(LatticeError::TooMany(total));
-            }
-            counts[a] = n as usize;
+            counts[a] = n.min(usize::MAX as f64) as usize;
+        }
+        if total > crate::MAX_GENERATED_PARTICLES {
+            return Err(LatticeError::TooMany(total));
         }
         Ok(Self {
             min,
@@ -230,6 +249,19 @@ mod tests {
             .unwrap()
             .fill(0, 0.0)
             .is_err());
+    }
+
+    /// A spacing larger than the box is refused, and a huge count is counted in full.
+    #[test]
+    fn a_spacing_larger_than_the_box_or_a_huge_count_is_refused() {
+        let e = BoxLattice::with_spacing(2, [0.0; 3], [1.0, 0.1, 0.0], 0.2).unwrap_err();
+        assert!(
+            matches!(e, LatticeError::SpacingLargerThanBox { axis: 1, .. }),
+            "{e}"
+        );
+        assert!(BoxLattice::with_spacing(2, [0.0; 3], [1.0, 0.1, 0.0], 0.1).is_ok());
+        let e = BoxLattice::with_spacing(3, [0.0; 3], [1.0; 3], 1e-5).unwrap_err();
+        assert!(e.to_string().contains("1.000e15"), "{e}");
     }
 
     #[test]

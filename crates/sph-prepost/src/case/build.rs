@@ -64,12 +64,27 @@ pub fn part_particles(
         dim: case.control.idim as usize,
         rho: material_density(&part.material),
     };
-    match &part.geometry {
+    let set = match &part.geometry {
         GeometrySpec::Box(b) => box_particles(&g, b, first_id, warnings),
-        GeometrySpec::Particles(p) => file_particles(&g, p, files),
+        GeometrySpec::Particles(p) => return file_particles(&g, p, files),
         GeometrySpec::Mesh(m) => mesh_particles(&g, m, first_id, warnings),
         GeometrySpec::Revolve(r) => revolve_particles(&g, r, first_id),
+    }?;
+    // a generated body needs particles that span its dimension: fewer is a spacing too coarse for it
+    // (a file's particles are taken as given)
+    if set.len() <= g.dim {
+        return Err(PrepostError::Invalid {
+            path: loaded.path.clone(),
+            json_path: g.at.clone(),
+            message: format!(
+                "the geometry yields {} particle(s); a {}-D body needs at least {}: use a smaller spacing",
+                set.len(),
+                g.dim,
+                g.dim + 1
+            ),
+        });
     }
+    Ok(set)
 }
 
 /// What every geometry's particles are made for: the case, the part (its JSON path), the space dimension

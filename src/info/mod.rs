@@ -1,4 +1,5 @@
-//! `sph info`: what a particle file holds and how regular it is; a case's parts; a run folder's summary.
+//! `sph info`: what a particle file holds and how regular it is; what a case will run (`case.rs`); a run
+//! folder's summary.
 
 use anyhow::anyhow;
 use serde_json::json;
@@ -24,6 +25,8 @@ macro_rules! say {
     }};
 }
 
+mod case;
+
 fn report(a: &InfoArgs) -> CmdResult<String> {
     let mut o = String::new();
     let path = &a.file;
@@ -39,7 +42,7 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
     }
     let ext = crate::paths::extension(path);
     if ext == "json" {
-        case_file(&mut o, path)?;
+        case::case_file(&mut o, path)?;
         return Ok(o);
     }
     if ext == "sphstate" {
@@ -91,7 +94,7 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
         }
         set
     } else {
-        read_particles(path, None)?
+        read_particles(path, a.density)?
     };
     let r = regularity(&set, a.cslh);
     if a.json {
@@ -184,25 +187,6 @@ fn run_folder(o: &mut String, a: &InfoArgs) -> CmdResult {
 fn run_units(dir: &std::path::Path) -> Option<sph_prepost::case::Units> {
     let text = std::fs::read_to_string(dir.join("resolved_case.json")).ok()?;
     sph_prepost::case::parse_case(&text, dir).ok()?.units
-}
-
-/// A case file: its title, dimension, form, end time and parts.
-fn case_file(o: &mut String, path: &std::path::Path) -> CmdResult {
-    let loaded = sph_prepost::case::load_case(path).map_err(|e| bad_input(anyhow!(e)))?;
-    let c = &loaded.case;
-    say!(
-        o,
-        "case: {} (schema {}, {}-D, IFORM {})",
-        c.title,
-        c.schema_version,
-        c.control.idim,
-        c.control.iform
-    );
-    say!(o, "end time: {:e}", c.control.end_time);
-    for p in &c.parts {
-        say!(o, "part {}: {}", p.id, p.name);
-    }
-    Ok(())
 }
 
 /// A restart state: its case, size and time.
@@ -345,6 +329,14 @@ fn particles_text(
             r.shepard[2]
         );
     }
+    if set.volume.iter().any(|&v| v <= 0.0) {
+        say!(
+            o,
+            "(some volumes are unknown — a .k particle file holds masses only — so the Shepard sum takes \
+             spacing^{} for them; give --density RHO for the real volumes)",
+            set.dim
+        );
+    }
     if r.is_regular() {
         say!(o, "lattice: regular");
     } else {
@@ -352,5 +344,12 @@ fn particles_text(
         for reason in &r.reasons {
             say!(o, "  - {reason}");
         }
+        say!(
+            o,
+            "what it means: sph runs any particle set, but kernel sums far from 1 or uneven spacing make \
+             a uniform state look non-uniform, so the first steps set off pressure waves from the lattice \
+             itself, and a body's response is less accurate (the LS-DYNA talk's irregular Taylor bar). \
+             Prefer a lattice (sph generate cube/revolve, or a geometry box/revolve in the case); IFORM 1 (renormalised gradients) corrects the first-order error"
+        );
     }
 }

@@ -1,0 +1,192 @@
+//! What a new user meets before a run: the units checks, the spacing and count checks, `sph info CASE`
+//! and the wording of the messages for common mistakes. Each refused case is exit 2 with the file and
+//! the JSON path, and nothing is written.
+
+#[path = "common/cli.rs"]
+mod cli;
+
+use cli::{s, sph, stderr, temp_dir};
+
+const STEEL: &str = r#"{
+  "schema_version": 1,
+  "units": "si",
+  "title": "steel block",
+  "control": { "idim": 3, "end_time": 1e-5 },
+  "parts": [
+    {
+      "id": 1,
+      "name": "block",
+      "geometry": { "box": { "min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "spacing": 0.001 } },
+      "material": { "model": "elastic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3 },
+      "initial_velocity": [0, 0, -10]
+    }
+  ]
+}"#;
+
+/// Writes `json` as `NAME.json` in `dir` and runs it; the exit code and the message.
+fn run_case(dir: &std::path::Path, name: &str, json: &str) -> (i32, String) {
+    let path = dir.join(format!("{name}.json"));
+    std::fs::write(&path, json).expect("write");
+    let o = sph(&["run", s(&path), "-q"]);
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{name}: {err}");
+    (o.status.code().unwrap_or(-1), err)
+}
+
+#[test]
+fn implausible_materials_in_stated_units_are_refused_with_the_units_they_fit() {
+    let dir = temp_dir("units");
+    // steel's density in g/cm³ given in SI: 164 km/s waves, refused before the run
+    let (code, err) = run_case(&dir, "light_steel", &STEEL.replace("7850.0", "7.85"));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("parts[0].material.ro")
+            && err.contains("7.85 kg/m³")
+            && err.contains("\"g-cm-us\""),
+        "{err}"
+    );
+    assert!(
+        !dir.join("light_steel").exists(),
+        "a refused case wrote output"
+    );
+    // a modulus in GPa given in SI
+    let (code, err) = run_case(&dir, "soft_steel", &STEEL.replace("2.1e11", "210"));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("parts[0].material.e") && err.contains("\"kg-mm-ms\""),
+        "{err}"
+    );
+    // the same numbers in units where they are right run
+    let tmms = STEEL
+        .replace("\"si\"", "\"t-mm-s\"")
+        .replace("7850.0", "7.85e-9")
+        .replace("2.1e11", "2.1e5")
+        .replace("0.01, 0.01, 0.01", "10, 10, 10")
+        .replace("\"spacing\": 0.001", "\"spacing\": 1")
+        .replace("1e-5", "1e-6")
+        .replace("-10]", "-10000]");
+    let (code, err) = run_case(&dir, "tmms", &tmms);
+    assert_eq!(code, 0, "{err}");
+    // an unknown unit system lists the known ones
+    let (code, err) = run_case(&dir, "furlongs", &STEEL.replace("\"si\"", "\"furlong\""));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("units") && err.contains("t-mm-s"), "{err}");
+    // without units nothing is checked: decks and unit-free cases run as given
+    let (code, err) = run_case(
+        &dir,
+        "unitless",
+        &STEEL
+            .replace("  \"units\": \"si\",\n", "")
+            .replace("7850.0", "7.85"),
+    );
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn spacings_and_counts_that_make_no_body_are_refused_and_counted_right() {
+    let dir = temp_dir("spacing");
+    let (code, err) = run_case(
+        &dir,
+        "coarse",
+        &STEEL.replace("\"spacing\": 0.001", "\"spacing\": 0.02"),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("parts[0].geometry.box") && err.contains("larger than the box"),
+        "{err}"
+    );
+    // 1e-5 in a 1 m cube is 1e15 particles, not the product of the first two axes
+    let (code, err) = run_case(
+        &dir,
+        "fine",
+        &STEEL
+            .replace("0.01, 0.01, 0.01", "1, 1, 1")
+            .replace("\"spacing\": 0.001", "\"spacing\": 1e-5"),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("1.000e15"), "{err}");
+    // two particles cannot make a 3-D body
+    let (code, err) = run_case(
+        &dir,
+        "two",
+        &STEEL.replace(
+            r#""min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "spacing": 0.001"#,
+            r#""min": [0, 0, 0], "max": [2, 1, 1], "counts": [2, 1, 1]"#,
+        ),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("parts[0].geometry") && err.contains("at least 4"),
+        "{err}"
+    );
+    // a vector with the wrong number of components says what it expected, once
+    let (code, err) = run_case(&dir, "velocity", &STEEL.replace("[0, 0, -10]", "[0, -10]"));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("parts[0].initial_velocity") && err.contains("expected 3 components, got 2"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn overlapping_parts_are_named_by_their_parts() {
+    let dir = temp_dir("overlap");
+    let second = r#",
+    {
+      "id": 2,
+      "name": "twin",
+      "geometry": { "box": { "min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "spacing": 0.001 } },
+      "material": { "model": "elastic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3 }
+    }
+  ]"#;
+    let json = STEEL.replace("\n  ]", second);
+    assert!(json.contains("twin"), "the case changed");
+    let (code, err) = run_case(&dir, "twins", &json.replace("\"first_id\": 1", ""));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("part 1 \"block\"")
+            && err.contains("part 2 \"twin\"")
+            && err.contains("overlap"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn info_on_a_case_prints_parts_wave_speeds_and_the_time_step_before_a_run() {
+    let dir = temp_dir("info");
+    let path = dir.join("steel.json");
+    std::fs::write(&path, STEEL).expect("write");
+    let o = sph(&["info", s(&path)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    // 10 × 10 × 10 particles of 1 mm³ steel: 7.85 g in all
+    assert!(out.contains("part 1 \"block\": 1 000 particles"), "{out}");
+    assert!(out.contains("mass 0.00785 kg"), "{out}");
+    // the p-wave speed of steel, √(E(1−ν)/((1+ν)(1−2ν)ρ)) = 6001 m/s
+    let speed: f64 = out
+        .split("wave speed ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.trim_end_matches(',').parse().ok())
+        .expect("a wave speed");
+    let exact = (2.1e11 * 0.7 / (1.3 * 0.4 * 7850.0f64)).sqrt();
+    assert!(
+        (speed / exact - 1.0).abs() < 0.02,
+        "{speed} against {exact}"
+    );
+    // the first step from the CFL condition, and the step count it implies
+    let dt: f64 = out
+        .split("first time step: ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .expect("a time step");
+    assert!(out.contains(" s (TSSFAC 0.3"), "no unit on the step: {out}");
+    assert!(dt > 0.0 && dt < 1e-3 / exact, "{dt}");
+    assert!(out.contains("steps to the end time 1e-5 s"), "{out}");
+    assert!(!dir.join("steel").exists(), "info ran the case");
+    std::fs::remove_dir_all(&dir).ok();
+}
