@@ -23,10 +23,17 @@ pub fn convert(a: &ConvertArgs, quiet: bool) -> CmdResult {
         )));
     }
     if !a.input.is_file() {
-        return Err(bad_input(anyhow!(
-            "{}: file does not exist",
-            a.input.display()
-        )));
+        return Err(bad_input(anyhow!("{}: no such file", a.input.display())));
+    }
+    // the output's folder is made if missing, as `sph run -o` makes its folder
+    if let Some(parent) = a.output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| {
+            bad_input(anyhow!(
+                "cannot create the folder {} for {}: {e}",
+                parent.display(),
+                a.output.display()
+            ))
+        })?;
     }
     let json = |p: &std::path::Path| crate::paths::extension(p) == "json";
     if crate::deck::is_deck(&a.input) && json(&a.output) {

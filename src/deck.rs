@@ -16,6 +16,28 @@ pub fn is_deck(path: &Path) -> bool {
     matches!(ext.as_str(), "k" | "key" | "dyn")
 }
 
+/// A deck's error, with what to do when the deck is empty or holds a mesh rather than particles.
+fn explained(path: &Path, e: sph_prepost::PrepostError) -> crate::failure::Failure {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    if !text.lines().any(|l| l.starts_with('*')) {
+        return bad_input(anyhow!(
+            "{}: the deck is empty: it has no keyword (a line starting with `*`, such as *KEYWORD)",
+            path.display()
+        ));
+    }
+    let upper = text.to_ascii_uppercase();
+    if upper.contains("*ELEMENT_SOLID") && !upper.contains("*ELEMENT_SPH") {
+        return bad_input(anyhow!(
+            "{e}\n  {} holds hexahedra (*ELEMENT_SOLID), not SPH particles: convert it with \
+             `sph convert {} --density RHO -o particles.k`, or use it as a part's `mesh` geometry in a \
+             case",
+            path.display(),
+            path.display()
+        ));
+    }
+    input_error(e)
+}
+
 /// Translates a deck into a checked case. Lists what is not used in one warning; refuses (exit 2, with
 /// the list) what cannot run, and what would change the physics unless `allow_unsupported`.
 pub fn load_deck(
@@ -24,12 +46,9 @@ pub fn load_deck(
     allow_unsupported: bool,
 ) -> CmdResult<LoadedCase> {
     if !path.is_file() {
-        return Err(bad_input(anyhow!(
-            "{}: file does not exist",
-            path.display()
-        )));
+        return Err(bad_input(anyhow!("{}: no such file", path.display())));
     }
-    let dc = deck_to_case(path, end_time).map_err(input_error)?;
+    let dc = deck_to_case(path, end_time).map_err(|e| explained(path, e))?;
     let ignored = dc.report(&[NoteKind::Ignored]);
     let fatal = dc.has(NoteKind::Fatal);
     let unsupported = dc.report(&[NoteKind::Unsupported]);

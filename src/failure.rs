@@ -55,5 +55,11 @@ pub type CmdResult<T = ()> = Result<T, Failure>;
 
 /// A pre-processor error: bad input, exit 2 (including "not supported yet").
 pub fn input_error(e: sph_prepost::PrepostError) -> Failure {
+    // a missing file in the words the other commands use, without the OS's error number
+    if let sph_prepost::PrepostError::Io { path, source } = &e {
+        if source.kind() == std::io::ErrorKind::NotFound {
+            return bad_input(anyhow::anyhow!("{}: no such file", path.display()));
+        }
+    }
     bad_input(anyhow::anyhow!(e))
 }

@@ -106,20 +106,6 @@ fn spacings_and_counts_that_make_no_body_are_refused_and_counted_right() {
     );
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("1.000e15"), "{err}");
-    // two particles cannot make a 3-D body
-    let (code, err) = run_case(
-        &dir,
-        "two",
-        &STEEL.replace(
-            r#""min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "spacing": 0.001"#,
-            r#""min": [0, 0, 0], "max": [2, 1, 1], "counts": [2, 1, 1]"#,
-        ),
-    );
-    assert_eq!(code, 2, "{err}");
-    assert!(
-        err.contains("parts[0].geometry") && err.contains("at least 4"),
-        "{err}"
-    );
     // a vector with the wrong number of components says what it expected, once
     let (code, err) = run_case(&dir, "velocity", &STEEL.replace("[0, 0, -10]", "[0, -10]"));
     assert_eq!(code, 2, "{err}");
@@ -188,5 +174,76 @@ fn info_on_a_case_prints_parts_wave_speeds_and_the_time_step_before_a_run() {
     assert!(dt > 0.0 && dt < 1e-3 / exact, "{dt}");
     assert!(out.contains("steps to the end time 1e-5 s"), "{out}");
     assert!(!dir.join("steel").exists(), "info ran the case");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn decks_and_files_that_cannot_run_say_what_to_do() {
+    let dir = temp_dir("decks");
+    // an empty deck says it is empty, not that a keyword is missing at line 0
+    let empty = dir.join("empty.k");
+    std::fs::write(&empty, "").expect("write");
+    let o = sph(&["run", s(&empty)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("the deck is empty"), "{}", stderr(&o));
+    // a mesh deck given to run points at sph convert
+    let mesh = cli::root().join("examples/taylor_bar_mesh.k");
+    let o = sph(&["run", s(&mesh)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("*ELEMENT_SOLID") && stderr(&o).contains("sph convert"),
+        "{}",
+        stderr(&o)
+    );
+    // a tab in a fixed-format card is named
+    let deck =
+        std::fs::read_to_string(cli::root().join("examples/taylor_bar_deck.k")).expect("deck");
+    let line = deck
+        .lines()
+        .position(|l| l.starts_with("*MAT_"))
+        .expect("a material")
+        + 1;
+    let mut lines: Vec<String> = deck.lines().map(str::to_string).collect();
+    let card = (line..lines.len())
+        .find(|&k| !lines[k].starts_with('$'))
+        .expect("a card");
+    lines[card] = lines[card].trim_start().replacen(' ', "\t", 1);
+    let tabbed = dir.join("tabbed.k");
+    std::fs::write(&tabbed, lines.join("\n")).expect("write");
+    let o = sph(&["run", s(&tabbed)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("<TAB>") && stderr(&o).contains("read by column"),
+        "{}",
+        stderr(&o)
+    );
+    // a missing file reads the same in every command
+    let missing = dir.join("nothere");
+    for args in [
+        vec!["run", "X.json"],
+        vec!["run", "X.k"],
+        vec!["convert", "X.vtk", "--density", "1", "-o", "out.k"],
+    ] {
+        let args: Vec<String> = args.iter().map(|a| a.replace('X', s(&missing))).collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = sph(&args);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains(": no such file"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+        assert!(!stderr(&o).contains("os error"), "{args:?}: {}", stderr(&o));
+    }
+    // convert makes the output's folder
+    let out = dir.join("new/folder/bar.json");
+    let o = sph(&[
+        "convert",
+        s(&cli::root().join("examples/taylor_bar_deck.k")),
+        "-o",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.is_file());
     std::fs::remove_dir_all(&dir).ok();
 }

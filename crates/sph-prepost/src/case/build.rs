@@ -70,18 +70,12 @@ pub fn part_particles(
         GeometrySpec::Mesh(m) => mesh_particles(&g, m, first_id, warnings),
         GeometrySpec::Revolve(r) => revolve_particles(&g, r, first_id),
     }?;
-    // a generated body needs particles that span its dimension: fewer is a spacing too coarse for it
-    // (a file's particles are taken as given)
-    if set.len() <= g.dim {
+    // a geometry coarser than its spacing makes nothing (a file's particles are taken as given)
+    if set.is_empty() {
         return Err(PrepostError::Invalid {
             path: loaded.path.clone(),
             json_path: g.at.clone(),
-            message: format!(
-                "the geometry yields {} particle(s); a {}-D body needs at least {}: use a smaller spacing",
-                set.len(),
-                g.dim,
-                g.dim + 1
-            ),
+            message: "the geometry yields no particle: use a smaller spacing".into(),
         });
     }
     Ok(set)

@@ -215,7 +215,22 @@ fn parse_real_any(s: &str) -> Result<Option<f64>, String> {
             break;
         }
     }
-    Err(format!("`{t}` is not a number"))
+    Err(not_a(t, "a number"))
+}
+
+/// The message for a field that is not `what`, naming a tab when the field holds one: fixed-format
+/// fields are read by column, so a tab (one character, shown as several spaces) misplaces them.
+fn not_a(t: &str, what: &str) -> String {
+    if t.contains('\t') {
+        format!(
+            "`{}` is not {what}: it holds a tab, and fixed-format fields are read by column (a tab is \
+             one character, not the spaces it shows); replace the tabs with spaces, or separate the \
+             fields with commas (free format)",
+            t.replace('\t', "<TAB>")
+        )
+    } else {
+        format!("`{t}` is not {what}")
+    }
 }
 
 /// Parses an integer field (a real with no fractional part is accepted: `1.0`). Blank gives `None`.
@@ -229,7 +244,7 @@ pub fn parse_int(s: &str) -> Result<Option<i64>, String> {
     }
     match parse_real(t) {
         Ok(Some(v)) if v.fract() == 0.0 && v.abs() < 9.0e15 => Ok(Some(v as i64)),
-        _ => Err(format!("`{t}` is not an integer")),
+        _ => Err(not_a(t, "an integer")),
     }
 }
 
@@ -253,6 +268,8 @@ mod tests {
         assert_eq!(parse_int("12").unwrap(), Some(12));
         assert_eq!(parse_int("1.0").unwrap(), Some(1));
         assert!(parse_int("1.5").is_err());
+        let tab = parse_int("1\t8960.0").unwrap_err();
+        assert!(tab.contains("1<TAB>8960.0") && tab.contains("tab"), "{tab}");
     }
 
     #[test]
