@@ -4,6 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "common/cli.rs"]
+mod common;
+use common::snapshot;
+
 fn sph(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_sph"))
         .args(args)
@@ -277,18 +281,6 @@ fn run_writes_its_outputs_and_refuses_foreign_folders() {
         Some(0.06)
     );
     // a second run into the same folder is refused, and leaves the earlier run byte for byte
-    let snapshot = |d: &Path| -> Vec<(String, Vec<u8>)> {
-        let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
-            .expect("dir")
-            .flatten()
-            .map(|e| {
-                let name = e.file_name().to_string_lossy().to_string();
-                (name, std::fs::read(e.path()).expect("read"))
-            })
-            .collect();
-        files.sort();
-        files
-    };
     let before = snapshot(&out);
     let o = sph(&["run", case.to_str().expect("utf-8"), "-q"]);
     let (_, err) = text(&o);

@@ -4,6 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "common/cli.rs"]
+mod common;
+use common::snapshot;
+
 fn sph(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_sph"))
         .args(args)
@@ -208,20 +212,6 @@ fn a_run_restarted_from_a_checkpoint_ends_bit_for_bit_where_the_whole_run_ends()
 
 fn json(p: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(p).expect("file")).expect("json")
-}
-
-/// Every file of a folder with its bytes, by name.
-fn snapshot(d: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
-        .expect("dir")
-        .flatten()
-        .map(|e| {
-            let name = e.file_name().to_string_lossy().to_string();
-            (name, std::fs::read(e.path()).expect("read"))
-        })
-        .collect();
-    files.sort();
-    files
 }
 
 fn copy_dir(from: &Path, to: &Path) {
