@@ -198,9 +198,10 @@ pub struct ConvertArgs {
 pub struct InfoArgs {
     /// A particle file (.k, .vtu), a case (.json) or a run folder.
     pub file: PathBuf,
-    /// CSLH used for the neighbour and Shepard measures.
-    #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
-    pub cslh: f64,
+    /// CSLH (h = CSLH × spacing) for the neighbour and Shepard measures [default: a run frame's own h,
+    /// else 1.2].
+    #[arg(long, value_name = "CSLH")]
+    pub cslh: Option<f64>,
     /// Density of a .k particle file's parts (which hold masses only), for the particles' volumes.
     #[arg(long, value_name = "RHO")]
     pub density: Option<f64>,

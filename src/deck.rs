@@ -17,7 +17,7 @@ pub fn is_deck(path: &Path) -> bool {
 }
 
 /// A deck's error, with what to do when the deck is empty or holds a mesh rather than particles.
-fn explained(path: &Path, e: sph_prepost::PrepostError) -> crate::failure::Failure {
+pub fn explained(path: &Path, e: sph_prepost::PrepostError) -> crate::failure::Failure {
     let text = std::fs::read_to_string(path).unwrap_or_default();
     if !text.lines().any(|l| l.starts_with('*')) {
         return bad_input(anyhow!(

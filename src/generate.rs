@@ -72,14 +72,14 @@ fn cube(a: &CubeArgs, quiet: bool) -> CmdResult {
     write_particles(&a.output, &set, a.cslh, "sph generate cube")?;
     if !quiet {
         println!(
-            "{} particles ({}), total mass {:e}, written to {}",
-            set.len(),
+            "{} particles ({}), total mass {}, written to {}",
+            sph_prepost::human::count(set.len() as u128),
             lattice.counts[..dim]
                 .iter()
                 .map(|c| c.to_string())
                 .collect::<Vec<_>>()
                 .join(" x "),
-            set.total_mass(),
+            sph_prepost::human::number(set.total_mass()),
             a.output.display()
         );
     }

@@ -5,7 +5,6 @@ mod convert;
 mod deck;
 mod failure;
 mod generate;
-mod human;
 mod info;
 mod output_dir;
 mod particle_io;

@@ -156,7 +156,7 @@ pub fn replace_later(
              replace that output, so nothing was changed. Pass --overwrite to replace it, or -o DIR to \
              write the continuation into another folder",
             dir.display(),
-            crate::human::time(restart_time, None),
+            sph_prepost::human::time(restart_time, None),
             later.iter().take(3).cloned().collect::<Vec<_>>().join(", "),
             if later.len() > 3 { ", …" } else { "" }
         )));

@@ -114,10 +114,10 @@ pub fn write_and_report(
     write_particles(path, set, cslh, title)?;
     if !quiet {
         println!(
-            "{} particles, total mass {:e}, total volume {:e}, written to {}",
-            set.len(),
-            set.total_mass(),
-            set.total_volume(),
+            "{} particles, total mass {}, total volume {}, written to {}",
+            sph_prepost::human::count(set.len() as u128),
+            sph_prepost::human::number(set.total_mass()),
+            sph_prepost::human::number(set.total_volume()),
             path.display()
         );
     }
@@ -176,15 +176,19 @@ pub fn read_particles(path: &Path, density: Option<f64>) -> CmdResult<ParticleSe
             fix_spacing(&mut set);
             Ok(set)
         }
-        "vtu" => {
-            let frame = sph_post::read_vtu(path).map_err(|e| bad_input(anyhow!(e)))?;
-            frame_set(&frame, path)
-        }
-        "h5" => frame_set(&read_h5(path)?, path),
+        "vtu" | "h5" => frame_set(&read_frame(path)?, path),
         other => Err(bad_input(anyhow!(
             "{}: unknown particle file type `.{other}`; expected .k, .vtu or .h5",
             path.display()
         ))),
+    }
+}
+
+/// The frame of a `.vtu` file, or the last step of an `.h5` file.
+pub fn read_frame(path: &Path) -> CmdResult<Frame> {
+    match ext(path).as_str() {
+        "h5" => read_h5(path),
+        _ => sph_post::read_vtu(path).map_err(|e| bad_input(anyhow!(e))),
     }
 }
 
@@ -200,7 +204,7 @@ fn read_h5(path: &Path) -> CmdResult<Frame> {
 
 /// The particles of a frame (from `.vtu` or `.h5`): `mass` is required; volumes from `volume` or
 /// `density`; ids and parts default to 1.. and 1.
-fn frame_set(frame: &Frame, path: &Path) -> CmdResult<ParticleSet> {
+pub fn frame_set(frame: &Frame, path: &Path) -> CmdResult<ParticleSet> {
     let n = frame.points.len();
     let f64s = |name: &str| match frame.field(name) {
         Some(FieldValues::F64 {

@@ -19,7 +19,8 @@ use sph_prepost::case::{
 
 use crate::cli::RunArgs;
 use crate::failure::{bad_input, input_error, run_failed, CmdResult};
-use crate::{human, output_dir};
+use crate::output_dir;
+use sph_prepost::human;
 
 /// Where a restart writes: its run's folder, continuing the series (unless `-o` names another folder,
 /// which then starts its own); `None` when the state is already at the end and there is nothing to do.
@@ -160,9 +161,9 @@ fn run_dim<const D: usize>(
                 .map_err(in_file)?;
             let sim = Simulation::<D>::resume(model, state).map_err(in_file)?;
             log::info!(
-                "restarting from {} at t = {:e}, step {}",
+                "restarting from {} at t = {}, step {}",
                 loaded.path.display(),
-                sim.time(),
+                human::number(sim.time()),
                 sim.step_count()
             );
             (sim, Vec::new())
@@ -211,11 +212,11 @@ fn run_dim<const D: usize>(
                 130
             },
             error: anyhow!(
-                "{}: interrupted by {} at t = {:e} (step {}); the output so far is complete in {}; \
+                "{}: interrupted by {} at t = {} (step {}); the output so far is complete in {}; \
                  continue with `sph run --restart {checkpoint}`",
                 loaded.path.display(),
                 signal_name(*caught),
-                sim.time(),
+                human::number(sim.time()),
                 summary.steps,
                 dir.display(),
             ),

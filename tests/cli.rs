@@ -362,12 +362,12 @@ fn number_after(out: &str, key: &str) -> f64 {
         .lines()
         .find(|l| l.starts_with(key))
         .unwrap_or_else(|| panic!("no `{key}` in\n{out}"));
-    line[key.len()..]
-        .split_whitespace()
-        .next()
-        .unwrap_or("")
-        .parse()
-        .unwrap_or(f64::NAN)
+    // a count's thousands are separated by spaces ("2 000"): the digits up to what follows them
+    let rest = line[key.len()..].trim_start();
+    let end = rest
+        .find(|c: char| !(c.is_ascii_digit() || " .-+e".contains(c)))
+        .unwrap_or(rest.len());
+    rest[..end].replace(' ', "").parse().unwrap_or(f64::NAN)
 }
 
 #[test]
@@ -411,7 +411,7 @@ fn generate_cube_then_info_reports_what_was_asked() {
             .lines()
             .find(|l| l.starts_with("bounding box:"))
             .expect("bbox");
-        assert!(bb.contains("[-9.75e-1, 2.5e-2"), "{bb}");
+        assert!(bb.contains("(-0.975, 0.025"), "{bb}");
         assert!(info.contains("lattice: regular"), "{info}");
         // JSON form agrees
         let o = sph(&["info", out_s, "--json"]);
@@ -615,7 +615,7 @@ fn convert_meshes_to_particles_and_between_formats() {
             assert_eq!(f1.field(name), f2.field(name), "{name}");
         }
         let o = sph(&["info", h5.to_str().expect("utf-8")]);
-        assert!(text(&o).0.contains("particles: 6144"), "{}", text(&o).0);
+        assert!(text(&o).0.contains("particles: 6 144"), "{}", text(&o).0);
     } else {
         assert_eq!(o.status.code(), Some(2));
         assert!(text(&o).1.contains("--features hdf5"), "{}", text(&o).1);

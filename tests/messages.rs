@@ -247,3 +247,49 @@ fn decks_and_files_that_cannot_run_say_what_to_do() {
     assert!(out.is_file());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn an_unknown_field_is_placed_at_its_key() {
+    let dir = temp_dir("unknown_field");
+    // a material is read whole before its fields are looked at: the position must still be the key's
+    let json = STEEL.replace("\"pr\": 0.3 }", "\"pr\": 0.3,\n        \"youngs\": 2 }");
+    let (code, err) = run_case(&dir, "material", &json);
+    assert_eq!(code, 2, "{err}");
+    let line = json
+        .lines()
+        .position(|l| l.contains("youngs"))
+        .expect("key")
+        + 1;
+    assert!(
+        err.contains("parts[0].material")
+            && err.contains(&format!("(line {line}, column 9)"))
+            && err.contains("unknown field `youngs`"),
+        "{err}"
+    );
+    // an unknown key of a plain object, and one at the root
+    for (name, json, key) in [
+        (
+            "control",
+            STEEL.replace("\"idim\": 3,", "\"idim\": 3, \"tend\": 1,"),
+            "tend",
+        ),
+        (
+            "root",
+            STEEL.replace("\"title\"", "\"titel\": 1,\n  \"title\""),
+            "titel",
+        ),
+    ] {
+        let (code, err) = run_case(&dir, name, &json);
+        assert_eq!(code, 2, "{err}");
+        let (line, column) = json
+            .lines()
+            .enumerate()
+            .find_map(|(k, l)| l.find(&format!("\"{key}\"")).map(|c| (k + 1, c + 1)))
+            .expect("key");
+        assert!(
+            err.contains(&format!("(line {line}, column {column})")),
+            "{name}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

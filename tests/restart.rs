@@ -125,7 +125,7 @@ fn a_run_restarted_from_a_checkpoint_ends_bit_for_bit_where_the_whole_run_ends()
     let info = String::from_utf8_lossy(&o.stdout).to_string();
     assert!(
         info.contains("restart state")
-            && info.contains("particles: 1250")
+            && info.contains("particles: 1 250")
             && info.contains(&format!("after {step} steps")),
         "{info}"
     );

@@ -2,10 +2,12 @@
 //! with exact masses ([`lattice`]), LS-DYNA keyword decks ([`keyword`]: reader with includes and the
 //! fixed/free/long formats, `*NODE` + `*ELEMENT_SPH` particles, deck writer), the JSON case file
 //! ([`case`]: schema, checks with JSON paths, conversion into a [`sph_core::Model`]) and a report on how
-//! regular a particle set is ([`regularity`]), since SPH is only accurate on regular lattices.
+//! regular a particle set is ([`regularity`]), since SPH is only accurate on regular lattices; numbers
+//! written for people ([`human`]).
 
 pub mod case;
 pub mod error;
+pub mod human;
 pub mod keyword;
 pub mod lattice;
 pub mod mesh;

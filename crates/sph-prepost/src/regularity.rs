@@ -12,6 +12,7 @@
 use sph_core::neighbours::CellList;
 use sph_core::{CubicSpline, Kernel, Vector};
 
+use crate::human;
 use crate::particle_set::ParticleSet;
 
 /// The regularity report.
@@ -129,17 +130,15 @@ fn report<const D: usize>(set: &ParticleSet, cslh: f64) -> RegularityReport {
     let closest_at = set.x.get(closest).copied().unwrap_or([0.0; 3]);
     if n >= 2 && nn_min > 0.0 && nn_max / nn_min > 1.5 {
         reasons.push(format!(
-            "nearest-neighbour distances vary by {:.2}x (more than 1.5x); the closest pair is near ({:.4e}, {:.4e}, {:.4e})",
+            "nearest-neighbour distances vary by {:.2}x (more than 1.5x); the closest pair is near {}",
             nn_max / nn_min,
-            closest_at[0],
-            closest_at[1],
-            closest_at[2]
+            human::point(&closest_at, D)
         ));
     }
     if n >= 2 && nn_min <= 0.0 {
         reasons.push(format!(
-            "coincident particles near ({:.4e}, {:.4e}, {:.4e})",
-            closest_at[0], closest_at[1], closest_at[2]
+            "coincident particles near {}",
+            human::point(&closest_at, D)
         ));
     }
     let (mean_m, var, mass_ratio) = mass_figures(set, &mut reasons);
@@ -219,8 +218,8 @@ fn mass_figures(set: &ParticleSet, reasons: &mut Vec<String>) -> (f64, f64, f64)
             .unwrap_or(0);
         let at = set.x[lightest];
         reasons.push(format!(
-            "particle masses vary by {mass_ratio:.2}x (more than 2x); the lightest is near ({:.4e}, {:.4e}, {:.4e})",
-            at[0], at[1], at[2]
+            "particle masses vary by {mass_ratio:.2}x (more than 2x); the lightest is near {}",
+            human::point(&at, set.dim)
         ));
     }
     (mean_m, var, mass_ratio)
@@ -292,8 +291,10 @@ fn neighbours_and_shepard<const D: usize>(
         if sh[0] < 0.95 || sh[2] > 1.05 {
             let at = set.x[worst_shepard.1];
             reasons.push(format!(
-                "interior Shepard sum ranges over [{:.3}, {:.3}], outside [0.95, 1.05]; worst near ({:.4e}, {:.4e}, {:.4e})",
-                sh[0], sh[2], at[0], at[1], at[2]
+                "interior Shepard sum ranges over [{:.3}, {:.3}], outside [0.95, 1.05]; worst near {}",
+                sh[0],
+                sh[2],
+                human::point(&at, D)
             ));
         }
     } else {
@@ -338,5 +339,23 @@ mod tests {
             "{:?}",
             r.reasons
         );
+    }
+
+    #[test]
+    fn reasons_place_what_they_find_in_the_set_s_own_coordinates() {
+        // a 2-D lattice of spacing 0.1 whose particle at (0.35, 0.15) is a third as heavy as the rest
+        let b = BoxLattice::with_counts(2, [0.0; 3], [1.0; 3], [10; 3]).unwrap();
+        let mut set = b.generate(1.0, 1, 1);
+        let k = (0..set.len())
+            .find(|&k| (set.x[k][0] - 0.35).abs() < 1e-9 && (set.x[k][1] - 0.15).abs() < 1e-9)
+            .expect("a particle there");
+        set.mass[k] /= 3.0;
+        let r = regularity(&set, 1.2);
+        let reason = r
+            .reasons
+            .iter()
+            .find(|m| m.contains("masses vary"))
+            .expect("the mass reason");
+        assert!(reason.ends_with("near (0.35, 0.15)"), "{reason}");
     }
 }

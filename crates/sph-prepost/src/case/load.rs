@@ -61,6 +61,14 @@ pub fn parse_case(text: &str, path: &Path) -> Result<Case> {
     serde_path_to_error::deserialize(de).map_err(|e| {
         let json_path = e.path().to_string();
         let inner = e.into_inner();
+        let message = inner
+            .to_string()
+            .split(" at line ")
+            .next()
+            .unwrap_or("")
+            .to_string();
+        let (line, column) = unknown_key_position(text, &json_path, &message)
+            .unwrap_or((inner.line(), inner.column()));
         PrepostError::Json {
             path: path.to_path_buf(),
             json_path: if json_path.is_empty() {
@@ -68,15 +76,20 @@ pub fn parse_case(text: &str, path: &Path) -> Result<Case> {
             } else {
                 json_path
             },
-            line: inner.line(),
-            column: inner.column(),
-            message: inner
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or("")
-                .to_string(),
+            line,
+            column,
+            message,
         }
+    })
+}
+
+/// Where the key of an "unknown field" error is: serde points at the end of a tagged object instead.
+fn unknown_key_position(text: &str, json_path: &str, message: &str) -> Option<(usize, usize)> {
+    let key = message.strip_prefix("unknown field `")?.split('`').next()?;
+    let path = if json_path.is_empty() { "." } else { json_path };
+    super::json_keys::key_position(text, path, key).or_else(|| {
+        let parent = path.strip_suffix(key)?.strip_suffix('.').unwrap_or(".");
+        super::json_keys::key_position(text, if parent.is_empty() { "." } else { parent }, key)
     })
 }
 

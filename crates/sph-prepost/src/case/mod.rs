@@ -2,6 +2,7 @@
 //! and semantic checks ([`load`]), and the conversion into an `sph-core` [`sph_core::Model`] ([`build`]).
 
 pub mod build;
+mod json_keys;
 pub mod load;
 pub mod schema;
 pub mod units;

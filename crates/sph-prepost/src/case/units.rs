@@ -140,6 +140,19 @@ impl Units {
     }
 }
 
+/// The dimension of an output field of that name (`density`, `pressure`, `velocity`, ...), where it has
+/// one of the named dimensions.
+pub fn of_field(name: &str) -> Option<Dimension> {
+    Some(match name {
+        "density" => DENSITY,
+        "pressure" | "stress" => STRESS,
+        "velocity" => SPEED,
+        "mass" => MASS,
+        "smoothing_length" => LENGTH,
+        _ => return None,
+    })
+}
+
 /// A range real materials span, in SI, with what it is the range of.
 struct Plausible {
     dimension: Dimension,
@@ -207,10 +220,12 @@ fn implausible(units: Units, value: f64, range: &Plausible) -> Option<String> {
         format!("; the number fits units {}", elsewhere.join(" or "))
     };
     Some(format!(
-        "{value} {unit} in units \"{}\" is outside {}: expected {low:e} to {high:e} {unit}{hint}. \
+        "{value} {unit} in units \"{}\" is outside {}: expected {} to {} {unit}{hint}. \
          Check the value, or the case's `units`",
         units.name(),
         range.what,
+        crate::human::number(low),
+        crate::human::number(high),
     ))
 }
 

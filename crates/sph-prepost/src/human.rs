@@ -40,6 +40,12 @@ pub fn time(t: f64, unit: Option<&str>) -> String {
     quantity(t, unit)
 }
 
+/// A point's first `dim` coordinates: `(0.25, 1.5)`.
+pub fn point(x: &[f64; 3], dim: usize) -> String {
+    let c: Vec<String> = x.iter().take(dim.clamp(1, 3)).map(|&c| number(c)).collect();
+    format!("({})", c.join(", "))
+}
+
 /// A count with thousands separated (`1 234 567`), exact for any size.
 pub fn count(n: u128) -> String {
     let digits = n.to_string();
@@ -73,5 +79,6 @@ mod tests {
         assert_eq!(time(1.5, None), "1.5");
         assert_eq!(count(1_000_000_000_000_000), "1 000 000 000 000 000");
         assert_eq!(count(999), "999");
+        assert_eq!(point(&[1.5879, 0.25, 0.0], 2), "(1.5879, 0.25)");
     }
 }

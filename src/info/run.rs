@@ -1,0 +1,133 @@
+//! `sph info RUN_DIR` and `sph info STATE.sphstate`: a run's summary, and what a restart state holds.
+
+use anyhow::anyhow;
+use serde_json::json;
+use sph_prepost::human;
+
+use crate::cli::InfoArgs;
+use crate::failure::{bad_input, CmdResult};
+
+/// A run's folder: its `summary.json`.
+pub(super) fn folder(o: &mut String, a: &InfoArgs) -> CmdResult {
+    let path = &a.file;
+    let summary = path.join("summary.json");
+    let s = sph_post::Summary::read(&summary).map_err(|e| bad_input(anyhow!(e)))?;
+    if a.json {
+        say!(
+            o,
+            "{}",
+            serde_json::to_string_pretty(&s).unwrap_or_default()
+        );
+    } else {
+        say!(o, "run: {} ({})", s.title, s.status);
+        if let Some(e) = &s.error {
+            say!(o, "error: {e}");
+        }
+        let units = run_units(path);
+        say!(o, "particles: {}", human::count(s.particles as u128));
+        say!(
+            o,
+            "steps: {} to t = {}",
+            s.steps,
+            human::time(s.end_time, units.map(|u| u.time_unit()))
+        );
+        for r in &s.restarts {
+            say!(o, "restarted from {} at step {}", r.file, r.step);
+        }
+        say!(
+            o,
+            "wall time: {} s, {} particle-steps/s on {} thread{}",
+            human::number(s.wall_seconds),
+            human::number(s.particle_steps_per_second),
+            s.threads,
+            if s.threads == 1 { "" } else { "s" }
+        );
+        let energy_unit = units.map(|u| u.unit(sph_prepost::case::units::ENERGY));
+        say!(
+            o,
+            "energy: initial {}, final {}, put in by a changing body force {}; drift {} of the scale {}",
+            human::quantity(s.energy.initial, energy_unit),
+            human::quantity(s.energy.r#final, energy_unit),
+            human::quantity(s.energy.work_in, energy_unit),
+            human::number(s.energy.relative_drift),
+            human::quantity(s.energy.scale, energy_unit),
+        );
+        let m = &s.momentum;
+        let vector = |v: &[f64; 3]| {
+            format!(
+                "({})",
+                v.iter()
+                    .map(|c| human::number(*c))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        say!(
+            o,
+            "momentum: initial {}, final {}, body-force impulse {}; {}",
+            vector(&m.initial),
+            vector(&m.r#final),
+            vector(&m.body_impulse),
+            match m.relative_change {
+                Some(c) => format!(
+                    "change in the {} direction(s) no boundary pushes along {} of the scale {}",
+                    m.free_directions,
+                    human::number(c),
+                    human::number(m.scale)
+                ),
+                None => "not judged: symmetry planes or walls push along every direction".into(),
+            }
+        );
+        for w in &s.warnings {
+            say!(o, "warning: {w}");
+        }
+    }
+    Ok(())
+}
+
+/// The unit system of the case a run folder ran (its `resolved_case.json`), if it has one.
+pub(super) fn run_units(dir: &std::path::Path) -> Option<sph_prepost::case::Units> {
+    let text = std::fs::read_to_string(dir.join("resolved_case.json")).ok()?;
+    sph_prepost::case::parse_case(&text, dir).ok()?.units
+}
+
+/// A restart state: its case, size and time.
+pub(super) fn restart_state(o: &mut String, a: &InfoArgs) -> CmdResult {
+    let path = &a.file;
+    let s = sph_post::state_file::read_state(path).map_err(|e| bad_input(anyhow!(e)))?;
+    let case = sph_prepost::case::parse_case(&s.case, path).ok();
+    let title = case.as_ref().map(|c| c.title.clone()).unwrap_or_default();
+    let time_unit = case.and_then(|c| c.units).map(|u| u.time_unit());
+    let n = s.columns.first().map(|c| c.data.rows()).unwrap_or(0);
+    if a.json {
+        let v = json!({
+            "file": path.display().to_string(),
+            "restart_state": true,
+            "dimension": s.dimension,
+            "particles": n,
+            "time": s.time,
+            "step": s.step,
+            "dt": s.dt,
+            "case_title": title,
+            "columns": s.columns.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
+        });
+        say!(
+            o,
+            "{}",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        );
+    } else {
+        say!(o, "restart state: {}", path.display());
+        say!(o, "case: {title} ({}-D)", s.dimension);
+        say!(o, "particles: {}", human::count(n as u128));
+        say!(
+            o,
+            "time: {} after {} steps; next dt {}",
+            human::time(s.time, time_unit),
+            s.step,
+            human::time(s.dt, time_unit)
+        );
+        say!(o, "continue with: sph run --restart {}", path.display());
+    }
+    Ok(())
+}
