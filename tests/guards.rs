@@ -1,6 +1,7 @@
 //! The run's guards, one case built to trip each: an absurdly fast particle, coincident particles, a body
-//! compressed until h sits at HMIN everywhere, a time step below DTMIN × the first one, ENDCYC; and a run
-//! killed with SIGKILL, which must leave only complete files and restart bit for bit.
+//! compressed until h sits at HMIN everywhere, a time step below DTMIN × the first one, ENDCYC, a density
+//! that turns negative, an energy that grows past ten times what the run was given; and a run killed with
+//! SIGKILL, which must leave only complete files and restart bit for bit.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -119,6 +120,100 @@ fn h_at_hmin_everywhere_stops_the_run() {
     // the same squeeze, gentler, ends normally: the guard is not a false alarm
     std::fs::write(&case, squeeze("", 0.9, 2.0)).expect("case");
     let o = sph(&["run", s(&case), "-q", "-o", s(&dir.join("gentle"))]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// An octant of a point blast (Sedov–Taylor): an ideal gas as `*EOS_LINEAR_POLYNOMIAL` (C4 = C5 = 0.4)
+/// at rest at a pressure of 1e-5, with the blast's energy 1/8 in the particle at the corner, between three
+/// symmetry planes.
+fn point_blast() -> String {
+    let gas = r#""material": { "model": "null", "ro": 1.0 }, "eos": { "model": "linear_polynomial", "c4": 0.4, "c5": 0.4 }"#;
+    let sp = 0.05;
+    let ambient = 1e-5 / 0.4;
+    let blast = 0.125 / (sp * sp * sp);
+    let part = |id: u32, min: [f64; 3], max: [f64; 3], e: f64| {
+        format!(
+            r#"{{ "id": {id}, "geometry": {{ "box": {{ "min": {min:?}, "max": {max:?}, "spacing": {sp} }} }},
+      {gas}, "initial_internal_energy": {e} }}"#
+        )
+    };
+    let parts = [
+        part(1, [sp, 0.0, 0.0], [1.0, 1.0, 1.0], ambient),
+        part(2, [0.0, sp, 0.0], [sp, 1.0, 1.0], ambient),
+        part(3, [0.0, 0.0, sp], [sp, sp, 1.0], ambient),
+        part(4, [0.0, 0.0, 0.0], [sp, sp, sp], blast),
+    ];
+    format!(
+        r#"{{ "schema_version": 1,
+  "control": {{ "idim": 3, "end_time": 0.1 }},
+  "parts": [ {} ],
+  "boundaries": [
+    {{ "symmetry_plane": {{ "tail": [0, 0, 0], "head": [1, 0, 0] }} }},
+    {{ "symmetry_plane": {{ "tail": [0, 0, 0], "head": [0, 1, 0] }} }},
+    {{ "symmetry_plane": {{ "tail": [0, 0, 0], "head": [0, 0, 1] }} }} ],
+  "output": {{ "interval": 0.01 }} }}"#,
+        parts.join(",\n    ")
+    )
+}
+
+#[test]
+fn a_density_that_turns_negative_stops_the_run() {
+    let dir = temp_dir("negative_density");
+    let case = dir.join("blast.json");
+    std::fs::write(&case, point_blast()).expect("case");
+    let out = dir.join("out");
+    let o = sph(&["run", s(&case), "-q", "-o", s(&out)]);
+    failed_with_state(&o, &out, "density of particle");
+    assert!(
+        stderr(&o).contains("cannot turn negative"),
+        "{}",
+        stderr(&o)
+    );
+    // the state it stopped at has no negative density: it is the last good one
+    let pvd = sph::post::pvd::read_pvd(&out.join("particles.pvd")).expect("pvd");
+    let last = sph::post::read_vtu(&out.join(&pvd.last().expect("frames").1)).expect("frame");
+    match last.field("density") {
+        Some(sph::post::FieldValues::F64 { data, .. }) => {
+            assert!(
+                data.iter().all(|&r| r > 0.0),
+                "a negative density was written"
+            )
+        }
+        _ => panic!("no density"),
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_energy_that_grows_tenfold_stops_the_run_and_reads_as_a_drift() {
+    let dir = temp_dir("energy_growth");
+    // an elastic bar stepped at twice the stable time step: the energy grows without bound
+    let bar = |tssfac: f64| {
+        format!(
+            r#"{{ "schema_version": 1,
+  "control": {{ "idim": 1, "end_time": 2e-5, "tssfac": {tssfac} }},
+  "parts": [ {{ "id": 1, "geometry": {{ "box": {{ "min": [0.0], "max": [0.1], "spacing": 0.001 }} }},
+    "material": {{ "model": "elastic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3 }}, "initial_velocity": [-10.0] }} ],
+  "boundaries": [ {{ "symmetry_plane": {{ "tail": [0.0], "head": [1.0] }} }} ] }}"#
+        )
+    };
+    let case = dir.join("bar.json");
+    std::fs::write(&case, bar(2.0)).expect("case");
+    let out = dir.join("out");
+    let o = sph(&["run", s(&case), "-q", "-o", s(&out)]);
+    failed_with_state(&o, &out, "energy grew past 10 times");
+    // the drift is judged against the energy the run was given, so the growth reads as one
+    let summary = json(&out.join("summary.json"));
+    let drift = summary["energy"]["relative_drift"].as_f64().expect("drift");
+    assert!(drift > 1.0, "{summary}");
+    assert_eq!(
+        summary["energy"]["scale"].as_f64(),
+        summary["energy"]["initial"].as_f64()
+    );
+    // at the stable step the same bar runs to its end
+    std::fs::write(&case, bar(0.3)).expect("case");
+    let o = sph(&["run", s(&case), "-q", "-o", s(&dir.join("stable"))]);
     assert!(o.status.success(), "{}", stderr(&o));
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -13,7 +13,7 @@ mod summary;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use sph_core::Simulation;
+use sph_core::{Diagnostics, Simulation};
 use sph_post::state_file::SavedState;
 use sph_post::summary::fnv1a_hex;
 use sph_post::{PostError, Summary};
@@ -175,6 +175,10 @@ impl RunPlan<'_> {
                 Ok(d) => {
                     ledger.step(&d, gravity);
                     last = d;
+                    if ledger.blown_up(&d) {
+                        ending = Ending::Failed(blow_up_message(sim, &d, ledger.supplied()));
+                        break;
+                    }
                 }
                 Err(e) => {
                     ending = Ending::Failed(e.to_string());
@@ -266,4 +270,29 @@ fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), DriverEr
     })?;
     sph_post::atomic::write_bytes(path, format!("{text}\n").as_bytes())?;
     Ok(())
+}
+
+/// Why a run whose energy grew past [`summary::ENERGY_GROWTH_LIMIT`] times what it was supplied stopped:
+/// the energies, the step and time, and the particle with the most energy per mass.
+fn blow_up_message<const D: usize>(sim: &Simulation<D>, d: &Diagnostics, supplied: f64) -> String {
+    let p = sim.particles();
+    let specific = |i: usize| 0.5 * p.v[i].norm_squared() + p.e[i].abs();
+    let top = (0..sim.n_particles()).max_by(|&a, &b| specific(a).total_cmp(&specific(b)));
+    format!(
+        "the energy grew past {} times what the run started with and was given ({supplied:e}): \
+         kinetic {:e}, internal {:e} at step {}, time {:e}{}; an instability (lower TSSFAC, raise the \
+         viscosity)",
+        summary::ENERGY_GROWTH_LIMIT,
+        d.kinetic,
+        d.internal,
+        d.step,
+        d.time,
+        top.map(|i| format!(
+            " (particle {} holds the most per mass: speed {:e}, internal energy {:e})",
+            p.id[i],
+            p.v[i].norm(),
+            p.e[i]
+        ))
+        .unwrap_or_default()
+    )
 }

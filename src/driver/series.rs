@@ -122,7 +122,7 @@ impl Continuation {
     /// particles' total mass.
     pub(super) fn opening(&self, d0: &Diagnostics, mass: f64) -> (Diagnostics, Ledger, f64) {
         let first = self.history.rows.first().copied().unwrap_or(*d0);
-        let mut ledger = Ledger::open(d0, mass);
+        let mut ledger = Ledger::resume(&first, d0, mass);
         for r in &self.history.rows {
             ledger.see(r);
         }
@@ -130,7 +130,6 @@ impl Continuation {
         if let Some(s) = &self.earlier {
             ledger.work_in = s.energy.work_in;
             ledger.body_impulse = s.momentum.body_impulse;
-            ledger.energy_scale = ledger.energy_scale.max(s.energy.scale);
             momentum_scale = s.momentum.scale;
         }
         (first, ledger, momentum_scale)

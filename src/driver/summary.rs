@@ -16,21 +16,33 @@ pub(super) struct Ledger {
     pub(super) work_in: f64,
     /// ∫ g Σ m dt so far.
     pub(super) body_impulse: [f64; 3],
-    /// The largest |kinetic| + |internal| + |potential| seen.
-    pub(super) energy_scale: f64,
+    /// |kinetic| + |internal| + |potential| at the series' start, and the largest seen since.
+    opening: f64,
+    largest: f64,
     mass: f64,
     last: Diagnostics,
 }
 
+/// A run whose |kinetic| + |internal| + |potential| grows past this many times the energy it started
+/// with and was given ([`Ledger::supplied`]) stops: no formulation makes energy, so such growth is an
+/// instability, and the steps after it would only make numbers that mean nothing.
+pub const ENERGY_GROWTH_LIMIT: f64 = 10.0;
+
 impl Ledger {
     /// The books of a run that starts at `d0` with particles of total mass `mass`.
     pub(super) fn open(d0: &Diagnostics, mass: f64) -> Self {
+        Self::resume(d0, d0, mass)
+    }
+
+    /// The books of a series that started at `first` and goes on from `now` (a restart).
+    pub(super) fn resume(first: &Diagnostics, now: &Diagnostics, mass: f64) -> Self {
         Self {
             work_in: 0.0,
             body_impulse: [0.0; 3],
-            energy_scale: magnitude(d0),
+            opening: magnitude(first),
+            largest: magnitude(first).max(magnitude(now)),
             mass,
-            last: *d0,
+            last: *now,
         }
     }
 
@@ -47,9 +59,30 @@ impl Ledger {
         self.last = *d;
     }
 
-    /// Takes a state into the energy scale only (a history row of the series a restart continues).
+    /// Takes a state into the largest energy seen only (a history row of the series a restart continues).
     pub(super) fn see(&mut self, d: &Diagnostics) {
-        self.energy_scale = self.energy_scale.max(magnitude(d));
+        self.largest = self.largest.max(magnitude(d));
+    }
+
+    /// The energy the run started with and was given: |kinetic| + |internal| + |potential| at its start
+    /// plus |∫ −ġ·Σ m x dt|.
+    pub(super) fn supplied(&self) -> f64 {
+        self.opening + self.work_in.abs()
+    }
+
+    /// The scale the energy drift is judged against: [`Self::supplied`], so that energy a run makes reads
+    /// as a large drift however large it grows; the largest energy seen where nothing was supplied.
+    pub(super) fn energy_scale(&self) -> f64 {
+        match self.supplied() {
+            s if s > 0.0 => s,
+            _ => self.largest,
+        }
+    }
+
+    /// Whether the state `d` holds more than [`ENERGY_GROWTH_LIMIT`] times the energy supplied.
+    pub(super) fn blown_up(&self, d: &Diagnostics) -> bool {
+        let s = self.supplied();
+        s > 0.0 && magnitude(d) > ENERGY_GROWTH_LIMIT * s
     }
 }
 
@@ -134,7 +167,7 @@ pub(super) fn make(s: SummaryInput) -> Summary {
     let change: [f64; 3] =
         std::array::from_fn(|a| s.last.momentum[a] - s.d0.momentum[a] - l.body_impulse[a]);
     let (free_directions, unexplained) = unexplained_momentum(change, &s.normals, s.dim);
-    let energy_scale = l.energy_scale.max(l.work_in.abs());
+    let energy_scale = l.energy_scale();
     let energy_change = s.last.total - s.d0.total - l.work_in;
     Summary {
         status: if s.error.is_some() {
@@ -220,17 +253,16 @@ mod tests {
         assert!(left.unwrap() < 1e-12);
     }
 
-    /// A ramped body force: the work booked is −∫ġ·Σ m x dt, the impulse ∫ g M dt.
-    #[test]
-    fn the_ledger_books_a_ramp_s_work_and_impulse() {
-        let at = |t: f64, y: f64| Diagnostics {
+    /// A state at time `t` with kinetic energy `kinetic` and mass 2 at height `y`.
+    fn state(t: f64, kinetic: f64, y: f64) -> Diagnostics {
+        Diagnostics {
             time: t,
             step: 0,
             dt: 0.0,
-            kinetic: 0.0,
+            kinetic,
             internal: 0.0,
             potential: 0.0,
-            total: 0.0,
+            total: kinetic,
             momentum: [0.0; 3],
             mass_moment: [0.0, 2.0 * y, 0.0],
             active: 1,
@@ -239,7 +271,13 @@ mod tests {
             p_min: 0.0,
             p_max: 0.0,
             v_max: 0.0,
-        };
+        }
+    }
+
+    /// A ramped body force: the work booked is −∫ġ·Σ m x dt, the impulse ∫ g M dt.
+    #[test]
+    fn the_ledger_books_a_ramp_s_work_and_impulse() {
+        let at = |t: f64, y: f64| state(t, 0.0, y);
         // mass 2 held at y = 0.5 while g goes from 0 to −10 over one second, then stays
         let g = |t: f64| [0.0, -10.0 * t.min(1.0), 0.0];
         let mut l = Ledger::open(&at(0.0, 0.5), 2.0);
@@ -254,5 +292,24 @@ mod tests {
             "{:?}",
             l.body_impulse
         );
+        // what it was given is the scale: the start's energy (none) and the ramp's work
+        assert!((l.energy_scale() - 10.0).abs() < 1e-12);
+        assert!(!l.blown_up(&at(2.1, 0.5)));
+    }
+
+    #[test]
+    fn energy_a_run_makes_reads_as_drift_and_stops_it_past_the_limit() {
+        let at = |t: f64, kinetic: f64| state(t, kinetic, 0.0);
+        let mut l = Ledger::open(&at(0.0, 2.0), 1.0);
+        // an energy that grew to 1000 times the start's is judged against the start's, not itself
+        l.step(&at(1.0, 2000.0), |_| [0.0; 3]);
+        assert_eq!(l.energy_scale(), 2.0);
+        assert!(l.blown_up(&at(1.0, 2000.0)));
+        assert!(!l.blown_up(&at(1.0, ENERGY_GROWTH_LIMIT * 2.0)));
+        // with nothing supplied the largest energy seen is the scale, and nothing trips
+        let mut l = Ledger::open(&at(0.0, 0.0), 1.0);
+        l.step(&at(1.0, 3.0), |_| [0.0; 3]);
+        assert_eq!(l.energy_scale(), 3.0);
+        assert!(!l.blown_up(&at(1.0, 3.0)));
     }
 }

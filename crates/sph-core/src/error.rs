@@ -54,6 +54,16 @@ pub enum CoreError {
         step: u64,
         time: f64,
     },
+    /// A field left the range its physics allows (density ≤ 0, an ideal gas's energy < 0, c² < 0).
+    #[error("{field} of particle {id} became {value:e} at step {step}, time {time:e}: {why}")]
+    Unphysical {
+        field: &'static str,
+        id: u64,
+        value: f64,
+        step: u64,
+        time: f64,
+        why: &'static str,
+    },
     /// Every particle with a variable smoothing length sits at HMIN·h₀.
     #[error("the smoothing length of every particle fell to HMIN = {hmin} × h0 at step {step}, time {time:e} (e.g. particle {id}): the body is compressed past what its section allows")]
     SmoothingLengthCollapse {

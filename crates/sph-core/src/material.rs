@@ -142,6 +142,36 @@ impl Material {
         }
     }
 
+    /// The equation of state's c² at `rho` and `e` before any floor, for the equations whose c² can turn
+    /// negative at a positive density and energy (the linear polynomial's, Grüneisen's); `None` for the
+    /// others (the elastic moduli's, Murnaghan's, and the ideal gas's γ(γ − 1)e, negative only with e).
+    pub fn sound_speed_squared(&self, rho: f64, e: f64) -> Option<f64> {
+        match self {
+            Material::Null(NullMaterial { eos, rho0, .. })
+            | Material::JohnsonCook(JohnsonCook { eos, rho0, .. })
+                if matches!(
+                    eos,
+                    crate::eos::Eos::LinearPolynomial(_) | crate::eos::Eos::Gruneisen(_)
+                ) =>
+            {
+                Some(eos.evaluate(rho, e, *rho0).sound_speed_squared(rho))
+            }
+            _ => None,
+        }
+    }
+
+    /// Whether the specific internal energy must stay non-negative: an ideal gas's, whose pressure
+    /// (γ − 1) ρ e would turn negative with it.
+    pub fn needs_positive_energy(&self) -> bool {
+        matches!(
+            self,
+            Material::Null(NullMaterial {
+                eos: crate::eos::Eos::IdealGas(_),
+                ..
+            })
+        )
+    }
+
     /// Returns a trial deviatoric stress `s` (back stress `alpha`) to the yield surface at plastic strain
     /// `eps_p`, effective strain rate `rate` and temperature `t`; elastic materials and fluids return it
     /// unchanged, failed material has no deviatoric stress.

@@ -18,12 +18,13 @@ pub struct EnergySummary {
     /// constant one, whose work is already the change of the potential energy.
     #[serde(default)]
     pub work_in: f64,
-    /// The scale of the drift: the largest |kinetic| + |internal| + |potential| seen (at the start, the
-    /// end and every history row), or |work_in| if larger. It is 0 only for a run where nothing moves.
+    /// The scale of the drift: the energy the run was given, |kinetic| + |internal| + |potential| at the
+    /// series' start plus |work_in|; where that is 0, the largest |kinetic| + |internal| + |potential|
+    /// seen. It is 0 only for a run where nothing moves.
     #[serde(default)]
     pub scale: f64,
-    /// (final − initial − work_in) / scale: the energy the scheme made or lost, as a fraction of the run's
-    /// energies (0 when the scale is 0).
+    /// (final − initial − work_in) / scale: the energy the scheme made or lost, as a fraction of what the
+    /// run was given, so that a blow-up reads as one (0 when the scale is 0).
     pub relative_drift: f64,
 }
 

@@ -44,14 +44,19 @@ impl EosState {
     /// Isentropic sound speed, c² = ∂p/∂ρ + p/ρ² ∂p/∂e (floored so that c > 0).
     #[inline]
     pub fn sound_speed(&self, rho: f64) -> f64 {
+        self.sound_speed_squared(rho).max(1e-300).sqrt()
+    }
+
+    /// c² = ∂p/∂ρ + p/ρ² ∂p/∂e as it is, negative where the state has left the equation's range.
+    #[inline]
+    pub fn sound_speed_squared(&self, rho: f64) -> f64 {
         // (p/ρ² · 0 adds nothing to a finite c²: no division when p does not depend on e, as in the
         // Murnaghan EOS)
-        let c2 = if self.dp_de == 0.0 {
+        if self.dp_de == 0.0 {
             self.dp_drho
         } else {
             self.dp_drho + self.p / (rho * rho) * self.dp_de
-        };
-        c2.max(1e-300).sqrt()
+        }
     }
 }
 

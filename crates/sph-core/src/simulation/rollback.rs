@@ -1,5 +1,5 @@
 //! The state at a step's start, kept so that a failed step leaves the last good state, and the checks
-//! after a step (non-finite values, smoothing lengths collapsed to HMIN).
+//! after a step (non-finite values, states physics does not allow, smoothing lengths collapsed to HMIN).
 
 use super::corrector::eos_of;
 use super::Simulation;
@@ -7,6 +7,16 @@ use crate::error::{CoreError, Result};
 use crate::kernel::Kernel;
 use crate::packed::SymTensors;
 use crate::types::Vector;
+
+const DENSITY_WHY: &str = "the continuity density cannot turn negative in a flow the time step \
+     resolves: a strong shock or an expansion into near-vacuum outran it (lower TSSFAC, raise the \
+     viscosity, or take the density by summation)";
+const ENERGY_WHY: &str =
+    "an ideal gas cannot have negative internal energy: a strong expansion or too weak \
+     a viscosity in a shock (lower TSSFAC or raise the viscosity)";
+const SOUND_WHY: &str =
+    "the equation of state has left the range it holds in (check its coefficients \
+     for this compression or expansion)";
 
 /// The real particles' state at the step's start: a failed step goes back to it, and the corrector takes the
 /// half-step values as the means of it and the predicted end.
@@ -141,6 +151,41 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     id: p.id[i],
                     step: self.step,
                     time: self.time,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Fails at the first active particle whose state has left what its physics allows: a density that is
+    /// not positive, an ideal gas's negative internal energy, a negative c² of its equation of state.
+    /// (Each would go on as a state with no meaning: a negative mass per volume, a gas pulling on itself,
+    /// an imaginary sound speed floored to zero, which lets the time step grow without bound.)
+    pub(super) fn check_physical(&self) -> Result<()> {
+        let p = &self.model.particles;
+        let parts = &self.model.parts;
+        for i in 0..self.n_real {
+            if !p.active[i] {
+                continue;
+            }
+            let material = &parts[p.part[i]].material;
+            let bad = if p.rho[i] <= 0.0 {
+                Some(("density", p.rho[i], DENSITY_WHY))
+            } else if p.e[i] < 0.0 && material.needs_positive_energy() {
+                Some(("internal energy", p.e[i], ENERGY_WHY))
+            } else {
+                let c2 = material.sound_speed_squared(p.rho[i], p.e[i]);
+                c2.filter(|c2| *c2 < 0.0)
+                    .map(|c2| ("sound speed squared", c2, SOUND_WHY))
+            };
+            if let Some((field, value, why)) = bad {
+                return Err(CoreError::Unphysical {
+                    field,
+                    id: p.id[i],
+                    value,
+                    step: self.step,
+                    time: self.time,
+                    why,
                 });
             }
         }

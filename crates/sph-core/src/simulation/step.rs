@@ -75,6 +75,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.step += 1;
         let result = self
             .check_finite()
+            .and_then(|_| self.check_physical())
             .and_then(|_| self.check_h_collapse())
             .and_then(|_| self.finish_dt(corrected));
         self.times.update += t1.elapsed();

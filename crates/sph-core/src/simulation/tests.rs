@@ -882,7 +882,8 @@ fn chunked_updates_give_the_one_pass_bits() {
     }
     run::<2>(Iform::Standard, Fill::Solid, 40);
     run::<3>(Iform::Standard, Fill::Solid, 20);
-    run::<2>(Iform::Standard, Fill::Gas, 40);
+    // (the gas pushed through the wall turns a density negative at step 37, which stops a run)
+    run::<2>(Iform::Standard, Fill::Gas, 30);
     // (a renormalised form's corrections stiffen the time step)
     run::<2>(Iform::StandardRenormalised, Fill::Solid, 40);
 }
