@@ -17,7 +17,6 @@ fn the_bird_deck_is_refused_with_the_list_then_runs_when_allowed() {
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     for needle in [
-        "BOXID 101",
         "*CONTACT_AUTOMATIC_NODES_TO_SURFACE_TITLE at",
         "*ELEMENT_SHELL at",
         "bird.k:78",
@@ -49,6 +48,12 @@ fn the_bird_deck_is_refused_with_the_list_then_runs_when_allowed() {
     assert_eq!(summary["particles"], 4160, "{summary}");
     let resolved = std::fs::read_to_string(out.join("resolved_case.json")).expect("case");
     assert!(resolved.contains("\"null\"") && resolved.contains("gruneisen"));
+    // its BOXID 101 is the case's box, from the deck's *DEFINE_BOX
+    let resolved: serde_json::Value = serde_json::from_str(&resolved).expect("json");
+    assert_eq!(
+        resolved["control"]["box"]["min"],
+        serde_json::json!([0.56, -0.22, -0.049])
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -60,6 +60,24 @@ pub struct Part {
     pub section: Section,
 }
 
+/// The box of `*CONTROL_SPH` BOXID (`*DEFINE_BOX`): the SPH approximation is carried out for the
+/// particles inside it only; a particle outside it is deactivated, and stays so.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveBox {
+    /// The lower corner (components beyond the model's dimension are ignored).
+    pub min: [f64; 3],
+    /// The upper corner.
+    pub max: [f64; 3],
+}
+
+impl ActiveBox {
+    /// Whether `x` is inside the box or on its faces.
+    #[inline]
+    pub fn contains<const D: usize>(&self, x: &crate::types::Vector<D>) -> bool {
+        (0..D).all(|a| x[a] >= self.min[a] && x[a] <= self.max[a])
+    }
+}
+
 /// `*CONTROL_SPH` and friends: global controls of the solver.
 #[derive(Debug, Clone)]
 pub struct Control {
@@ -76,6 +94,8 @@ pub struct Control {
     pub death: f64,
     /// MAXVEL: particles faster than this are deactivated.
     pub maxvel: f64,
+    /// BOXID's box: particles outside it are deactivated (at the start, and when they leave it).
+    pub active_box: Option<ActiveBox>,
     /// CONT = 0: parts interact with each other; CONT = 1: only particles of the same part interact.
     pub parts_interact: bool,
     /// End time (`*CONTROL_TERMINATION` ENDTIM).
@@ -102,6 +122,7 @@ impl Default for Control {
             start: defaults::START,
             death: defaults::DEATH_TIME,
             maxvel: defaults::MAXV,
+            active_box: None,
             parts_interact: true,
             end_time: 0.0,
             tssfac: defaults::TSSFAC,

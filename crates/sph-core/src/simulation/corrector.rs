@@ -54,6 +54,9 @@ struct CorrectorInputs<'a, const D: usize> {
     kinematic: bool,
     summation: bool,
     maxvel: f64,
+    /// The positions at the step's end, for the active box.
+    x: &'a [Vector<D>],
+    active_box: Option<crate::model::ActiveBox>,
     dt: f64,
 }
 
@@ -156,6 +159,7 @@ impl<const D: usize> CorrectorInputs<'_, D> {
             &self.constraint[base..base + len],
         );
         let (h, corr) = (&self.h[base..base + len], chunk_of(self.corr, base, len));
+        let x = &self.x[base..base + len];
         let rates = &self.rates[base..base + len];
         let stress_rates = chunk_of(self.stress_rates, base, len);
         let (v0, rho0, e0) = (
@@ -226,7 +230,8 @@ impl<const D: usize> CorrectorInputs<'_, D> {
             }
             pressure[k] = pr;
             sound_speed[k] = c;
-            if v[k].norm() > self.maxvel && active[k] {
+            let outside = self.active_box.is_some_and(|b| !b.contains(&x[k]));
+            if active[k] && (v[k].norm() > self.maxvel || outside) {
                 active[k] = false;
                 found.deactivated = true;
             } else {
@@ -246,6 +251,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         // the particle arrays taken apart, as in the predictor
         let crate::particles::Particles {
+            x,
             v,
             rho,
             e,
@@ -284,6 +290,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             kinematic: self.needs.kinematic,
             summation: control.density == DensityUpdate::Summation,
             maxvel: control.maxvel,
+            x: &x[..n],
+            active_box: control.active_box,
             dt: self.dt,
         };
         let out = (

@@ -384,6 +384,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         } else {
             p.alpha = SymTensors::new();
         }
+        // BOXID: the particles outside the box take no part from the start
+        if let Some(b) = sim.model.control.active_box {
+            let p = &mut sim.model.particles;
+            for i in 0..sim.n_real {
+                if !b.contains(&p.x[i]) {
+                    p.active[i] = false;
+                }
+            }
+        }
         sim.needs.walls = sim.model.planes.iter().any(|p| p.wall);
         sim.needs.artificial = sim
             .model

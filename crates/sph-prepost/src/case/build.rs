@@ -475,6 +475,10 @@ fn control_of(c: &ControlSpec, path: &std::path::Path) -> Result<Control> {
         start: c.start,
         death: c.death_time,
         maxvel: c.maxvel,
+        active_box: c.active_box.as_ref().map(|b| sph_core::ActiveBox {
+            min: std::array::from_fn(|a| b.min.get(a).copied().unwrap_or(f64::NEG_INFINITY)),
+            max: std::array::from_fn(|a| b.max.get(a).copied().unwrap_or(f64::INFINITY)),
+        }),
         parts_interact: c.cont == 0,
         end_time: c.end_time,
         tssfac: c.tssfac,

@@ -244,6 +244,19 @@ fn validate_control(ck: &Checker, case: &Case) -> Result<usize> {
     ck.non_negative("control.start", c.start)?;
     ck.positive("control.death_time", c.death_time)?;
     ck.positive("control.maxvel", c.maxvel)?;
+    if let Some(b) = &c.active_box {
+        ck.vector("control.box.min", &b.min, idim, false)?;
+        ck.vector("control.box.max", &b.max, idim, false)?;
+        if let Some(a) = (0..idim).find(|&a| b.max[a] <= b.min[a]) {
+            return Err(ck.invalid(
+                format!("control.box.max[{a}]"),
+                format!(
+                    "{} is not above min[{a}] = {}: expected a box with a positive extent",
+                    b.max[a], b.min[a]
+                ),
+            ));
+        }
+    }
     if c.ncbs == 0 {
         return Err(ck.invalid("control.ncbs", "expected at least 1"));
     }

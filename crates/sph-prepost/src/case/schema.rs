@@ -105,6 +105,9 @@ pub struct ControlSpec {
     /// Particles faster than this are deactivated (MAXV of `*CONTROL_SPH`).
     #[serde(default = "d_maxv")]
     pub maxvel: f64,
+    /// The box outside which particles are deactivated (BOXID of `*CONTROL_SPH`, `*DEFINE_BOX`).
+    #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
+    pub active_box: Option<ActiveBoxSpec>,
     /// CONT: 0 parts interact, 1 they don't.
     #[serde(default)]
     pub cont: i32,
@@ -150,6 +153,17 @@ pub enum DensityUpdateSpec {
     Continuity,
     /// Kernel summation.
     Summation,
+}
+
+/// The active box: particles outside it (at the start, or when they leave it) are deactivated, kept in
+/// the output with `active` = 0.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ActiveBoxSpec {
+    /// Lower corner (`idim` components).
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
 }
 
 /// Monaghan viscosity: LS-DYNA's Q1/Q2 (β = Q1, α = Q2), or α/β directly (which win).

@@ -154,12 +154,25 @@ pub fn write_case_deck<const D: usize>(
     };
     let _ = writeln!(s, "{}", title.chars().take(80).collect::<String>());
     s.push_str("$ written by sph convert; units are the case's\n");
+    // the active box as *DEFINE_BOX 1 (sph's decks define no other box)
+    if let Some(b) = &c.active_box {
+        s.push_str(
+            "*DEFINE_BOX\n$#   boxid       xmn       xmx       ymn       ymx       zmn       zmx\n",
+        );
+        let corner = |v: &[f64], a: usize, far: f64| v.get(a).copied().unwrap_or(far);
+        let mut fields = vec![i(1)];
+        for a in 0..3 {
+            fields.push(r(corner(&b.min, a, -1e20)));
+            fields.push(r(corner(&b.max, a, 1e20)));
+        }
+        card10(&mut s, &fields);
+    }
     s.push_str("*CONTROL_SPH\n$#    ncbs     boxid        dt      idim   nmneigh      form     start      maxv\n");
     card10(
         &mut s,
         &[
             i(c.ncbs),
-            i(0),
+            i(if c.active_box.is_some() { 1 } else { 0 }),
             r(c.death_time),
             i(c.idim),
             i(c.nnei as i64),

@@ -165,6 +165,7 @@ impl<'a> Builder<'a> {
                 start: defaults::START,
                 death_time: defaults::DEATH_TIME,
                 maxvel: defaults::MAXV,
+                active_box: None,
                 cont: 0,
                 end_time: 0.0,
                 end_cycle: 0,

@@ -7,9 +7,10 @@ use sph_core::defaults;
 use super::super::cards::{data_cards, positional};
 use super::builder::{Builder, HourglassQ, Kw};
 use super::notes::NoteKind;
+use crate::case::schema::ActiveBoxSpec;
 use crate::error::Result;
 
-/// `*CONTROL_SPH` NCBS (0 → 1) → `ncbs`; BOXID ≠ 0 unsupported; DT (0 → 1e20) → `death_time`; IDIM
+/// `*CONTROL_SPH` NCBS (0 → 1) → `ncbs`; BOXID → `box` (its `*DEFINE_BOX`); DT (0 → 1e20) → `death_time`; IDIM
 /// (0 → 3; −2 fatal) → `idim`; NMNEIGH (0 → 150) → `nnei`; FORM → `iform` (other than 0, 1, 2, 3, 5, 6
 /// fatal); START → `start`; MAXV (0 → 1e15; < 0 unsupported) → `maxvel`; CONT → `cont`; DERIV, IEROD,
 /// IAVIS, ISTAB, QL, ISHIFT ≠ 0 unsupported; INI, ISHOW, ICONT, ISYMP, ITHK, SPHSORT ignored.
@@ -19,23 +20,19 @@ pub(super) fn control_sph(b: &mut Builder, at: &Kw) -> Result<()> {
     let Some(c1) = cs.first() else {
         return Ok(());
     };
-    let (control, notes) = (&mut b.control, &mut b.notes);
+    let (control, notes, index) = (&mut b.control, &mut b.notes, &b.index);
     let f = at.fields(c1, 8);
     control.ncbs = f.int(0, "NCBS", 0)?.max(0) as u32;
     if control.ncbs == 0 {
         control.ncbs = defaults::NCBS;
     }
     let boxid = f.int(1, "BOXID", 0)?;
-    if boxid != 0 {
-        notes.card(
-            NoteKind::Unsupported,
-            kw,
-            c1,
-            format!(
-                "BOXID {boxid}: particles leaving box {boxid} are not deactivated (no SPH box)"
-            ),
-        );
-    }
+    // (XMN XMX YMN YMX ZMN ZMX, cut to IDIM below)
+    let active_box = if boxid != 0 {
+        Some(index.get_box(boxid, &f)?)
+    } else {
+        None
+    };
     control.death_time = f.real_nz(2, "DT", defaults::DEATH_TIME)?;
     control.idim = match f.int(3, "IDIM", 0)? {
         0 => defaults::IDIM,
@@ -53,6 +50,13 @@ pub(super) fn control_sph(b: &mut Builder, at: &Kw) -> Result<()> {
         }
         v => return Err(f.error(format!("IDIM {v}: expected 3, 2, -2 or 1"))),
     };
+    control.active_box = active_box.map(|bx| {
+        let dim = control.idim.clamp(1, 3) as usize;
+        ActiveBoxSpec {
+            min: (0..dim).map(|a| bx[2 * a]).collect(),
+            max: (0..dim).map(|a| bx[2 * a + 1]).collect(),
+        }
+    });
     let nnei = f.int(4, "NMNEIGH", 0)?;
     control.nnei = if nnei > 0 {
         nnei as usize
