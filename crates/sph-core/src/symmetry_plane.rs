@@ -9,9 +9,13 @@
 //!
 //! A symmetry plane holds the body in tension as well as in compression (the mirror half pulls back). A
 //! rigid wall (`*RIGIDWALL_PLANAR`, frictionless) is the same plane with [`SymmetryPlane::wall`] set: its
-//! ghosts push but never pull — a stress term between a real particle and a wall ghost that would draw the
-//! particle toward the wall is left out, so a body in contact separates when its contact stress turns
-//! tensile (an elastic bar leaves the wall after 2L/c).
+//! ghosts push but never pull. A stress term between a real particle and a wall ghost that would draw the
+//! particle toward the wall is left out while the body touches the wall (the pair keeps its kinematics:
+//! particles sliding on the wall keep its free-slip condition), so a body in contact separates when its
+//! contact stress turns tensile (an elastic bar leaves the wall after 2L/c). Once both particles of such
+//! a pair stand off the wall by more than half their spacing, the body has left it, and the pair is left
+//! out of every sum — continuity and velocity gradient too — as a free surface: a mirror image that
+//! recedes would otherwise stretch the particle, and that tension would give energy to the body.
 
 use crate::error::{CoreError, Result};
 use crate::types::{Tensor, Vector};

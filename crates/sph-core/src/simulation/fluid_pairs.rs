@@ -30,6 +30,7 @@ pub(super) struct HalfPairs<'a, const D: usize, K: Kernel> {
     pub(super) n: usize,
     pub(super) walls: bool,
     pub(super) ghost_wall: &'a [Option<Vector<D>>],
+    pub(super) ghosts: &'a super::ghosts::Ghosts<D>,
     pub(super) slabs: &'a [usize],
     pub(super) _kernel: PhantomData<K>,
 }
@@ -98,6 +99,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
             let mut div_v = 0.0;
             let mut mu_max: f64 = 0.0;
             let mut count = 0;
+            let off_walls = self.ghosts.off_walls.get(i).copied().unwrap_or(0);
             let mut cursor = self.list.start(i);
             while let Some(row) = self.list.next_chunk(&mut cursor, &mut buf) {
                 let (r2s, rs, inv_rs) = dist.fill(row, p.x, &me.x);
@@ -110,6 +112,13 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                     let t = fluid_pair::<K, D>(form, &me, &p, j, (r2, r, inv_r));
                     // the pressure scalar, the same for both particles (each times the other's mass)
                     let sp = t.qi * t.fi + t.qj * t.fj;
+                    // a ghost is one-sided, with the rigid wall's rule
+                    let pulls_to_wall = self.walls
+                        && j >= n
+                        && self.ghost_wall[j - n].is_some_and(|w| sp * t.xij.dot(&w) < 0.0);
+                    if pulls_to_wall && self.ghosts.left(off_walls, j - n) {
+                        continue;
+                    }
                     let (mut visc_term, mut mu) = (0.0, 0.0);
                     if t.vr < 0.0 {
                         let (pi, m) = fluid_viscosity(&visc, &t, (ci, p.c[j]), (rhoi, p.rho[j]));
@@ -117,10 +126,6 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                         mu = m.abs();
                     }
                     mu_max = larger(mu_max, mu);
-                    // a ghost is one-sided, with the rigid wall's rule
-                    let pulls_to_wall = self.walls
-                        && j >= n
-                        && self.ghost_wall[j - n].is_some_and(|w| sp * t.xij.dot(&w) < 0.0);
                     let mut scale = 0.0;
                     if !pulls_to_wall {
                         scale = sp * t.mj;
@@ -171,7 +176,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let gravity = self.model.gravity_at(self.time);
         let n = self.n_real;
         let walls = self.needs.walls;
-        let ghost_wall = &self.ghosts.wall;
+        let (ghost_wall, ghosts) = (&self.ghosts.wall, &self.ghosts);
         self.rates[..n]
             .par_iter_mut()
             .with_min_len(task_len(self.threads.serial, 256))
@@ -180,6 +185,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let p = FluidArrays::of(particles, inv);
                 let me = FluidSide::of(&p, i);
                 let (rhoi, ci) = (p.rho[i], p.c[i]);
+                let off_walls = ghosts.off_walls.get(i).copied().unwrap_or(0);
                 // a = Σ xᵢⱼ × (the pair's pressure and viscous scalar)
                 let mut a = Vector::<D>::zeros();
                 let mut drho = 0.0;
@@ -197,6 +203,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         let pulls_to_wall = walls
                             && j >= n
                             && ghost_wall[j - n].is_some_and(|w| s * t.xij.dot(&w) < 0.0);
+                        if pulls_to_wall && ghosts.left(off_walls, j - n) {
+                            continue;
+                        }
                         let mut scale = 0.0;
                         if !pulls_to_wall {
                             scale = s * t.mj;
@@ -252,6 +261,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             n,
             walls: self.needs.walls,
             ghost_wall: &self.ghosts.wall,
+            ghosts: &self.ghosts,
             slabs: &self.lists.slabs,
             _kernel: PhantomData,
         };

@@ -77,6 +77,7 @@ pub(super) struct GeneralPairs<'a, const D: usize, K: Kernel> {
     pub(super) artificial: bool,
     pub(super) walls: bool,
     pub(super) ghost_wall: &'a [Option<Vector<D>>],
+    pub(super) ghosts: &'a super::ghosts::Ghosts<D>,
     pub(super) slabs: &'a [usize],
     pub(super) _kernel: PhantomData<K>,
 }
@@ -104,6 +105,8 @@ pub(super) struct GeneralSide<const D: usize> {
     pub(super) art: Tensor<D>,
     pub(super) art_on: bool,
     pub(super) spacing: f64,
+    /// The rigid walls i stands off by more than half its spacing (see [`super::ghosts::Ghosts::left`]).
+    pub(super) off_walls: u64,
 }
 
 /// One pair's terms, as particle i sees them; j's are the same with the two swapped:
@@ -124,6 +127,24 @@ pub(super) struct PairTerms<const D: usize> {
     pub(super) vij: Vector<D>,
     pub(super) gi: Vector<D>,
     pub(super) gj: Vector<D>,
+}
+
+impl<const D: usize> PairTerms<D> {
+    /// No terms at all: a pair that takes no part.
+    #[inline(always)]
+    fn none() -> Self {
+        Self {
+            force: Vector::<D>::zeros(),
+            wi: 0.0,
+            wj: 0.0,
+            vg_i: 0.0,
+            vg_j: 0.0,
+            mu: 0.0,
+            vij: Vector::<D>::zeros(),
+            gi: Vector::<D>::zeros(),
+            gj: Vector::<D>::zeros(),
+        }
+    }
 }
 
 impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
@@ -163,6 +184,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             } else {
                 0.0
             },
+            off_walls: self.ghosts.off_walls.get(i).copied().unwrap_or(0),
         }
     }
 
@@ -210,6 +232,10 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let pulls_to_wall = self.walls
             && j >= self.n
             && self.ghost_wall[j - self.n].is_some_and(|w| (phi_i + phi_j).dot(&w) < 0.0);
+        if pulls_to_wall && self.ghosts.left(me.off_walls, j - self.n) {
+            // the body has left the wall: the pair is gone from every sum
+            return PairTerms::none();
+        }
         let mut t = PairTerms {
             force: Vector::<D>::zeros(),
             wi: 0.0,
@@ -611,6 +637,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             artificial: self.needs.artificial,
             walls: self.needs.walls,
             ghost_wall: &self.ghosts.wall,
+            ghosts: &self.ghosts,
             slabs: &self.lists.slabs,
             _kernel: PhantomData,
         }

@@ -9,7 +9,9 @@ use crate::types::{Tensor, Vector};
 /// The ghosts appended to the particles, one entry each: the real particle whose state it carries, the
 /// reflection that made it from that one, the rigid wall's normal (into the body) if it images one, the
 /// particle it was mirrored from (real or ghost), the plane, and whether it is in the plane's range now (a
-/// ghost made for the skin but out of range interacts with nothing).
+/// ghost made for the skin but out of range interacts with nothing). With rigid walls, `lifted` holds for
+/// each ghost the walls (bit k: plane k) its particle stands off by more than half its spacing, and
+/// `off_walls` the same for each real particle: a pair of the two has left the wall ([`Self::left`]).
 #[derive(Debug, Default)]
 pub(super) struct Ghosts<const D: usize> {
     pub(super) of: Vec<usize>,
@@ -18,6 +20,27 @@ pub(super) struct Ghosts<const D: usize> {
     pub(super) parent: Vec<usize>,
     pub(super) plane: Vec<usize>,
     pub(super) live: Vec<bool>,
+    pub(super) lifted: Vec<u64>,
+    pub(super) off_walls: Vec<u64>,
+}
+
+/// The bit of plane `k` in the masks of walls (none beyond the 64th plane: such a wall is never left).
+fn wall_bit(k: usize) -> u64 {
+    if k < 64 {
+        1 << k
+    } else {
+        0
+    }
+}
+
+impl<const D: usize> Ghosts<D> {
+    /// Whether the pair of real particle `i` (its `off_walls`) and ghost `g` has left the wall the ghost
+    /// images: both stand off it by more than half a spacing, so a gap has opened between the body and
+    /// the wall (a particle resting on a lattice sits at half a spacing, one pressed on it closer).
+    #[inline(always)]
+    pub(super) fn left(&self, off_walls: u64, g: usize) -> bool {
+        self.lifted[g] & off_walls != 0
+    }
 }
 
 impl<const D: usize, K: Kernel> Simulation<D, K> {
@@ -44,6 +67,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 && d < K::SUPPORT * p.h[k]
                 && (k < n || self.ghosts.live[k - n]);
         }
+        self.find_gaps();
     }
 
     /// Mirrors every particle within the support (plus `margin`) of each plane (ghosts of ghosts at
@@ -112,5 +136,44 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         keep_room(&mut self.ghosts.parent, before[3]);
         keep_room(&mut self.ghosts.plane, before[4]);
         keep_room(&mut self.ghosts.live, before[5]);
+        self.find_gaps();
+    }
+
+    /// Which walls each real particle and each ghost's particle stand off by more than half their
+    /// spacing h₀ / CSLH (see [`Ghosts::left`]); nothing without rigid walls.
+    fn find_gaps(&mut self) {
+        let (lifted, off_walls) = (&mut self.ghosts.lifted, &mut self.ghosts.off_walls);
+        lifted.clear();
+        off_walls.clear();
+        if !self.model.planes.iter().any(|p| p.wall) {
+            return;
+        }
+        let n = self.n_real;
+        let p = &self.model.particles;
+        let parts = &self.model.parts;
+        let off = |k: usize, plane: &crate::symmetry_plane::SymmetryPlane<D>| {
+            let half = 0.5 * p.h0[k] / parts[p.part[k]].section.cslh.max(1e-300);
+            plane.distance(&p.x[k]) > half
+        };
+        off_walls.extend((0..n).map(|i| {
+            let mut mask = 0;
+            for (k, plane) in self.model.planes.iter().enumerate() {
+                if plane.wall && off(i, plane) {
+                    mask |= wall_bit(k);
+                }
+            }
+            mask
+        }));
+        for g in 0..self.ghosts.parent.len() {
+            let (k, index) = (self.ghosts.parent[g], self.ghosts.plane[g]);
+            let plane = &self.model.planes[index];
+            let inherited = if k < n { 0 } else { lifted[k - n] };
+            let own = if plane.wall && off(k, plane) {
+                wall_bit(index)
+            } else {
+                0
+            };
+            lifted.push(inherited | own);
+        }
     }
 }

@@ -1,0 +1,146 @@
+//! A body leaving a rigid wall: an elastic steel bar in uniaxial strain at 10 m/s onto a
+//! `rigid_wall` is in contact for 2L/c and leaves stress-free at 10 m/s. The run must give that back
+//! after it has left: the rebound speed, the total energy, and an internal energy that never goes
+//! negative (a wall pair that kept its kinematics after the bar left stretched the bar as its mirror
+//! image receded: +3 % speed, +1.6 % energy and an internal energy down to −1.5 times the impact's).
+
+#[path = "common/cli.rs"]
+mod cli;
+use cli::*;
+
+/// The history of a bar of length 0.1 m at `spacing`, in `dim` dimensions (across it as many particles
+/// as `across`, between symmetry planes), run to 1.2 × 2L/c: (time, momentum along the bar, kinetic,
+/// internal, total) per row.
+fn bar_history(dir: &std::path::Path, dim: usize, spacing: f64, across: usize) -> Vec<[f64; 5]> {
+    let width = spacing * across as f64;
+    let (min, max, v, wall_head, mut planes): (String, String, String, String, Vec<String>) =
+        match dim {
+            1 => (
+                "[0]".into(),
+                "[0.1]".into(),
+                "[-10]".into(),
+                "[1]".into(),
+                vec![],
+            ),
+            2 => (
+                "[0, 0]".into(),
+                format!("[{width}, 0.1]"),
+                "[0, -10]".into(),
+                "[0, 1]".into(),
+                vec![
+                    "[0, 0], \"head\": [1, 0]".into(),
+                    format!("[{width}, 0], \"head\": [{}, 0]", width - spacing),
+                ],
+            ),
+            _ => (
+                "[0, 0, 0]".into(),
+                format!("[{width}, 0.1, {width}]"),
+                "[0, -10, 0]".into(),
+                "[0, 1, 0]".into(),
+                vec![
+                    "[0, 0, 0], \"head\": [1, 0, 0]".into(),
+                    format!("[{width}, 0, 0], \"head\": [{}, 0, 0]", width - spacing),
+                    "[0, 0, 0], \"head\": [0, 0, 1]".into(),
+                    format!("[0, 0, {width}], \"head\": [0, 0, {}]", width - spacing),
+                ],
+            ),
+        };
+    let origin = match dim {
+        1 => "[0]",
+        2 => "[0, 0]",
+        _ => "[0, 0, 0]",
+    };
+    planes = planes
+        .iter()
+        .map(|p| format!("{{ \"symmetry_plane\": {{ \"tail\": {p} }} }}"))
+        .collect();
+    planes.push(format!(
+        "{{ \"rigid_wall\": {{ \"tail\": {origin}, \"head\": {wall_head} }} }}"
+    ));
+    let c = (2.1e11 * 0.7 / (1.3 * 0.4) / 7850.0f64).sqrt();
+    let case = format!(
+        r#"{{ "schema_version": 1, "units": "si", "title": "bar leaving a wall",
+  "control": {{ "idim": {dim}, "end_time": {end} }},
+  "parts": [ {{ "id": 1, "geometry": {{ "box": {{ "min": {min}, "max": {max}, "spacing": {spacing} }} }},
+    "material": {{ "model": "elastic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3 }}, "initial_velocity": {v} }} ],
+  "boundaries": [ {} ],
+  "output": {{ "interval": {end}, "history_interval": 0 }} }}"#,
+        planes.join(", "),
+        end = 1.2 * 2.0 * 0.1 / c,
+    );
+    let path = dir.join(format!("bar{dim}.json"));
+    std::fs::write(&path, case).expect("case");
+    let out = dir.join(format!("bar{dim}"));
+    let o = sph(&["run", s(&path), "-q", "-o", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("history.csv")).expect("history");
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).expect(name);
+    let axis = if dim == 1 { "momentum_x" } else { "momentum_y" };
+    let cols = [
+        col("time"),
+        col(axis),
+        col("kinetic"),
+        col("internal"),
+        col("total"),
+    ];
+    lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().expect("number")).collect();
+            cols.map(|c| v[c])
+        })
+        .collect()
+}
+
+/// The rebound speed over the impact speed, the final over the initial total energy, and the lowest
+/// internal energy over the impact's kinetic energy.
+fn rebound(rows: &[[f64; 5]], mass: f64) -> (f64, f64, f64) {
+    let (first, last) = (rows[0], rows[rows.len() - 1]);
+    let lowest = rows.iter().map(|r| r[3]).fold(f64::INFINITY, f64::min);
+    (last[1] / mass / 10.0, last[4] / first[4], lowest / first[2])
+}
+
+#[test]
+fn an_elastic_bar_leaves_the_wall_at_its_impact_speed_in_1d() {
+    let dir = temp_dir("wall_release_1d");
+    // 800 particles: the unloading front's smear leaves 0.7 % of the speed behind, as a finite-element
+    // row of 1000 elements does (0.65 %; `sph_reference::uniaxial_fe`)
+    let rows = bar_history(&dir, 1, 1.25e-4, 1);
+    let (v, energy, lowest) = rebound(&rows, 7850.0 * 0.1);
+    assert!((v - 1.0).abs() < 0.01, "rebound {v} of the impact speed");
+    assert!(
+        (energy - 1.0).abs() < 0.005,
+        "energy {energy} of the initial"
+    );
+    assert!(
+        lowest >= 0.0,
+        "internal energy down to {lowest} of the impact's"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_elastic_bar_leaves_the_wall_in_2d_and_3d_between_symmetry_planes() {
+    let dir = temp_dir("wall_release_3d");
+    // coarse (1 mm, 100 along): 2.2 % of the speed stays behind in the smeared front, as in 1-D
+    for (dim, across) in [(2, 4), (3, 4)] {
+        let rows = bar_history(&dir, dim, 1e-3, across);
+        let width = 1e-3 * across as f64;
+        let mass = 7850.0 * 0.1 * width.powi(dim as i32 - 1);
+        let (v, energy, lowest) = rebound(&rows, mass);
+        assert!(
+            (v - 1.0).abs() < 0.03,
+            "{dim}-D: rebound {v} of the impact speed"
+        );
+        assert!(
+            (energy - 1.0).abs() < 0.01,
+            "{dim}-D: energy {energy} of the initial"
+        );
+        assert!(
+            lowest >= 0.0,
+            "{dim}-D: internal energy down to {lowest} of the impact's"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
