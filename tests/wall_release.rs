@@ -3,6 +3,8 @@
 //! after it has left: the rebound speed, the total energy, and an internal energy that never goes
 //! negative (a wall pair that kept its kinematics after the bar left stretched the bar as its mirror
 //! image receded: +3 % speed, +1.6 % energy and an internal energy down to −1.5 times the impact's).
+//! A bar that yields leaves slower, at the speed a row of finite elements of the same material gives
+//! (`sph_reference::uniaxial_fe`).
 
 #[path = "common/cli.rs"]
 mod cli;
@@ -12,6 +14,19 @@ use cli::*;
 /// as `across`, between symmetry planes), run to 1.2 × 2L/c: (time, momentum along the bar, kinetic,
 /// internal, total) per row.
 fn bar_history(dir: &std::path::Path, dim: usize, spacing: f64, across: usize) -> Vec<[f64; 5]> {
+    bar_history_of(dir, (dim, spacing, across), ELASTIC, 1.2)
+}
+
+const ELASTIC: &str = r#"{ "model": "elastic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3 }"#;
+const PLASTIC: &str = r#"{ "model": "plastic_kinematic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3, "sigy": 2.0e8, "etan": 0.0 }"#;
+
+/// [`bar_history`] of a bar of `material` (JSON), run to `ends` × 2L/c.
+fn bar_history_of(
+    dir: &std::path::Path,
+    (dim, spacing, across): (usize, f64, usize),
+    material: &str,
+    ends: f64,
+) -> Vec<[f64; 5]> {
     let width = spacing * across as f64;
     let (min, max, v, wall_head, mut planes): (String, String, String, String, Vec<String>) =
         match dim {
@@ -62,11 +77,11 @@ fn bar_history(dir: &std::path::Path, dim: usize, spacing: f64, across: usize) -
         r#"{{ "schema_version": 1, "units": "si", "title": "bar leaving a wall",
   "control": {{ "idim": {dim}, "end_time": {end} }},
   "parts": [ {{ "id": 1, "geometry": {{ "box": {{ "min": {min}, "max": {max}, "spacing": {spacing} }} }},
-    "material": {{ "model": "elastic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3 }}, "initial_velocity": {v} }} ],
+    "material": {material}, "initial_velocity": {v} }} ],
   "boundaries": [ {} ],
   "output": {{ "interval": {end}, "history_interval": 0 }} }}"#,
         planes.join(", "),
-        end = 1.2 * 2.0 * 0.1 / c,
+        end = ends * 2.0 * 0.1 / c,
     );
     let path = dir.join(format!("bar{dim}.json"));
     std::fs::write(&path, case).expect("case");
@@ -142,5 +157,72 @@ fn an_elastic_bar_leaves_the_wall_in_2d_and_3d_between_symmetry_planes() {
             "{dim}-D: internal energy down to {lowest} of the impact's"
         );
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The rebound speed over the impact speed of the same bar on a row of `elements` finite elements.
+fn reference_rebound(elements: usize, end: f64) -> f64 {
+    let material = sph::core::Material::PlasticKinematic(sph::core::PlasticKinematic {
+        rho0: 7850.0,
+        e: 2.1e11,
+        pr: 0.3,
+        sigy: 2.0e8,
+        etan: 0.0,
+        beta: 1.0,
+        src: 0.0,
+        srp: 0.0,
+        fs: f64::INFINITY,
+    });
+    let bar = sph_reference::uniaxial_fe::UniaxialBar {
+        length: 0.1,
+        speed: 10.0,
+        material,
+        elements,
+    };
+    let out = sph_reference::uniaxial_fe::run_uniaxial(&bar, end, 0.5).expect("the reference runs");
+    out.mean_velocity / 10.0
+}
+
+#[test]
+fn a_bar_that_yields_leaves_at_the_finite_element_bar_s_speed() {
+    let dir = temp_dir("wall_release_plastic");
+    let c = (2.1e11 * 0.7 / (1.3 * 0.4) / 7850.0f64).sqrt();
+    let ends = 1.5;
+    // the plastic wave is slower: 1.5 × 2L/c, when both have left the wall
+    let reference = reference_rebound(800, ends * 2.0 * 0.1 / c);
+    // 800 particles in 1-D: 0.8879 against 800 elements' 0.8868 (the rule before: 0.9106, energy +6.7 %)
+    let rows = bar_history_of(&dir, (1, 1.25e-4, 1), PLASTIC, ends);
+    let (v, energy, lowest) = rebound(&rows, 7850.0 * 0.1);
+    println!("1-D plastic bar: {v:.5} of the impact speed, the elements {reference:.5}; energy {energy:.5}");
+    assert!(v < 0.95, "a yielding bar left at {v} of the impact speed");
+    assert!(
+        (v / reference - 1.0).abs() < 0.01,
+        "1-D: {v} against {reference}"
+    );
+    assert!(
+        (energy - 1.0).abs() < 0.005,
+        "1-D: energy {energy} of the initial"
+    );
+    assert!(
+        lowest >= 0.0,
+        "1-D: internal energy down to {lowest} of the impact's"
+    );
+    // 3-D between symmetry planes at 1 mm: 0.8747, 1.4 % slow (the rule before: 0.9022, internal
+    // energy down to −0.3 of the impact's)
+    let rows = bar_history_of(&dir, (3, 1e-3, 4), PLASTIC, ends);
+    let (v, energy, lowest) = rebound(&rows, 7850.0 * 0.1 * 16e-6);
+    println!("3-D plastic bar: {v:.5} of the impact speed; energy {energy:.5}");
+    assert!(
+        (v / reference - 1.0).abs() < 0.03,
+        "3-D: {v} against {reference}"
+    );
+    assert!(
+        (energy - 1.0).abs() < 0.01,
+        "3-D: energy {energy} of the initial"
+    );
+    assert!(
+        lowest >= 0.0,
+        "3-D: internal energy down to {lowest} of the impact's"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
