@@ -108,12 +108,32 @@ fn bar_history_of(
         .collect()
 }
 
-/// The rebound speed over the impact speed, the final over the initial total energy, and the lowest
-/// internal energy over the impact's kinetic energy.
-fn rebound(rows: &[[f64; 5]], mass: f64) -> (f64, f64, f64) {
+/// Asserts that the bar of history `rows` and `mass` left the wall at `expected` of the impact speed
+/// (within the fraction `speed_tol`), with its total energy kept within `energy_tol` and its internal
+/// energy never negative; returns the rebound speed over the impact speed.
+fn assert_leaves(
+    label: &str,
+    (rows, mass): (&[[f64; 5]], f64),
+    expected: f64,
+    (speed_tol, energy_tol): (f64, f64),
+) -> f64 {
     let (first, last) = (rows[0], rows[rows.len() - 1]);
-    let lowest = rows.iter().map(|r| r[3]).fold(f64::INFINITY, f64::min);
-    (last[1] / mass / 10.0, last[4] / first[4], lowest / first[2])
+    let lowest = rows.iter().map(|r| r[3]).fold(f64::INFINITY, f64::min) / first[2];
+    let (v, energy) = (last[1] / mass / 10.0, last[4] / first[4]);
+    println!("{label}: {v:.5} of the impact speed (expected {expected:.5}); energy {energy:.5}");
+    assert!(
+        (v / expected - 1.0).abs() < speed_tol,
+        "{label}: rebound {v} of the impact speed, expected {expected}"
+    );
+    assert!(
+        (energy - 1.0).abs() < energy_tol,
+        "{label}: energy {energy} of the initial"
+    );
+    assert!(
+        lowest >= 0.0,
+        "{label}: internal energy down to {lowest} of the impact's"
+    );
+    v
 }
 
 #[test]
@@ -122,16 +142,7 @@ fn an_elastic_bar_leaves_the_wall_at_its_impact_speed_in_1d() {
     // 800 particles: the unloading front's smear leaves 0.7 % of the speed behind, as a finite-element
     // row of 1000 elements does (0.65 %; `sph_reference::uniaxial_fe`)
     let rows = bar_history(&dir, 1, 1.25e-4, 1);
-    let (v, energy, lowest) = rebound(&rows, 7850.0 * 0.1);
-    assert!((v - 1.0).abs() < 0.01, "rebound {v} of the impact speed");
-    assert!(
-        (energy - 1.0).abs() < 0.005,
-        "energy {energy} of the initial"
-    );
-    assert!(
-        lowest >= 0.0,
-        "internal energy down to {lowest} of the impact's"
-    );
+    assert_leaves("1-D", (&rows, 7850.0 * 0.1), 1.0, (0.01, 0.005));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -143,42 +154,14 @@ fn an_elastic_bar_leaves_the_wall_in_2d_and_3d_between_symmetry_planes() {
         let rows = bar_history(&dir, dim, 1e-3, across);
         let width = 1e-3 * across as f64;
         let mass = 7850.0 * 0.1 * width.powi(dim as i32 - 1);
-        let (v, energy, lowest) = rebound(&rows, mass);
-        assert!(
-            (v - 1.0).abs() < 0.03,
-            "{dim}-D: rebound {v} of the impact speed"
-        );
-        assert!(
-            (energy - 1.0).abs() < 0.01,
-            "{dim}-D: energy {energy} of the initial"
-        );
-        assert!(
-            lowest >= 0.0,
-            "{dim}-D: internal energy down to {lowest} of the impact's"
-        );
+        assert_leaves(&format!("{dim}-D"), (&rows, mass), 1.0, (0.03, 0.01));
     }
     std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The rebound speed over the impact speed of the same bar on a row of `elements` finite elements.
 fn reference_rebound(elements: usize, end: f64) -> f64 {
-    let material = sph::core::Material::PlasticKinematic(sph::core::PlasticKinematic {
-        rho0: 7850.0,
-        e: 2.1e11,
-        pr: 0.3,
-        sigy: 2.0e8,
-        etan: 0.0,
-        beta: 1.0,
-        src: 0.0,
-        srp: 0.0,
-        fs: f64::INFINITY,
-    });
-    let bar = sph_reference::uniaxial_fe::UniaxialBar {
-        length: 0.1,
-        speed: 10.0,
-        material,
-        elements,
-    };
+    let bar = sph_reference::uniaxial_fe::steel_bar(Some(2.0e8), elements);
     let out = sph_reference::uniaxial_fe::run_uniaxial(&bar, end, 0.5).expect("the reference runs");
     out.mean_velocity / 10.0
 }
@@ -192,37 +175,17 @@ fn a_bar_that_yields_leaves_at_the_finite_element_bar_s_speed() {
     let reference = reference_rebound(800, ends * 2.0 * 0.1 / c);
     // 800 particles in 1-D: 0.8879 against 800 elements' 0.8868 (the rule before: 0.9106, energy +6.7 %)
     let rows = bar_history_of(&dir, (1, 1.25e-4, 1), PLASTIC, ends);
-    let (v, energy, lowest) = rebound(&rows, 7850.0 * 0.1);
-    println!("1-D plastic bar: {v:.5} of the impact speed, the elements {reference:.5}; energy {energy:.5}");
+    let v = assert_leaves(
+        "1-D plastic",
+        (&rows, 7850.0 * 0.1),
+        reference,
+        (0.01, 0.005),
+    );
     assert!(v < 0.95, "a yielding bar left at {v} of the impact speed");
-    assert!(
-        (v / reference - 1.0).abs() < 0.01,
-        "1-D: {v} against {reference}"
-    );
-    assert!(
-        (energy - 1.0).abs() < 0.005,
-        "1-D: energy {energy} of the initial"
-    );
-    assert!(
-        lowest >= 0.0,
-        "1-D: internal energy down to {lowest} of the impact's"
-    );
     // 3-D between symmetry planes at 1 mm: 0.8747, 1.4 % slow (the rule before: 0.9022, internal
     // energy down to −0.3 of the impact's)
     let rows = bar_history_of(&dir, (3, 1e-3, 4), PLASTIC, ends);
-    let (v, energy, lowest) = rebound(&rows, 7850.0 * 0.1 * 16e-6);
-    println!("3-D plastic bar: {v:.5} of the impact speed; energy {energy:.5}");
-    assert!(
-        (v / reference - 1.0).abs() < 0.03,
-        "3-D: {v} against {reference}"
-    );
-    assert!(
-        (energy - 1.0).abs() < 0.01,
-        "3-D: energy {energy} of the initial"
-    );
-    assert!(
-        lowest >= 0.0,
-        "3-D: internal energy down to {lowest} of the impact's"
-    );
+    let mass = 7850.0 * 0.1 * 16e-6;
+    assert_leaves("3-D plastic", (&rows, mass), reference, (0.03, 0.01));
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -9,7 +9,7 @@ use sph_core::Simulation;
 use sph_prepost::case::units::{Units, ENERGY, MASS, SPEED};
 use sph_prepost::case::{build_model, checked_case, load_case, LoadedCase};
 use sph_prepost::human;
-use sph_prepost::keyword::{deck_to_case, NoteKind};
+use sph_prepost::keyword::{translate, Deck, NoteKind};
 use sph_prepost::regularity::{regularity, RegularityReport};
 use sph_prepost::ParticleSet;
 
@@ -24,9 +24,9 @@ pub(super) fn case_file(o: &mut String, a: &InfoArgs) -> CmdResult {
 
 /// The report on a runnable deck: what is left out of it, then the case it translates to, unless it
 /// cannot run at all.
-pub(super) fn deck(o: &mut String, a: &InfoArgs) -> CmdResult {
+pub(super) fn deck(o: &mut String, a: &InfoArgs, deck: &Deck) -> CmdResult {
     let path = &a.file;
-    let dc = deck_to_case(path, None).map_err(|e| crate::deck::explained(path, e))?;
+    let dc = translate(deck, path, None).map_err(|e| crate::deck::explained(path, e))?;
     let fatal = dc.report(&[NoteKind::Fatal]);
     let unsupported = dc.report(&[NoteKind::Unsupported]);
     let ignored = dc.report(&[NoteKind::Ignored]);
@@ -108,16 +108,7 @@ fn particle_set<const D: usize>(sim: &Simulation<D>) -> (ParticleSet, f64) {
         set.push(p.id[i], parts[p.part[i]].id, x, p.mass[i], volume, spacing);
         ratios.push(p.h[i] / spacing);
     }
-    ratios.sort_by(f64::total_cmp);
-    let cslh = ratios.get(ratios.len() / 2).copied().unwrap_or(1.2);
-    (
-        set,
-        if cslh.is_finite() && cslh > 0.0 {
-            cslh
-        } else {
-            1.2
-        },
-    )
+    (set, super::particles::median_cslh(ratios.into_iter()))
 }
 
 fn report<const D: usize>(

@@ -49,17 +49,21 @@ fn report(a: &InfoArgs) -> CmdResult<String> {
         "json" => case::case_file(&mut o, a)?,
         "sphstate" => run::restart_state(&mut o, a)?,
         "pvd" => series::series(&mut o, a)?,
-        "k" | "key" | "dyn" if is_runnable_deck(path) => case::deck(&mut o, a)?,
+        "k" | "key" | "dyn" => match runnable_deck(path) {
+            Some(deck) => case::deck(&mut o, a, &deck)?,
+            None => particles::particle_file(&mut o, a)?,
+        },
         _ => particles::particle_file(&mut o, a)?,
     }
     Ok(o)
 }
 
-/// Whether a deck is a model to run (it has `*CONTROL_TERMINATION`) rather than a particle or mesh file.
-fn is_runnable_deck(path: &Path) -> bool {
+/// The deck at `path` if it is a model to run (it has `*CONTROL_TERMINATION`) rather than a particle or
+/// mesh file (whose reader reports what is wrong with a deck that cannot be read).
+fn runnable_deck(path: &Path) -> Option<sph_prepost::keyword::Deck> {
     sph_prepost::keyword::read_deck(path)
-        .map(|deck| deck.find("CONTROL_TERMINATION").next().is_some())
-        .unwrap_or(false)
+        .ok()
+        .filter(|deck| deck.find("CONTROL_TERMINATION").next().is_some())
 }
 
 /// The unit system of the run whose folder holds `file` (its `resolved_case.json`), if it has one.

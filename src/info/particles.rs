@@ -108,13 +108,12 @@ fn judging_cslh(asked: Option<f64>, set: &ParticleSet, frame: Option<&Frame>) ->
         _ => None,
     });
     let Some(h) = h else { return 1.2 };
-    let mut ratios: Vec<f64> = h
-        .iter()
-        .zip(&set.spacing)
-        .filter(|(_, s)| **s > 0.0)
-        .map(|(h, s)| h / s)
-        .filter(|r| r.is_finite() && *r > 0.0)
-        .collect();
+    median_cslh(h.iter().zip(&set.spacing).map(|(h, s)| h / s))
+}
+
+/// The median of the ratios h / spacing that are positive and finite; 1.2 (LS-DYNA's CSLH) if none is.
+pub(super) fn median_cslh(ratios: impl Iterator<Item = f64>) -> f64 {
+    let mut ratios: Vec<f64> = ratios.filter(|r| r.is_finite() && *r > 0.0).collect();
     ratios.sort_by(f64::total_cmp);
     ratios.get(ratios.len() / 2).copied().unwrap_or(1.2)
 }

@@ -150,26 +150,35 @@ pub fn run_uniaxial(bar: &UniaxialBar, end: f64, tssfac: f64) -> Result<Uniaxial
     })
 }
 
+/// The steel bar of the rigid-wall tests on `elements` elements: 0.1 m long at 10 m/s, RO = 7850 kg/m³,
+/// E = 210 GPa, PR = 0.3; elastic, or `*MAT_PLASTIC_KINEMATIC` perfectly plastic at `sigy`.
+pub fn steel_bar(sigy: Option<f64>, elements: usize) -> UniaxialBar {
+    let (rho0, e, pr) = (7850.0, 2.1e11, 0.3);
+    let material = match sigy {
+        None => Material::Elastic(sph_core::ElasticMaterial { rho0, e, pr }),
+        Some(sigy) => Material::PlasticKinematic(sph_core::PlasticKinematic {
+            rho0,
+            e,
+            pr,
+            sigy,
+            etan: 0.0,
+            beta: 1.0,
+            src: 0.0,
+            srp: 0.0,
+            fs: f64::INFINITY,
+        }),
+    };
+    UniaxialBar {
+        length: 0.1,
+        speed: 10.0,
+        material,
+        elements,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn steel(material: Material, elements: usize) -> UniaxialBar {
-        UniaxialBar {
-            length: 0.1,
-            speed: 10.0,
-            material,
-            elements,
-        }
-    }
-
-    fn elastic() -> Material {
-        Material::Elastic(sph_core::ElasticMaterial {
-            rho0: 7850.0,
-            e: 2.1e11,
-            pr: 0.3,
-        })
-    }
 
     /// An elastic bar in uniaxial strain is in contact for 2L/c and leaves stress-free at the speed it
     /// came with: the exact solution of the rigid-wall impact, which the mesh approaches as it is refined
@@ -179,8 +188,8 @@ mod tests {
     fn an_elastic_bar_leaves_at_its_impact_speed() {
         let c = ((2.1e11 * 0.7 / (1.3 * 0.4)) / 7850.0f64).sqrt();
         let after = 1.2 * 2.0 * 0.1 / c;
-        let coarse = run_uniaxial(&steel(elastic(), 1000), after, 0.5).expect("runs");
-        let out = run_uniaxial(&steel(elastic(), 2000), after, 0.5).expect("runs");
+        let coarse = run_uniaxial(&steel_bar(None, 1000), after, 0.5).expect("runs");
+        let out = run_uniaxial(&steel_bar(None, 2000), after, 0.5).expect("runs");
         println!(
             "elastic bar: v/v0 = {:.5} (1000 elements {:.5}), (K + I)/K0 = {:.5}, I/K0 = {:.2e}",
             out.mean_velocity / 10.0,
@@ -205,7 +214,7 @@ mod tests {
             out.internal
         );
         // still pressed against the wall at L/c: at rest on average
-        let mid = run_uniaxial(&steel(elastic(), 2000), 0.1 / c, 0.5).expect("runs");
+        let mid = run_uniaxial(&steel_bar(None, 2000), 0.1 / c, 0.5).expect("runs");
         assert!(mid.mean_velocity.abs() < 0.05, "{}", mid.mean_velocity);
     }
 
@@ -213,22 +222,9 @@ mod tests {
     /// mesh: what the SPH bar's rebound is measured against.
     #[test]
     fn a_plastic_bar_leaves_slower_and_converges() {
-        let plastic = || {
-            Material::PlasticKinematic(sph_core::PlasticKinematic {
-                rho0: 7850.0,
-                e: 2.1e11,
-                pr: 0.3,
-                sigy: 2.0e8,
-                etan: 0.0,
-                beta: 1.0,
-                src: 0.0,
-                srp: 0.0,
-                fs: f64::INFINITY,
-            })
-        };
         let end = 5e-5;
-        let coarse = run_uniaxial(&steel(plastic(), 1000), end, 0.5).expect("runs");
-        let fine = run_uniaxial(&steel(plastic(), 2000), end, 0.5).expect("runs");
+        let coarse = run_uniaxial(&steel_bar(Some(2.0e8), 1000), end, 0.5).expect("runs");
+        let fine = run_uniaxial(&steel_bar(Some(2.0e8), 2000), end, 0.5).expect("runs");
         println!(
             "plastic bar: v/v0 = {:.5} (1000 elements {:.5}), (K + I)/K0 = {:.5}, max plastic strain {:.2e}",
             fine.mean_velocity / 10.0,

@@ -29,7 +29,6 @@ pub(super) struct HalfPairs<'a, const D: usize, K: Kernel> {
     pub(super) visc: crate::monaghan_viscosity::MonaghanViscosity,
     pub(super) n: usize,
     pub(super) walls: bool,
-    pub(super) ghost_wall: &'a [Option<Vector<D>>],
     pub(super) ghosts: &'a super::ghosts::Ghosts<D>,
     pub(super) slabs: &'a [usize],
     pub(super) _kernel: PhantomData<K>,
@@ -115,7 +114,7 @@ impl<const D: usize, K: Kernel> HalfPairs<'_, D, K> {
                     // a ghost is one-sided, with the rigid wall's rule
                     let pulls_to_wall = self.walls
                         && j >= n
-                        && self.ghost_wall[j - n].is_some_and(|w| sp * t.xij.dot(&w) < 0.0);
+                        && self.ghosts.wall[j - n].is_some_and(|w| sp * t.xij.dot(&w) < 0.0);
                     if pulls_to_wall && self.ghosts.left(off_walls, j - n) {
                         continue;
                     }
@@ -176,7 +175,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let gravity = self.model.gravity_at(self.time);
         let n = self.n_real;
         let walls = self.needs.walls;
-        let (ghost_wall, ghosts) = (&self.ghosts.wall, &self.ghosts);
+        let ghosts = &self.ghosts;
         self.rates[..n]
             .par_iter_mut()
             .with_min_len(task_len(self.threads.serial, 256))
@@ -202,7 +201,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                         let s = t.qi * t.fi + t.qj * t.fj;
                         let pulls_to_wall = walls
                             && j >= n
-                            && ghost_wall[j - n].is_some_and(|w| s * t.xij.dot(&w) < 0.0);
+                            && ghosts.wall[j - n].is_some_and(|w| s * t.xij.dot(&w) < 0.0);
                         if pulls_to_wall && ghosts.left(off_walls, j - n) {
                             continue;
                         }
@@ -260,7 +259,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             visc: self.model.control.viscosity,
             n,
             walls: self.needs.walls,
-            ghost_wall: &self.ghosts.wall,
             ghosts: &self.ghosts,
             slabs: &self.lists.slabs,
             _kernel: PhantomData,

@@ -76,7 +76,6 @@ pub(super) struct GeneralPairs<'a, const D: usize, K: Kernel> {
     pub(super) n: usize,
     pub(super) artificial: bool,
     pub(super) walls: bool,
-    pub(super) ghost_wall: &'a [Option<Vector<D>>],
     pub(super) ghosts: &'a super::ghosts::Ghosts<D>,
     pub(super) slabs: &'a [usize],
     pub(super) _kernel: PhantomData<K>,
@@ -231,7 +230,7 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         // a ghost is one-sided, with the rigid wall's rule
         let pulls_to_wall = self.walls
             && j >= self.n
-            && self.ghost_wall[j - self.n].is_some_and(|w| (phi_i + phi_j).dot(&w) < 0.0);
+            && self.ghosts.wall[j - self.n].is_some_and(|w| (phi_i + phi_j).dot(&w) < 0.0);
         if pulls_to_wall && self.ghosts.left(me.off_walls, j - self.n) {
             // the body has left the wall: the pair is gone from every sum
             return PairTerms::none();
@@ -636,7 +635,6 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             n: self.n_real,
             artificial: self.needs.artificial,
             walls: self.needs.walls,
-            ghost_wall: &self.ghosts.wall,
             ghosts: &self.ghosts,
             slabs: &self.lists.slabs,
             _kernel: PhantomData,

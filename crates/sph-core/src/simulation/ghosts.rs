@@ -145,7 +145,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let (lifted, off_walls) = (&mut self.ghosts.lifted, &mut self.ghosts.off_walls);
         lifted.clear();
         off_walls.clear();
-        if !self.model.planes.iter().any(|p| p.wall) {
+        if !self.needs.walls {
             return;
         }
         let n = self.n_real;

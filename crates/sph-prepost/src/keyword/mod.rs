@@ -18,5 +18,5 @@ pub use fields::{parse_int, parse_real, read_parameters, split_fields, CardField
 pub use particles::{
     bits_tc, read_nodes_table, read_sph_particles, tc_bits, Node, NodeTable, SphParticles,
 };
-pub use translate::{deck_to_case, DeckCase, DeckNote, NoteKind};
+pub use translate::{deck_to_case, translate, DeckCase, DeckNote, NoteKind};
 pub use writer::{write_particle_deck, DeckSection};
