@@ -34,7 +34,7 @@ fn case(dir: &Path, formats: &str) -> PathBuf {
     let text = text.replace(
         "\"output\": { \"interval\": 0.02 }",
         &format!(
-            "\"output\": {{ \"interval\": 0.002, \"checkpoint_steps\": 25, \"formats\": [{formats}] }}"
+            "\"output\": {{ \"interval\": 0.002, \"checkpoint_steps\": 25, \"formats\": [{formats}], \"history_particles\": [700, 1, 1250] }}"
         ),
     );
     assert!(text.contains("checkpoint_steps"), "the example changed");
@@ -155,6 +155,12 @@ fn a_run_restarted_from_a_checkpoint_ends_bit_for_bit_where_the_whole_run_ends()
     );
     assert_eq!(pvd_entries(&series), pvd_entries(&whole));
     assert_eq!(history_steps(&series), history_steps(&whole));
+    // the followed particles' rows too, though the particles are sorted by cell every step
+    let followed = |d: &Path| std::fs::read(d.join("particles_history.csv")).expect("followed");
+    assert!(
+        followed(&series) == followed(&whole),
+        "the followed particles' rows differ"
+    );
     let summary = json(&series.join("summary.json"));
     assert_eq!(summary["steps"].as_u64(), Some(steps));
     assert_eq!(summary["restarts"][0]["step"].as_u64(), Some(step));

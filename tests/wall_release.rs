@@ -108,6 +108,61 @@ fn bar_history_of(
         .collect()
 }
 
+/// The wall's rows of the last bar run in `dim` dimensions: (time, normal force, normal impulse).
+fn wall_history(dir: &std::path::Path, dim: usize) -> Vec<[f64; 3]> {
+    let text =
+        std::fs::read_to_string(dir.join(format!("bar{dim}/rigid_walls.csv"))).expect("walls");
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).expect(name);
+    let cols = [col("time"), col("normal_force"), col("normal_impulse")];
+    lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().expect("number")).collect();
+            cols.map(|c| v[c])
+        })
+        .collect()
+}
+
+/// Asserts that the wall of the bar run in `dim` dimensions (cross-section `area`, `mass`, leaving at
+/// `rebound` of the impact speed) took ρ c v₀ A while the bar pressed on it (the mean over the middle of
+/// the contact, within `force_tol`) and the impulse the bar's momentum changed by, m v₀ (1 + rebound),
+/// which is 2 m v₀ for an elastic bar (within 1 % once it has left).
+fn assert_wall_took(
+    dir: &std::path::Path,
+    dim: usize,
+    (area, mass): (f64, f64),
+    rebound: f64,
+    force_tol: f64,
+) {
+    let walls = wall_history(dir, dim);
+    let c = (2.1e11 * 0.7 / (1.3 * 0.4) / 7850.0f64).sqrt();
+    let contact = 2.0 * 0.1 / c;
+    let middle: Vec<f64> = walls
+        .iter()
+        .filter(|r| r[0] > 0.25 * contact && r[0] < 0.75 * contact)
+        .map(|r| r[1])
+        .collect();
+    let force = middle.iter().sum::<f64>() / middle.len() as f64;
+    let expected = 7850.0 * c * 10.0 * area;
+    let impulse = walls.last().expect("rows")[2];
+    println!(
+        "{dim}-D wall: force {:.5} of ρcvA, impulse {:.5} of m v0 (1 + rebound), {:.5} of 2 m v0",
+        force / expected,
+        impulse / (mass * 10.0 * (1.0 + rebound)),
+        impulse / (2.0 * mass * 10.0)
+    );
+    assert!(
+        (force / expected - 1.0).abs() < force_tol,
+        "{dim}-D: contact force {force}, ρcvA {expected}"
+    );
+    assert!(
+        (impulse / (mass * 10.0 * (1.0 + rebound)) - 1.0).abs() < 1e-6,
+        "{dim}-D: the wall took {impulse}, the bar's momentum changed by {}",
+        mass * 10.0 * (1.0 + rebound)
+    );
+}
+
 /// Asserts that the bar of history `rows` and `mass` left the wall at `expected` of the impact speed
 /// (within the fraction `speed_tol`), with its total energy kept within `energy_tol` and its internal
 /// energy never negative; returns the rebound speed over the impact speed.
@@ -142,7 +197,15 @@ fn an_elastic_bar_leaves_the_wall_at_its_impact_speed_in_1d() {
     // 800 particles: the unloading front's smear leaves 0.7 % of the speed behind, as a finite-element
     // row of 1000 elements does (0.65 %; `sph_reference::uniaxial_fe`)
     let rows = bar_history(&dir, 1, 1.25e-4, 1);
-    assert_leaves("1-D", (&rows, 7850.0 * 0.1), 1.0, (0.01, 0.005));
+    let rebound = assert_leaves("1-D", (&rows, 7850.0 * 0.1), 1.0, (0.01, 0.005));
+    // the contact force's plateau is 1.023 ρcvA and the contact lasts 0.975 × 2L/c: the particles'
+    // wave runs 2.3 % fast (the lattice's kernel sums at CSLH 1.2), and the impulse is the same
+    assert_wall_took(&dir, 1, (1.0, 7850.0 * 0.1), rebound, 0.03);
+    let impulse = wall_history(&dir, 1).last().expect("rows")[2];
+    assert!(
+        (impulse / (2.0 * 785.0 * 10.0) - 1.0).abs() < 0.01,
+        "impulse {impulse}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -154,7 +217,9 @@ fn an_elastic_bar_leaves_the_wall_in_2d_and_3d_between_symmetry_planes() {
         let rows = bar_history(&dir, dim, 1e-3, across);
         let width = 1e-3 * across as f64;
         let mass = 7850.0 * 0.1 * width.powi(dim as i32 - 1);
-        assert_leaves(&format!("{dim}-D"), (&rows, mass), 1.0, (0.03, 0.01));
+        let rebound = assert_leaves(&format!("{dim}-D"), (&rows, mass), 1.0, (0.03, 0.01));
+        // (0.992 and 0.982 of ρcvA)
+        assert_wall_took(&dir, dim, (width.powi(dim as i32 - 1), mass), rebound, 0.03);
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -7,6 +7,7 @@ use sph_core::Simulation;
 use sph_post::{Encoding, Frame, History, PostError};
 use sph_prepost::case::schema::Case;
 
+use super::records::Records;
 use super::series::Continuation;
 
 /// What a run writes at each output time.
@@ -24,16 +25,19 @@ pub(super) struct Frames<'a> {
     pvd: Vec<(f64, String)>,
     /// The history rows recorded so far.
     pub(super) history: History,
+    /// The other histories (walls, followed particles).
+    pub(super) records: Records,
 }
 
 impl<'a> Frames<'a> {
     /// The frames `case` asks for, into `dir` (an HDF5 file is created now), after those of the series a
     /// restart continues.
-    pub(super) fn create(
+    pub(super) fn create<const D: usize>(
         dir: &'a Path,
         case: &'a Case,
         case_json: &'a str,
         continuation: Option<&Continuation>,
+        sim: &Simulation<D>,
     ) -> Result<Self, PostError> {
         let formats = &case.output.formats;
         let fields: Vec<&str> = case
@@ -73,7 +77,22 @@ impl<'a> Frames<'a> {
             count: continuation.map_or(0, |c| c.next_frame),
             pvd: continuation.map_or_else(Vec::new, |c| c.frames.clone()),
             history: continuation.map_or_else(History::default, |c| c.history.clone()),
+            records: Records::create(
+                sim,
+                &case.output.history_particles,
+                continuation.and_then(|c| c.walls.clone()),
+                continuation.and_then(|c| c.followed.clone()),
+            ),
         })
+    }
+
+    /// Records `d` in the history, and the other histories of `sim`'s state, unless the history's last
+    /// row is of the same step already.
+    pub(super) fn record<const D: usize>(&mut self, sim: &Simulation<D>, d: sph_core::Diagnostics) {
+        if self.history.rows.last().map(|r| r.step) != Some(d.step) {
+            self.history.record(d);
+            self.records.record(sim);
+        }
     }
 
     /// Writes the current state of `sim` as the next frame, and the history so far.
@@ -107,7 +126,8 @@ impl<'a> Frames<'a> {
             self.pvd.push((sim.time(), name));
             sph_post::pvd::write_pvd(&self.dir.join("particles.pvd"), &self.pvd)?;
         }
-        self.history.write(&self.dir.join("history.csv"))
+        self.history.write(&self.dir.join("history.csv"))?;
+        self.records.write(self.dir)
     }
 
     /// Closes the files that stay open during the run; returns the names of every particle file written.

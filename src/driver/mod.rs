@@ -6,6 +6,7 @@
 
 mod checkpoints;
 mod frames;
+mod records;
 mod schedule;
 mod series;
 mod summary;
@@ -134,7 +135,7 @@ impl RunPlan<'_> {
         write_json(&dir.join("resolved_case.json"), case)?;
         let case_json = serde_json::to_string(case).unwrap_or_default();
         let continuation = self.continuation.as_ref();
-        let mut frames = Frames::create(dir, case, &case_json, continuation)?;
+        let mut frames = Frames::create(dir, case, &case_json, continuation, sim)?;
         let d0 = sim.diagnostics();
         let mass: f64 = sim.particles().mass[..sim.n_particles()].iter().sum();
         let (series_d0, mut ledger, mut momentum_scale) = match continuation {
@@ -142,9 +143,7 @@ impl RunPlan<'_> {
             None => (d0, Ledger::open(&d0, mass), 0.0),
         };
         momentum_scale = f64::max(momentum_scale, sim.momentum_scale());
-        if frames.history.rows.last().map(|r| r.step) != Some(d0.step) {
-            frames.history.record(d0);
-        }
+        frames.record(sim, d0);
         if !continuation.is_some_and(|c| c.has_frames()) {
             frames.write(sim)?;
         }
@@ -187,7 +186,7 @@ impl RunPlan<'_> {
             }
             let t = sim.time();
             if schedule.history_due(t) {
-                frames.history.record(last);
+                frames.record(sim, last);
             }
             if schedule.output_due(t, end_time) {
                 frames.write(sim)?;
@@ -199,19 +198,25 @@ impl RunPlan<'_> {
         }
         let wall = started.elapsed().as_secs_f64();
         momentum_scale = momentum_scale.max(sim.momentum_scale());
-        if frames.history.rows.last().map(|r| r.step) != Some(last.step) {
-            frames.history.record(last);
-        }
+        frames.record(sim, last);
         // the final (or last good) state; a checkpoint of it if checkpoints are on or the run did not finish
         frames.write(sim)?;
         if ending != Ending::Completed || checkpoints.enabled() {
             checkpoints.write(dir, sim, &case_json)?;
         }
         let history = frames.history.clone();
+        let labels = plot_labels(case);
+        let recorded = frames.records.finish(dir, &case.title, &labels)?;
         let mut outputs = frames.finish()?;
+        outputs.extend(recorded);
         outputs.extend(checkpoints.written.iter().cloned());
         history.write(&dir.join("history.csv"))?;
-        sph_post::plot::write_history_png(&dir.join("history.png"), &history, &case.title)?;
+        sph_post::plot::write_history_png(
+            &dir.join("history.png"),
+            &history,
+            &case.title,
+            &labels,
+        )?;
         let mut warnings = self.warnings;
         if sim.renormalisation_fallbacks() > 0 {
             let w = format!(
@@ -260,6 +265,21 @@ impl RunPlan<'_> {
             summary,
             last_checkpoint: checkpoints.written.last().map(|n| dir.join(n)),
         })
+    }
+}
+
+/// The plots' axis labels, with the case's units if it states them.
+fn plot_labels(case: &Case) -> sph_post::plot::Labels {
+    use sph_prepost::case::units;
+    let label = |name: &str, d: units::Dimension| match case.units {
+        Some(u) => format!("{name} [{}]", u.unit(d)),
+        None => name.to_string(),
+    };
+    sph_post::plot::Labels {
+        time: label("time", units::TIME),
+        energy: label("energy", units::ENERGY),
+        momentum: label("momentum", units::IMPULSE),
+        force: label("force", units::FORCE),
     }
 }
 

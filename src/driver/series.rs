@@ -22,6 +22,9 @@ pub struct Continuation {
     pub(super) h5_steps: usize,
     /// The history rows up to the restart time.
     pub(super) history: History,
+    /// The rows of `rigid_walls.csv` and `particles_history.csv` up to the restart time, if there were any.
+    pub(super) walls: Option<sph_post::table::Table>,
+    pub(super) followed: Option<sph_post::table::Table>,
     /// The earlier run's summary, whose books the continuation carries on.
     pub(super) earlier: Option<Summary>,
     /// The restart itself, for the summary.
@@ -90,6 +93,27 @@ impl Continuation {
                 later.push("history.csv".into());
             }
             c.history.rows = all.rows[..kept].to_vec();
+        }
+        for (name, empty, slot) in [
+            (
+                "rigid_walls.csv",
+                super::records::wall_table(),
+                &mut c.walls,
+            ),
+            (
+                "particles_history.csv",
+                super::records::particle_table(),
+                &mut c.followed,
+            ),
+        ] {
+            let path = dir.join(name);
+            if path.is_file() {
+                let mut table = empty.read_like(&path)?;
+                if table.keep_until(t) {
+                    later.push(name.into());
+                }
+                *slot = Some(table);
+            }
         }
         #[cfg(feature = "hdf5")]
         {

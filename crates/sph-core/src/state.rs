@@ -104,6 +104,11 @@ pub struct State<const D: usize> {
     pub list_x: Vec<Vector<D>>,
     /// See `list_x`.
     pub list_h: Vec<f64>,
+    /// Per plane of the model (zero for symmetry planes): the force each rigid wall took at the last
+    /// evaluation, and its impulse so far; empty for none (states written before the solver kept them).
+    pub wall_force: Vec<Vector<D>>,
+    /// See `wall_force`.
+    pub wall_impulse: Vec<Vector<D>>,
 }
 
 fn f64_col(name: &str, components: usize, data: Vec<f64>) -> Column {
@@ -200,6 +205,8 @@ impl<const D: usize> State<D> {
             },
             f64_col("list_x", D, vectors(&self.list_x)),
             f64_col("list_h", 1, self.list_h.clone()),
+            f64_col("wall_force", D, vectors(&self.wall_force)),
+            f64_col("wall_impulse", D, vectors(&self.wall_impulse)),
         ]
     }
 
@@ -265,6 +272,14 @@ impl<const D: usize> State<D> {
                 list_h.len()
             )));
         }
+        let (wall_force, wall_impulse) = (r.per_plane("wall_force")?, r.per_plane("wall_impulse")?);
+        if wall_force.len() != wall_impulse.len() {
+            return Err(bad(format!(
+                "columns `wall_force` and `wall_impulse` have {} and {} rows, expected the same",
+                wall_force.len(),
+                wall_impulse.len()
+            )));
+        }
         if !(time.is_finite() && dt.is_finite() && dt > 0.0) {
             return Err(bad(format!(
                 "time {time} and time step {dt} must be finite, the step positive"
@@ -279,6 +294,8 @@ impl<const D: usize> State<D> {
             dt,
             list_x,
             list_h,
+            wall_force,
+            wall_impulse,
         })
     }
 }
@@ -400,6 +417,30 @@ impl<'a> ColumnReader<'a> {
         }
     }
 
+    /// Vectors of one row per plane (any number of rows), or none when the column is missing.
+    fn per_plane<const D: usize>(&self, name: &str) -> Result<Vec<Vector<D>>> {
+        match self
+            .columns
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| &c.data)
+        {
+            None => Ok(Vec::new()),
+            Some(ColumnData::F64 { components, data }) if *components == D => Ok(data
+                .chunks_exact(D)
+                .map(Vector::<D>::from_column_slice)
+                .collect()),
+            Some(other) => Err(bad(format!(
+                "column `{name}` is {} with {} values per row, expected f64 with {D}",
+                other.kind(),
+                match other {
+                    ColumnData::F64 { components, .. } => *components,
+                    _ => 1,
+                }
+            ))),
+        }
+    }
+
     /// The cell order the next sort applies: empty, or a permutation of the `n` particles.
     fn next_order(&self) -> Result<Vec<u32>> {
         let n = self.n;
@@ -485,6 +526,17 @@ mod tests {
                 .map(|i| Vector::<2>::new(i as f64 - 0.01, 0.5))
                 .collect(),
             list_h: vec![0.3; 5],
+            // three planes: more rows than none, fewer than the particles
+            wall_force: vec![
+                Vector::<2>::new(0.0, -3.5),
+                Vector::<2>::zeros(),
+                Vector::<2>::new(1.0, 2.0),
+            ],
+            wall_impulse: vec![
+                Vector::<2>::new(0.0, -0.25),
+                Vector::<2>::zeros(),
+                Vector::<2>::new(1e-3, 0.0),
+            ],
         }
     }
 
@@ -520,6 +572,17 @@ mod tests {
         cols.retain(|c| c.name != "list_x" && c.name != "list_h");
         let old = State::<2>::from_columns(s.time, s.step, s.dt, &cols).unwrap();
         assert!(old.list_x.is_empty() && old.list_h.is_empty());
+        // nor wall columns: no books, which a resumed run starts at zero
+        cols.retain(|c| !c.name.starts_with("wall_"));
+        let old = State::<2>::from_columns(s.time, s.step, s.dt, &cols).unwrap();
+        assert!(old.wall_force.is_empty() && old.wall_impulse.is_empty());
+        let mut cols = s.columns();
+        cols.retain(|c| c.name != "wall_impulse");
+        let e = State::<2>::from_columns(s.time, s.step, s.dt, &cols).unwrap_err();
+        assert!(
+            e.to_string().contains("`wall_impulse` have 3 and 0 rows"),
+            "{e}"
+        );
         // one list column without the other
         let mut cols = s.columns();
         cols.retain(|c| c.name != "list_h");

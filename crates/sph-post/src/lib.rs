@@ -13,6 +13,7 @@ pub mod plot;
 pub mod pvd;
 pub mod state_file;
 pub mod summary;
+pub mod table;
 pub mod vtu;
 
 pub use error::PostError;

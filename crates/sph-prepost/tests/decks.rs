@@ -178,6 +178,9 @@ fn keywords() -> Vec<(&'static str, Vec<C>)> {
             vec![f10(&["11"]), f10(&["1", "4"])],
         ),
         ("SET_PART_LIST", vec![f10(&["20"]), f10(&["2"])]),
+        // node 99 is no particle; set 11 holds particles 1 to 4 (NEND of the first *ELEMENT_SPH)
+        ("DATABASE_HISTORY_NODE", vec![f10(&["5", "1", "99"])]),
+        ("DATABASE_HISTORY_NODE_SET", vec![f10(&["11"])]),
         (
             "DEFINE_BOX",
             vec![f10(&["5", "-1.0", "0.5", "-1.0", "1.0", "-1.0", "1.0"])],
@@ -291,6 +294,19 @@ fn every_translated_keyword_in_fixed_free_and_long_format() {
         assert_eq!((k.viscosity.q1, k.viscosity.q2), (1.0, 0.1));
         assert_eq!(c.output.interval, Some(1e-4));
         assert_eq!(c.output.history_interval, 1e-5);
+        assert_eq!(
+            c.output.history_particles,
+            vec![5, 1, 2, 3, 4],
+            "each once, in the deck's order"
+        );
+        assert!(
+            dc.report(&[NoteKind::Ignored])
+                .iter()
+                .any(|l| l.contains("DATABASE_HISTORY_NODE")
+                    && l.contains("node 99 holds no SPH particle")),
+            "{:?}",
+            dc.report(&[NoteKind::Ignored])
+        );
         assert_eq!(k.gravity, vec![0.0, -9.81, 0.0]);
         assert_eq!(
             k.gravity_curve,

@@ -55,8 +55,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             self.fill_inverses();
             self.gradients();
             self.pair_loop(PairLoop::Fastest);
+            if self.needs.walls {
+                self.wall_forces();
+            }
         } else {
             self.ballistic_rates();
+            self.walls.force.fill(Vector::<D>::zeros());
         }
         self.count_neighbours(interacting);
         self.zero_inactive_rates();

@@ -58,6 +58,7 @@ mod step;
 #[cfg(test)]
 mod tests;
 mod timestep;
+mod wall_loads;
 
 use std::marker::PhantomData;
 use std::time::Duration;
@@ -79,8 +80,10 @@ use pair_arrays::Inverses;
 use predictor::HalfStep;
 use rates::{Rate, StressRate};
 use rollback::Saved;
+use wall_loads::WallBooks;
 
 pub use crate::exec::PARALLEL_PAIRS;
+pub use wall_loads::WallLoad;
 
 /// Time spent in each phase since the start.
 #[derive(Debug, Clone, Copy, Default)]
@@ -118,6 +121,8 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     /// The state at the step's start, for a failed step's rollback.
     saved: Saved<D>,
     ghosts: Ghosts<D>,
+    /// The force and impulse every rigid wall takes.
+    walls: WallBooks<D>,
     lists: VerletLists<D>,
     scratch: Scratch,
     threads: ThreadPolicy,
@@ -263,6 +268,21 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             sim.lists.h = state.list_h;
             sim.lists.built = false;
         }
+        let planes = sim.model.planes.len();
+        match state.wall_force.len() {
+            0 => {}
+            k if k == planes => {
+                sim.walls.force = state.wall_force;
+                sim.walls.impulse = state.wall_impulse;
+            }
+            k => {
+                return Err(CoreError::LengthMismatch {
+                    field: "wall_force",
+                    len: k,
+                    expected: planes,
+                })
+            }
+        }
         sim.check_finite()?;
         Ok(sim)
     }
@@ -303,6 +323,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             dt: self.dt,
             list_x: self.lists.x.clone(),
             list_h: self.lists.h.clone(),
+            wall_force: self.walls.force.clone(),
+            wall_impulse: self.walls.impulse.clone(),
         }
     }
 
@@ -329,6 +351,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             half: HalfStep::default(),
             saved: Saved::default(),
             ghosts: Ghosts::default(),
+            walls: WallBooks::default(),
             lists: VerletLists::new(cells),
             scratch: Scratch {
                 // (sized here, so that the first sort by cell, some steps into the run, allocates nothing)
@@ -394,6 +417,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             }
         }
         sim.needs.walls = sim.model.planes.iter().any(|p| p.wall);
+        sim.walls = WallBooks::new(sim.model.planes.len());
         sim.needs.artificial = sim
             .model
             .parts

@@ -278,16 +278,20 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let p = &mut self.model.particles;
         let (x, v, constraint) = (&mut p.x[..n], &mut p.v[..n], &p.constraint[..n]);
         let (rates, saved_v) = (&self.rates[..n], &self.saved.v[..n]);
+        let (mass, kicks) = (&p.mass[..n], &mut self.walls.kicks);
         for i in 0..n {
             let mut v_half = None;
-            for plane in planes {
+            for (k, plane) in planes.iter().enumerate() {
                 if plane.distance(&x[i]) < 0.0 {
                     x[i] = plane.reflect_point(&x[i]);
                     v[i] = plane.reflect_vector(&v[i]);
                     // (the predictor's, as it computed it from the same start)
                     let vh = v_half
                         .unwrap_or_else(|| half_kick(&saved_v[i], &rates[i].a, dt, constraint[i]));
-                    v_half = Some(plane.reflect_vector(&vh));
+                    let reflected = plane.reflect_vector(&vh);
+                    // the plane took the opposite of the particle's kick
+                    kicks[k] -= (reflected - vh) * mass[i];
+                    v_half = Some(reflected);
                 }
             }
             if let Some(vh) = v_half {

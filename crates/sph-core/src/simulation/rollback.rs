@@ -43,6 +43,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let (heats, damages) = (self.needs.heats, self.needs.damages);
         let p = &self.model.particles;
         let n = self.n_real;
+        self.walls.open_step();
         let s = &mut self.saved;
         s.time = self.time;
         s.x.clear();
@@ -106,6 +107,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         for i in 0..n {
             (p.p[i], p.c[i]) = eos_of(&parts[p.part[i]].material, p.rho[i], p.e[i], p.failed[i]);
         }
+        self.walls.roll_back();
         self.time = self.saved.time;
         self.step -= 1;
     }

@@ -81,6 +81,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.times.update += t1.elapsed();
         match result {
             Ok(dt_next) => {
+                self.walls.close_step(self.dt);
                 self.dt = dt_next;
                 Ok(self.diagnostics())
             }

@@ -24,7 +24,7 @@ fn colliding_blocks<const D: usize>(iform: Iform) -> Simulation<D> {
 
 /// What the colliding blocks are made of.
 #[derive(Clone, Copy)]
-enum Fill {
+pub(super) enum Fill {
     Gas,
     /// `*EOS_LINEAR_POLYNOMIAL` p = C1 μ, no pressure at rest.
     Liquid(f64),
@@ -347,6 +347,20 @@ fn artificial_stress_ignores_particle_scale_pressure_scatter() {
 /// [`colliding_blocks`] with the velocities scaled by `speed`, and optionally of a liquid (`*EOS_LINEAR_POLYNOMIAL`
 /// p = C1 μ, no pressure at rest) instead of the gas.
 fn colliding_blocks_at<const D: usize>(iform: Iform, speed: f64, fill: Fill) -> Simulation<D> {
+    let mut sim =
+        Simulation::<D>::new(colliding_blocks_model(iform, speed, fill)).expect("valid model");
+    for _ in 0..5 {
+        sim.step().expect("step");
+    }
+    sim
+}
+
+/// The model of [`colliding_blocks_at`], before its first step.
+pub(super) fn colliding_blocks_model<const D: usize>(
+    iform: Iform,
+    speed: f64,
+    fill: Fill,
+) -> Model<D> {
     let d = 0.05;
     let mut p = Particles::<D>::new();
     let mut id = 1;
@@ -418,7 +432,7 @@ fn colliding_blocks_at<const D: usize>(iform: Iform, speed: f64, fill: Fill) -> 
     };
     let mut head = Vector::<D>::zeros();
     head[1] = 1.0;
-    let model = Model {
+    Model {
         particles: p,
         parts: vec![part(1, 1.0), part(2, 2.0)],
         control: Control {
@@ -433,12 +447,7 @@ fn colliding_blocks_at<const D: usize>(iform: Iform, speed: f64, fill: Fill) -> 
         planes: vec![SymmetryPlane::rigid_wall(Vector::<D>::zeros(), head).expect("plane")],
         gravity: Vector::<D>::zeros(),
         gravity_curve: vec![],
-    };
-    let mut sim = Simulation::<D>::new(model).expect("valid model");
-    for _ in 0..5 {
-        sim.step().expect("step");
     }
-    sim
 }
 
 fn same_rates<const D: usize>(iform: Iform) {

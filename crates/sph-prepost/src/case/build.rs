@@ -439,6 +439,9 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         push_particles(&mut particles, spec, &set, &start, &mut next_id);
     }
     check_unique_ids(&particles, path)?;
+    if with_particles {
+        check_followed_ids(&case.output.history_particles, &particles, path)?;
+    }
     let c = &case.control;
     let model = Model {
         particles,
@@ -459,6 +462,31 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         },
     })?;
     Ok(BuiltModel { model, warnings })
+}
+
+/// Every id `output.history_particles` names is a particle's.
+fn check_followed_ids<const D: usize>(
+    ids: &[u64],
+    particles: &Particles<D>,
+    path: &std::path::Path,
+) -> Result<()> {
+    if ids.is_empty() {
+        return Ok(());
+    }
+    let known: std::collections::HashSet<u64> = particles.id.iter().copied().collect();
+    match ids.iter().position(|id| !known.contains(id)) {
+        None => Ok(()),
+        Some(k) => Err(PrepostError::Invalid {
+            path: path.to_path_buf(),
+            json_path: format!("output.history_particles[{k}]"),
+            message: format!(
+                "no particle has id {}; the case's ids run from {} to {}",
+                ids[k],
+                particles.id.iter().min().copied().unwrap_or(0),
+                particles.id.iter().max().copied().unwrap_or(0)
+            ),
+        }),
+    }
 }
 
 /// The solver's controls from the case's.

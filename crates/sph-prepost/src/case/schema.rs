@@ -707,6 +707,10 @@ pub struct OutputSpec {
     /// Also write a checkpoint when this many wall-clock seconds have passed since the last (0: never).
     #[serde(default)]
     pub checkpoint_wall_seconds: f64,
+    /// Ids of particles whose state is written at the history interval to `particles_history.csv`
+    /// (LS-DYNA's `*DATABASE_HISTORY_NODE`).
+    #[serde(default)]
+    pub history_particles: Vec<u64>,
 }
 
 impl Default for OutputSpec {
@@ -721,6 +725,7 @@ impl Default for OutputSpec {
             h5_compression: d_h5_compression(),
             checkpoint_steps: 0,
             checkpoint_wall_seconds: 0.0,
+            history_particles: Vec::new(),
         }
     }
 }

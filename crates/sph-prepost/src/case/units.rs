@@ -79,6 +79,20 @@ pub const ENERGY: Dimension = Dimension {
     t: -2,
     names: ["J", "J", "mJ", "mJ", "10⁵ J", "erg"],
 };
+/// N and its kin.
+pub const FORCE: Dimension = Dimension {
+    m: 1,
+    l: 1,
+    t: -2,
+    names: ["N", "kN", "N", "N", "10⁷ N", "dyn"],
+};
+/// N·s (momentum, impulse) and its kin.
+pub const IMPULSE: Dimension = Dimension {
+    m: 1,
+    l: 1,
+    t: -1,
+    names: ["N·s", "N·s", "N·s", "mN·s", "10 N·s", "dyn·s"],
+};
 /// The mass unit.
 pub const MASS: Dimension = Dimension {
     m: 1,

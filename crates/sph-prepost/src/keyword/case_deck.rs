@@ -220,6 +220,13 @@ pub fn write_case_deck<const D: usize>(
         s.push_str("*DATABASE_GLSTAT\n$#      dt\n");
         card10(&mut s, &[r(case.output.history_interval)]);
     }
+    if !case.output.history_particles.is_empty() {
+        s.push_str("*DATABASE_HISTORY_NODE\n$#     id1       id2       id3       id4       id5       id6       id7       id8\n");
+        for ids in case.output.history_particles.chunks(8) {
+            let ids: Vec<V> = ids.iter().map(|&id| i(id as i64)).collect();
+            card10(&mut s, &ids);
+        }
+    }
     for (k, part) in case.parts.iter().enumerate() {
         part_keywords(&mut s, case_path, k, part, &mut warnings)?;
     }

@@ -111,6 +111,15 @@ pub(super) struct Wall {
     pub(super) line: usize,
 }
 
+/// A node (or node set) whose history `*DATABASE_HISTORY_NODE[_SET]` asks for, and where it is.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct HistoryRequest {
+    pub(super) id: i64,
+    pub(super) set: bool,
+    pub(super) kw: usize,
+    pub(super) line: usize,
+}
+
 /// A `*LOAD_BODY_X/Y/Z`: the axis, the scale factor SF and the curve LCID, and where it is.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct BodyLoad {
@@ -145,6 +154,7 @@ pub(super) struct Builder<'a> {
     pub(super) boundaries: Vec<BoundarySpec>,
     pub(super) walls: Vec<Wall>,
     pub(super) body_loads: Vec<BodyLoad>,
+    pub(super) histories: Vec<HistoryRequest>,
     /// Whether the deck has a `*CONTROL_TERMINATION` (for the error when it gives no end time).
     pub(super) have_termination: bool,
 }
@@ -187,6 +197,7 @@ impl<'a> Builder<'a> {
             boundaries: Vec::new(),
             walls: Vec::new(),
             body_loads: Vec::new(),
+            histories: Vec::new(),
             have_termination: false,
         })
     }

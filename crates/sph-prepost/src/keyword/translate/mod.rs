@@ -9,14 +9,15 @@
 //!
 //! The rooms: `table.rs` lists every keyword the translator knows, once, with what it does with it; the
 //! handlers it names read a keyword into a `Builder` (`builder.rs`) and say field by field how LS-DYNA's
-//! fields map onto the case's (`control.rs`, `parts.rs`, `materials.rs`, `boundaries.rs`, `loads.rs`);
-//! [`translate`] runs them in the deck's order and then assembles the parts, walls and body loads, which
-//! need the whole deck. Initial velocities, sets, boxes and curves are read by their own readers (`sets.rs`,
+//! fields map onto the case's (`control.rs`, `parts.rs`, `materials.rs`, `boundaries.rs`, `loads.rs`,
+//! `histories.rs`); [`translate`] runs them in the deck's order and then assembles the parts, walls, body
+//! loads and history requests, which need the whole deck. Initial velocities, sets, boxes and curves are read by their own readers (`sets.rs`,
 //! `particles.rs`).
 
 mod boundaries;
 mod builder;
 mod control;
+mod histories;
 mod loads;
 mod materials;
 mod notes;
@@ -86,6 +87,7 @@ pub fn translate(deck: &Deck, path: &Path, end_time: Option<f64>) -> Result<Deck
     }
     let assembled = parts::assemble_parts(&mut b)?;
     boundaries::resolve_walls(&mut b, &assembled.sph_ids);
+    histories::resolve_histories(&mut b, &assembled.sph_ids);
     loads::apply_body_loads(&mut b);
     finish(b, assembled, end_time)
 }

@@ -7,6 +7,7 @@ use super::control::{
     control_bulk_viscosity, control_sph, control_termination, control_timestep, d3plot, glstat,
     hourglass,
 };
+use super::histories::{history_node, history_node_set};
 use super::loads::load_body;
 use super::materials::{eos, material};
 use super::notes::NoteKind;
@@ -74,6 +75,12 @@ pub(super) const TABLE: &[Entry] = &[
     row("HOURGLASS", Titled, Translate(hourglass)),
     row("DATABASE_BINARY_D3PLOT", Name, Translate(d3plot)),
     row("DATABASE_GLSTAT", Name, Translate(glstat)),
+    row("DATABASE_HISTORY_NODE", Name, Translate(history_node)),
+    row(
+        "DATABASE_HISTORY_NODE_SET",
+        Name,
+        Translate(history_node_set),
+    ),
     row("PART", Name, Translate(part)),
     row(
         "BOUNDARY_SPH_SYMMETRY_PLANE",
