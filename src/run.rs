@@ -49,9 +49,13 @@ fn restart_folder<const D: usize>(
         output_dir::prepare(&dir, args.overwrite)?;
         return Ok(Some((dir, None)));
     }
-    let (continuation, later) =
-        Continuation::read(&dir, sim.time(), sim.step_count(), &loaded.path)
-            .map_err(|e| bad_input(anyhow!("cannot continue the run in {}: {e}", dir.display())))?;
+    let (continuation, later) = Continuation::read(
+        &dir,
+        (sim.time(), sim.step_count()),
+        &loaded.path,
+        &loaded.case.output.probes,
+    )
+    .map_err(|e| bad_input(anyhow!("cannot continue the run in {}: {e}", dir.display())))?;
     output_dir::replace_later(&dir, &later, sim.time(), args.overwrite)?;
     output_dir::check_writable(&dir)?;
     Ok(Some((dir, Some(continuation))))

@@ -24,7 +24,18 @@ impl Csv {
             .map(String::from)
             .collect();
         let rows = lines
-            .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+            .map(|l| {
+                // (an empty cell is no value: NaN)
+                l.split(',')
+                    .map(|x| {
+                        if x.is_empty() {
+                            f64::NAN
+                        } else {
+                            x.parse().expect("number")
+                        }
+                    })
+                    .collect()
+            })
             .collect();
         Self { head, rows }
     }
@@ -112,6 +123,20 @@ fn the_taylor_bar_s_wall_takes_the_bar_s_momentum_change() {
         "{rho:?}"
     );
     assert!(followed.column("temperature").iter().all(|&t| t >= 294.0));
+    // `sph info` says what each file holds
+    let o = sph(&["info", s(&out)]);
+    let info = String::from_utf8_lossy(&o.stdout).to_string();
+    let rows = history.rows.len();
+    for line in [
+        format!("rigid_walls.csv: {rows} rows: the force each rigid wall takes"),
+        format!(
+            "particles_history.csv: {} rows: the state of particles 40, 3, 17",
+            3 * rows
+        ),
+        "rigid_walls.png: each wall's force and impulse".to_string(),
+    ] {
+        assert!(info.contains(&line), "{line} is not in\n{info}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -162,9 +187,18 @@ fn still_water_weighs_on_its_floor() {
             r#"{ "rigid_wall": { "tail": [0.0, 0.0], "head": [0.0, 1.0] } }"#,
         )
         .replace("\"spacing\": 0.0125", "\"spacing\": 0.025")
-        .replace("\"end_time\": 1.5", "\"end_time\": 1.0");
+        .replace("\"end_time\": 1.5", "\"end_time\": 1.0")
+        .replace(
+            "\"output\": { \"interval\": 0.1 }",
+            r#""output": { "interval": 0.1, "probes": [
+                { "name": "deep", "point": [0.5, 0.1] },
+                { "name": "middle", "point": [0.5, 0.2], "fields": ["pressure"] },
+                { "name": "shallow", "point": [0.5, 0.3], "fields": ["pressure"] },
+                { "name": "air", "point": [0.5, 0.8] },
+                { "name": "gauge", "line": { "from": [0.3, 0.0], "to": [0.3, 1.0] } } ] }"#,
+        );
     assert!(
-        text.contains("rigid_wall") && text.contains("0.025"),
+        text.contains("rigid_wall") && text.contains("gauge"),
         "the example changed"
     );
     let case = dir.join("water.json");
@@ -188,6 +222,65 @@ fn still_water_weighs_on_its_floor() {
         (mean / weight - 1.0).abs() < 0.02,
         "the floor carries {mean}, the water weighs {weight}"
     );
+    // the probes: hydrostatic pressure at three depths, nothing in the air, the surface at 0.5 m
+    let probes = Csv::read(&out.join("probes.csv"));
+    let late = |name: &str| {
+        let (t, v) = (probes.column("time"), probes.column(name));
+        let v: Vec<f64> = t
+            .iter()
+            .zip(&v)
+            .filter(|(t, _)| **t > 0.7)
+            .map(|(_, v)| *v)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    // (the column stands 0.5 % lower than 0.5 m, compressed by its weight at c0 = 22 m/s: about −24 Pa
+    // at every depth, 1.2 % of the shallowest probe's)
+    for (name, y) in [("deep", 0.1), ("middle", 0.2), ("shallow", 0.3)] {
+        let p = late(&format!("{name}:pressure"));
+        let exact = 1000.0 * 9.81 * (0.5 - y);
+        println!("{name}: {p:.1} Pa, rho0 g (H - y) = {exact:.1} Pa");
+        assert!(
+            (p / exact - 1.0).abs() < 0.02,
+            "{name}: {p} Pa, hydrostatic {exact}"
+        );
+    }
+    assert!(
+        probes.column("air:density").iter().all(|v| v.is_nan()),
+        "a probe in the air read a value"
+    );
+    let text = std::fs::read_to_string(out.join("probes.csv")).expect("probes");
+    let first = text.lines().nth(1).expect("a row");
+    assert!(
+        first.contains(",,,,,,"),
+        "no particles is an empty cell: {first}"
+    );
+    let height = late("gauge:height");
+    println!("gauge: surface at {height:.4} m");
+    assert!(
+        (height - 0.5).abs() < 0.025,
+        "the gauge reads {height}, the water stands 0.5 deep"
+    );
+    // measured from the surface the gauge finds, the pressure is hydrostatic to 0.2 %
+    for (name, y) in [("deep", 0.1), ("middle", 0.2), ("shallow", 0.3)] {
+        let p = late(&format!("{name}:pressure"));
+        let exact = 1000.0 * 9.81 * (height - y);
+        assert!(
+            (p / exact - 1.0).abs() < 0.005,
+            "{name}: {p} Pa, below the gauge's surface {exact}"
+        );
+    }
+    assert_eq!(
+        probes.head[2..6],
+        [
+            "deep:pressure",
+            "deep:density",
+            "deep:velocity_x",
+            "deep:velocity_y"
+        ]
+    );
+    let png = std::fs::read(out.join("probes.png")).expect("probes.png");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     std::fs::remove_dir_all(&dir).ok();
 }
 

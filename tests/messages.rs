@@ -293,3 +293,61 @@ fn an_unknown_field_is_placed_at_its_key() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn probes_that_cannot_be_sampled_are_refused_at_their_json_path() {
+    let dir = temp_dir("probes");
+    let with = |probes: &str| {
+        STEEL.replace(
+            "\"initial_velocity\": [0, 0, -10]\n    }\n  ]",
+            &format!(
+                "\"initial_velocity\": [0, 0, -10]\n    }}\n  ],\n  \"output\": {{ \"probes\": [{probes}] }}"
+            ),
+        )
+    };
+    for (name, probes, at, says) in [
+        (
+            "both",
+            r#"{ "name": "a", "point": [0, 0, 0], "line": { "from": [0, 0, 0], "to": [0, 0, 1] } }"#,
+            "output.probes[0]",
+            "either a `point`",
+        ),
+        (
+            "field",
+            r#"{ "name": "a", "point": [0, 0, 0], "fields": ["pressure", "vorticity"] }"#,
+            "output.probes[0].fields[1]",
+            "unknown field `vorticity`",
+        ),
+        (
+            "twice",
+            r#"{ "name": "a", "point": [0, 0, 0] }, { "name": "a", "point": [0, 0, 0.005] }"#,
+            "output.probes[1].name",
+            "another probe is called `a`",
+        ),
+        (
+            "comma",
+            r#"{ "name": "a,b", "point": [0, 0, 0] }"#,
+            "output.probes[0].name",
+            "without commas",
+        ),
+        (
+            "short",
+            r#"{ "name": "a", "point": [0, 0] }"#,
+            "output.probes[0].point",
+            "expected 3 components, got 2",
+        ),
+        (
+            "dot",
+            r#"{ "name": "g", "line": { "from": [0, 0, 0], "to": [0, 0, 0] } }"#,
+            "output.probes[0].line.to",
+            "must differ",
+        ),
+    ] {
+        let text = with(probes);
+        assert!(text.contains("probes"), "the case changed");
+        let (code, err) = run_case(&dir, name, &text);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(at) && err.contains(says), "{name}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -79,9 +79,8 @@ impl<'a> Frames<'a> {
             history: continuation.map_or_else(History::default, |c| c.history.clone()),
             records: Records::create(
                 sim,
-                &case.output.history_particles,
-                continuation.and_then(|c| c.walls.clone()),
-                continuation.and_then(|c| c.followed.clone()),
+                (&case.output.history_particles, &case.output.probes),
+                continuation.map(|c| c.kept.clone()).unwrap_or_default(),
             ),
         })
     }

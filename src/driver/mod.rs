@@ -206,7 +206,9 @@ impl RunPlan<'_> {
         }
         let history = frames.history.clone();
         let labels = plot_labels(case);
-        let recorded = frames.records.finish(dir, &case.title, &labels)?;
+        let recorded = frames
+            .records
+            .finish(dir, &case.title, (&labels, case.units))?;
         let mut outputs = frames.finish()?;
         outputs.extend(recorded);
         outputs.extend(checkpoints.written.iter().cloned());
@@ -280,6 +282,22 @@ fn plot_labels(case: &Case) -> sph_post::plot::Labels {
         energy: label("energy", units::ENERGY),
         momentum: label("momentum", units::IMPULSE),
         force: label("force", units::FORCE),
+    }
+}
+
+/// A probe field's axis label (`pressure [Pa]`, `velocity_x [m/s]`, `height [m]`).
+fn field_label(field: &str, units: Option<sph_prepost::case::Units>) -> String {
+    use sph_prepost::case::units;
+    let base = field.split('_').next().unwrap_or(field);
+    let dimension = match base {
+        "height" => Some(units::LENGTH),
+        "internal" => Some(units::ENERGY),
+        _ => units::of_field(base),
+    };
+    match (units, dimension) {
+        (Some(u), Some(d)) if base != "internal" => format!("{field} [{}]", u.unit(d)),
+        (Some(u), Some(d)) => format!("{field} [{}/{}]", u.unit(d), u.unit(units::MASS)),
+        _ => field.to_string(),
     }
 }
 

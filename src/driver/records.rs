@@ -1,13 +1,15 @@
 //! The run's histories besides `history.csv`, recorded at the history interval and written with every
-//! output: `rigid_walls.csv` (the force and impulse each rigid wall takes, LS-DYNA's RWFORC in spirit) and
+//! output: `rigid_walls.csv` (the force and impulse each rigid wall takes, LS-DYNA's RWFORC in spirit),
 //! `particles_history.csv` (the state of the particles `output.history_particles` names, LS-DYNA's
-//! `*DATABASE_HISTORY_NODE`).
+//! `*DATABASE_HISTORY_NODE`) and `probes.csv` (the fields at `output.probes`' points and the free surface
+//! along their lines, DualSPHysics' gauges in spirit).
 
 use std::path::Path;
 
-use sph_core::Simulation;
+use sph_core::{Simulation, Vector};
 use sph_post::table::Table;
 use sph_post::PostError;
+use sph_prepost::case::schema::{ProbeSpec, PROBE_FIELDS};
 
 /// `rigid_walls.csv`: per history time and wall (numbered 1, 2, … in the order of the case's boundaries),
 /// the force the body exerts on the wall, its normal part (positive while the body presses on it) and
@@ -62,6 +64,81 @@ pub(crate) fn particle_table() -> Table {
     Table::new(&PARTICLE_COLUMNS, &["step", "id"])
 }
 
+/// The columns of one probe's field: `NAME:FIELD`, with `_x`, `_y`, `_z` for the velocity and the six
+/// components for the stress.
+fn field_columns(name: &str, field: &str) -> Vec<String> {
+    let parts: &[&str] = match field {
+        "velocity" => &["velocity_x", "velocity_y", "velocity_z"],
+        "stress" => &[
+            "stress_xx",
+            "stress_yy",
+            "stress_zz",
+            "stress_xy",
+            "stress_yz",
+            "stress_xz",
+        ],
+        other => return vec![format!("{name}:{other}")],
+    };
+    parts.iter().map(|p| format!("{name}:{p}")).collect()
+}
+
+/// The fields a point probe reads.
+fn probe_fields(p: &ProbeSpec) -> Vec<String> {
+    p.fields
+        .clone()
+        .unwrap_or_else(|| PROBE_FIELDS.iter().map(|f| f.to_string()).collect())
+}
+
+/// An empty `probes.csv` for `probes`: `time, step`, then each point probe's fields and each line probe's
+/// `NAME:height`.
+pub(crate) fn probe_table(probes: &[ProbeSpec]) -> Table {
+    let mut columns = vec!["time".to_string(), "step".to_string()];
+    for p in probes {
+        if p.line.is_some() {
+            columns.push(format!("{}:height", p.name));
+        } else {
+            for f in probe_fields(p) {
+                columns.extend(field_columns(&p.name, &f));
+            }
+        }
+    }
+    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+    Table::new(&names, &["step"])
+}
+
+/// A case's point as a solver vector (its first D coordinates).
+fn point<const D: usize>(v: &[f64]) -> Vector<D> {
+    Vector::<D>::from_fn(|a, _| v.get(a).copied().unwrap_or(0.0))
+}
+
+/// The values of point probe `p` at the state of `probes` (NaN where no particle reaches).
+fn probe_values<const D: usize>(
+    probes: &sph_core::simulation::Probes<'_, D, sph_core::CubicSpline>,
+    p: &ProbeSpec,
+    row: &mut Vec<f64>,
+) {
+    let fields = probe_fields(p);
+    let sample = probes.sample(&point::<D>(p.point.as_deref().unwrap_or_default()));
+    for f in &fields {
+        let Some(s) = sample else {
+            row.extend(std::iter::repeat_n(f64::NAN, field_columns("", f).len()));
+            continue;
+        };
+        match f.as_str() {
+            "velocity" => row.extend(padded(&s.velocity)),
+            "stress" => {
+                let t = sph_core::solid::stress3(&s.deviatoric_stress, s.pressure);
+                row.extend([t[0][0], t[1][1], t[2][2], t[0][1], t[1][2], t[0][2]]);
+            }
+            "density" => row.push(s.density),
+            "pressure" => row.push(s.pressure),
+            "internal_energy" => row.push(s.internal_energy),
+            "plastic_strain" => row.push(s.plastic_strain),
+            _ => row.push(s.temperature),
+        }
+    }
+}
+
 /// The particles a run follows: their ids as asked, where each was found last (the solver reorders its
 /// particles), and their rows.
 struct Followed {
@@ -74,6 +151,15 @@ struct Followed {
 pub(super) struct Records {
     walls: Option<Table>,
     particles: Option<Followed>,
+    probes: Option<(Vec<ProbeSpec>, Table)>,
+}
+
+/// The rows a restart keeps of each record (`None`: the file was not there).
+#[derive(Debug, Default, Clone)]
+pub(super) struct Kept {
+    pub(super) walls: Option<Table>,
+    pub(super) followed: Option<Table>,
+    pub(super) probes: Option<Table>,
 }
 
 fn padded<const D: usize>(v: &sph_core::Vector<D>) -> [f64; 3] {
@@ -81,20 +167,23 @@ fn padded<const D: usize>(v: &sph_core::Vector<D>) -> [f64; 3] {
 }
 
 impl Records {
-    /// The records of `sim` with the particles `ids`, after the rows a restart keeps (`walls`, `followed`).
+    /// The records of `sim` with the particles `ids` and the `probes`, after the rows a restart keeps.
     pub(super) fn create<const D: usize>(
         sim: &Simulation<D>,
-        ids: &[u64],
-        walls: Option<Table>,
-        followed: Option<Table>,
+        (ids, probes): (&[u64], &[ProbeSpec]),
+        kept: Kept,
     ) -> Self {
         let has_walls = sim.model().planes.iter().any(|p| p.wall);
         Self {
-            walls: has_walls.then(|| walls.unwrap_or_else(wall_table)),
+            walls: has_walls.then(|| kept.walls.unwrap_or_else(wall_table)),
             particles: (!ids.is_empty()).then(|| Followed {
                 ids: ids.to_vec(),
                 at: vec![usize::MAX; ids.len()],
-                table: followed.unwrap_or_else(particle_table),
+                table: kept.followed.unwrap_or_else(particle_table),
+            }),
+            probes: (!probes.is_empty()).then(|| {
+                let table = kept.probes.unwrap_or_else(|| probe_table(probes));
+                (probes.to_vec(), table)
             }),
         }
     }
@@ -121,6 +210,21 @@ impl Records {
                     normal_impulse,
                 ]);
             }
+        }
+        if let Some((specs, table)) = self.probes.as_mut() {
+            let probes = sim.probes();
+            let mut row = vec![t, step];
+            for p in specs.iter() {
+                match &p.line {
+                    Some(l) => row.push(
+                        probes
+                            .surface_along(&point::<D>(&l.from), &point::<D>(&l.to))
+                            .unwrap_or(f64::NAN),
+                    ),
+                    None => probe_values(&probes, p, &mut row),
+                }
+            }
+            table.push(row);
         }
         if let Some(f) = self.particles.as_mut() {
             let p = sim.particles();
@@ -175,6 +279,9 @@ impl Records {
         if let Some(f) = &self.particles {
             f.table.write(&dir.join("particles_history.csv"))?;
         }
+        if let Some((_, table)) = &self.probes {
+            table.write(&dir.join("probes.csv"))?;
+        }
         Ok(())
     }
 
@@ -183,7 +290,7 @@ impl Records {
         &self,
         dir: &Path,
         title: &str,
-        labels: &sph_post::plot::Labels,
+        (labels, units): (&sph_post::plot::Labels, Option<sph_prepost::case::Units>),
     ) -> Result<Vec<String>, PostError> {
         self.write(dir)?;
         let mut out = Vec::new();
@@ -193,6 +300,16 @@ impl Records {
         }
         if self.particles.is_some() {
             out.push("particles_history.csv".into());
+        }
+        if let Some((_, table)) = &self.probes {
+            sph_post::plot::write_probes_png(
+                &dir.join("probes.png"),
+                table,
+                title,
+                labels,
+                &|f| super::field_label(f, units),
+            )?;
+            out.extend(["probes.csv".to_string(), "probes.png".to_string()]);
         }
         Ok(out)
     }

@@ -8,8 +8,10 @@ use std::path::Path;
 use sph_post::summary::RestartRecord;
 use sph_post::{History, PostError, Summary};
 
+use super::records::{particle_table, probe_table, wall_table, Kept};
 use super::summary::Ledger;
 use sph_core::Diagnostics;
+use sph_prepost::case::schema::ProbeSpec;
 
 /// The part of an earlier run's series that a continuation keeps.
 #[derive(Debug, Default)]
@@ -22,9 +24,8 @@ pub struct Continuation {
     pub(super) h5_steps: usize,
     /// The history rows up to the restart time.
     pub(super) history: History,
-    /// The rows of `rigid_walls.csv` and `particles_history.csv` up to the restart time, if there were any.
-    pub(super) walls: Option<sph_post::table::Table>,
-    pub(super) followed: Option<sph_post::table::Table>,
+    /// The rows of `rigid_walls.csv`, `particles_history.csv` and `probes.csv` up to the restart time.
+    pub(super) kept: Kept,
     /// The earlier run's summary, whose books the continuation carries on.
     pub(super) earlier: Option<Summary>,
     /// The restart itself, for the summary.
@@ -45,14 +46,15 @@ fn frame_number(name: &str) -> Option<usize> {
 }
 
 impl Continuation {
-    /// Reads what `dir` holds of a series, to continue it from the state at time `t` read from `file`.
-    /// Returns the continuation and the names of the files in `dir` that hold output after `t` (frames
-    /// the continuation would renumber over, or `history.csv` / `particles.h5` rows past `t`).
+    /// Reads what `dir` holds of a series, to continue it from the state at time `t` read from `file` (a
+    /// run of a case with `probes`). Returns the continuation and the names of the files in `dir` that
+    /// hold output after `t` (frames the continuation would renumber over, or rows past `t` of
+    /// `history.csv`, the other histories or `particles.h5`).
     pub fn read(
         dir: &Path,
-        t: f64,
-        step: u64,
+        (t, step): (f64, u64),
         file: &Path,
+        probes: &[ProbeSpec],
     ) -> Result<(Self, Vec<String>), PostError> {
         let mut c = Continuation {
             record: Some(RestartRecord {
@@ -94,17 +96,15 @@ impl Continuation {
             }
             c.history.rows = all.rows[..kept].to_vec();
         }
+        let kept = &mut c.kept;
         for (name, empty, slot) in [
-            (
-                "rigid_walls.csv",
-                super::records::wall_table(),
-                &mut c.walls,
-            ),
+            ("rigid_walls.csv", wall_table(), &mut kept.walls),
             (
                 "particles_history.csv",
-                super::records::particle_table(),
-                &mut c.followed,
+                particle_table(),
+                &mut kept.followed,
             ),
+            ("probes.csv", probe_table(probes), &mut kept.probes),
         ] {
             let path = dir.join(name);
             if path.is_file() {

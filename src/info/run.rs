@@ -81,8 +81,114 @@ pub(super) fn folder(o: &mut String, a: &InfoArgs) -> CmdResult {
         for w in &s.warnings {
             say!(o, "warning: {w}");
         }
+        files(o, path);
     }
     Ok(())
+}
+
+/// What a run folder's files hold, one line each, for those that are there.
+fn files(o: &mut String, dir: &std::path::Path) {
+    // the data lines of a CSV file, and its header's columns after `time, step`
+    let csv = |name: &str| -> Option<(usize, Vec<String>)> {
+        let text = std::fs::read_to_string(dir.join(name)).ok()?;
+        let mut lines = text.lines();
+        let head = lines.next()?.split(',').skip(2).map(String::from).collect();
+        Some((lines.count(), head))
+    };
+    let rows = |name: &str| csv(name).map_or(0, |(r, _)| r);
+    let mut listed: Vec<(String, String)> = Vec::new();
+    let mut add = |name: &str, what: String| {
+        if dir.join(name).is_file() {
+            listed.push((name.to_string(), what));
+        }
+    };
+    let frames = sph_post::pvd::read_pvd(&dir.join("particles.pvd")).map_or(0, |f| f.len());
+    add(
+        "particles.pvd",
+        format!("the series of {frames} particle frames (particles_NNNNN.vtu), for ParaView"),
+    );
+    add(
+        "particles.h5",
+        "the frames and restart states as H5Part".into(),
+    );
+    add(
+        "history.csv",
+        format!(
+            "{} rows: energies, momentum, particle count, density and pressure range, top speed",
+            rows("history.csv")
+        ),
+    );
+    add("history.png", "energies and momentum against time".into());
+    add(
+        "rigid_walls.csv",
+        format!(
+            "{} rows: the force each rigid wall takes (normal, tangential) and its impulse",
+            rows("rigid_walls.csv")
+        ),
+    );
+    add(
+        "rigid_walls.png",
+        "each wall's force and impulse against time".into(),
+    );
+    let followed = std::fs::read_to_string(dir.join("particles_history.csv"))
+        .map(|t| {
+            let mut ids: Vec<&str> = Vec::new();
+            for l in t.lines().skip(1) {
+                let id = l.split(',').nth(2).unwrap_or("");
+                if ids.contains(&id) {
+                    break;
+                }
+                ids.push(id);
+            }
+            ids.join(", ")
+        })
+        .unwrap_or_default();
+    add(
+        "particles_history.csv",
+        format!(
+            "{} rows: the state of particles {followed}",
+            rows("particles_history.csv")
+        ),
+    );
+    let probes = csv("probes.csv").map(|(r, head)| {
+        let mut names: Vec<String> = Vec::new();
+        for h in head {
+            let name = h.split(':').next().unwrap_or("").to_string();
+            if !names.contains(&name) {
+                names.push(name);
+            }
+        }
+        (r, names.join(", "))
+    });
+    if let Some((r, names)) = probes {
+        add(
+            "probes.csv",
+            format!("{r} rows: probes {names} (an empty cell: no particle there)"),
+        );
+    }
+    add("probes.png", "the probes' fields against time".into());
+    add("particles.png", "the particles at the last frame".into());
+    add(
+        "resolved_case.json",
+        "the case as it ran, every default filled in".into(),
+    );
+    add("summary.json", "this summary".into());
+    let mut checkpoints: Vec<String> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.flatten()
+                .map(|e| e.file_name().to_string_lossy().to_string())
+                .filter(|n| n.ends_with(".sphstate"))
+                .collect()
+        })
+        .unwrap_or_default();
+    checkpoints.sort();
+    for c in checkpoints {
+        add(&c, "a restart state (sph run --restart)".into());
+    }
+    say!(o, "files:");
+    for (name, what) in listed {
+        say!(o, "  {name}: {what}");
+    }
 }
 
 /// The unit system of the case a run folder ran (its `resolved_case.json`), if it has one.

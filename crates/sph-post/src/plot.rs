@@ -116,14 +116,14 @@ pub fn tick(v: f64, span: f64) -> String {
 }
 
 /// The curves of `panel` that are not zero throughout: a curve whose largest size is below 10⁻¹² of the
-/// panel's is zero by symmetry or dimension.
+/// panel's is zero by symmetry or dimension (and a panel of zeros shows none).
 fn visible(panel: &Panel) -> Vec<&Curve> {
     let size = |c: &Curve| c.points.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
     let largest = panel.curves.iter().map(size).fold(0.0, f64::max);
     panel
         .curves
         .iter()
-        .filter(|c| largest == 0.0 || size(c) > 1e-12 * largest)
+        .filter(|c| size(c) > 1e-12 * largest && largest > 0.0)
         .collect()
 }
 
@@ -352,6 +352,53 @@ pub fn write_walls_png(path: &Path, table: &Table, title: &str, labels: &Labels)
     write_panels_png(path, title, &labels.time, &panels)
 }
 
+/// Draws `probes.csv`'s table to `path`: a panel per field (columns `NAME:FIELD`; `label` gives its axis
+/// label), a curve per probe; a time no particle reached is left out of its curve.
+pub fn write_probes_png(
+    path: &Path,
+    table: &Table,
+    title: &str,
+    labels: &Labels,
+    label: &dyn Fn(&str) -> String,
+) -> Result<()> {
+    let mut panels: Vec<(String, Panel)> = Vec::new();
+    for (c, column) in table.columns.iter().enumerate().skip(2) {
+        let Some((name, field)) = column.split_once(':') else {
+            continue;
+        };
+        let points: Vec<(f64, f64)> = table
+            .rows
+            .iter()
+            .filter(|r| r[c].is_finite())
+            .map(|r| (r[0], r[c]))
+            .collect();
+        let k = match panels.iter().position(|(f, _)| f == field) {
+            Some(k) => k,
+            None => {
+                let panel = Panel {
+                    y_label: label(field),
+                    curves: Vec::new(),
+                };
+                panels.push((field.to_string(), panel));
+                panels.len() - 1
+            }
+        };
+        let curves = &mut panels[k].1.curves;
+        let color = PALETTE[curves.len() % PALETTE.len()];
+        curves.push(Curve {
+            label: name.to_string(),
+            color,
+            points,
+        });
+    }
+    let panels: Vec<Panel> = panels
+        .into_iter()
+        .map(|(_, p)| p)
+        .filter(|p| !visible(p).is_empty())
+        .collect();
+    write_panels_png(path, title, &labels.time, &panels)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -407,6 +454,11 @@ mod tests {
         };
         let kept: Vec<&str> = visible(&panel).iter().map(|c| c.label.as_str()).collect();
         assert_eq!(kept, ["x"]);
+        let zeros = Panel {
+            y_label: "momentum".into(),
+            curves: vec![curve("z", 0.0)],
+        };
+        assert!(visible(&zeros).is_empty());
         assert_eq!(tick(0.25, 1.0), "0.25");
         assert_eq!(tick(1500.0, 1e3), "1500");
         assert_eq!(tick(2.5e-7, 1e-6), "2.5e-7");

@@ -8,7 +8,8 @@ use std::path::Path;
 use crate::atomic::write_atomic;
 use crate::error::{PostError, Result};
 
-/// Rows of numbers under named columns; the columns named in `integers` are written without exponent.
+/// Rows of numbers under named columns; the columns named in `integers` are written without exponent, and
+/// a value that is not a number (a probe no particle reaches) as an empty cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     /// The header's names, `time` first.
@@ -57,7 +58,9 @@ impl Table {
                     if k > 0 {
                         w.write_all(b",")?;
                     }
-                    if self.integers[k] {
+                    if v.is_nan() {
+                        // (empty: no value)
+                    } else if self.integers[k] {
                         write!(w, "{}", *v as i64)?;
                     } else {
                         write!(w, "{v:e}")?;
@@ -89,6 +92,9 @@ impl Table {
             let row = line
                 .split(',')
                 .map(|cell| {
+                    if cell.trim().is_empty() {
+                        return Ok(f64::NAN);
+                    }
                     cell.trim()
                         .parse::<f64>()
                         .map_err(|_| bad(k + 2, format!("'{cell}' is not a number")))
@@ -119,11 +125,18 @@ mod tests {
         for k in 0..4 {
             t.push(vec![0.1 * k as f64, (k * 7) as f64, 1.0 / 3.0 - k as f64]);
         }
+        t.push(vec![0.35, 30.0, f64::NAN]);
         t.write(&path).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.starts_with("time,step,value\n0e0,0,3.333"), "{text}");
+        assert!(text.ends_with("\n3.5e-1,30,\n"), "{text}");
         let mut back = t.read_like(&path).unwrap();
+        // (NaN is not equal to itself: compare the missing cell apart)
+        assert!(back.rows[4][2].is_nan());
+        back.rows[4][2] = 0.0;
+        t.rows[4][2] = 0.0;
         assert_eq!(back, t);
+        assert!(back.keep_until(0.3));
         assert!(back.keep_until(0.2));
         assert_eq!(back.rows.len(), 3);
         assert!(!back.keep_until(0.2));

@@ -52,6 +52,7 @@ mod lists;
 mod pair_arrays;
 mod pair_terms;
 mod predictor;
+mod probes;
 mod rates;
 mod rollback;
 mod step;
@@ -83,6 +84,7 @@ use rollback::Saved;
 use wall_loads::WallBooks;
 
 pub use crate::exec::PARALLEL_PAIRS;
+pub use probes::{ProbeSample, Probes};
 pub use wall_loads::WallLoad;
 
 /// Time spent in each phase since the start.

@@ -196,6 +196,7 @@ fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<(
     }
     validate_boundaries(&ck, case, idim)?;
     validate_output(&ck, &case.output)?;
+    validate_probes(&ck, &case.output.probes, idim)?;
     if let Some(units) = case.units {
         super::units::check_plausible(case, units)
             .map_err(|(json_path, message)| ck.invalid(json_path, message))?;
@@ -470,6 +471,59 @@ fn validate_output(ck: &Checker, o: &OutputSpec) -> Result<()> {
             "output.h5_compression",
             format!("expected deflate or none, got `{}`", o.h5_compression),
         ));
+    }
+    Ok(())
+}
+
+/// Checks `output.probes`: a unique name that a CSV header can hold, a point with fields it knows or a
+/// line of two distinct points, in the case's dimension.
+fn validate_probes(ck: &Checker, probes: &[ProbeSpec], idim: usize) -> Result<()> {
+    let mut names = std::collections::HashSet::new();
+    for (k, pr) in probes.iter().enumerate() {
+        let at = format!("output.probes[{k}]");
+        if pr.name.is_empty() || pr.name.contains([',', '"', '\n', '\r']) {
+            return Err(ck.invalid(
+                format!("{at}.name"),
+                "a probe needs a name without commas, quotes or line breaks",
+            ));
+        }
+        if !names.insert(pr.name.as_str()) {
+            return Err(ck.invalid(
+                format!("{at}.name"),
+                format!("another probe is called `{}`", pr.name),
+            ));
+        }
+        match (&pr.point, &pr.line) {
+            (Some(x), None) => ck.vector(&format!("{at}.point"), x, idim, false)?,
+            (None, Some(l)) => {
+                if pr.fields.is_some() {
+                    return Err(ck.invalid(
+                        format!("{at}.fields"),
+                        "a line probe reads the free surface's height; fields are for a point",
+                    ));
+                }
+                ck.vector(&format!("{at}.line.from"), &l.from, idim, false)?;
+                ck.vector(&format!("{at}.line.to"), &l.to, idim, false)?;
+                if l.from == l.to {
+                    return Err(ck.invalid(format!("{at}.line.to"), "the line's ends must differ"));
+                }
+            }
+            _ => return Err(ck.invalid(
+                at,
+                "a probe has either a `point` (with `fields`) or a `line` (a free-surface gauge)",
+            )),
+        }
+        for (m, f) in pr.fields.iter().flatten().enumerate() {
+            if !PROBE_FIELDS_ALL.contains(&f.as_str()) {
+                return Err(ck.invalid(
+                    format!("{at}.fields[{m}]"),
+                    format!(
+                        "unknown field `{f}`; expected one of {}",
+                        PROBE_FIELDS_ALL.join(", ")
+                    ),
+                ));
+            }
+        }
     }
     Ok(())
 }

@@ -711,6 +711,52 @@ pub struct OutputSpec {
     /// (LS-DYNA's `*DATABASE_HISTORY_NODE`).
     #[serde(default)]
     pub history_particles: Vec<u64>,
+    /// Probes sampled at the history interval into `probes.csv`.
+    #[serde(default)]
+    pub probes: Vec<ProbeSpec>,
+}
+
+/// The fields a point probe reads by default.
+pub const PROBE_FIELDS: [&str; 3] = ["pressure", "density", "velocity"];
+
+/// The fields a point probe can read.
+pub const PROBE_FIELDS_ALL: [&str; 7] = [
+    "pressure",
+    "density",
+    "velocity",
+    "internal_energy",
+    "stress",
+    "plastic_strain",
+    "temperature",
+];
+
+/// A probe: the fields at a `point` (interpolated with the kernel, Shepard-normalised), or the free
+/// surface along a `line` (the distance from its start of the last point where the particles' volume
+/// fraction is at least ½).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    /// Its name, the prefix of its columns in `probes.csv`.
+    pub name: String,
+    /// The point (one coordinate per dimension).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<Vec<f64>>,
+    /// What a point probe reads (default pressure, density, velocity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fields: Option<Vec<String>>,
+    /// The line of a free-surface gauge.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<ProbeLineSpec>,
+}
+
+/// A gauge's line, from a point below the surface (on the floor, say) to one above it.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeLineSpec {
+    /// Where the line starts (the height is measured from here).
+    pub from: Vec<f64>,
+    /// Where it ends.
+    pub to: Vec<f64>,
 }
 
 impl Default for OutputSpec {
@@ -726,6 +772,7 @@ impl Default for OutputSpec {
             checkpoint_steps: 0,
             checkpoint_wall_seconds: 0.0,
             history_particles: Vec::new(),
+            probes: Vec::new(),
         }
     }
 }
