@@ -33,6 +33,52 @@ pub enum Command {
     Convert(ConvertArgs),
     /// Describe a file: particle count, mass, bounding box and regularity; or a run folder's summary.
     Info(InfoArgs),
+    /// Draw a run's particles coloured by a field: one frame as PNG, or the series as an animated GIF.
+    Plot(PlotArgs),
+}
+
+/// `sph plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A run folder (its particles.pvd), a .pvd series or one .vtu frame.
+    pub input: PathBuf,
+    /// The field: a scalar (pressure, density, plastic_strain, …), a vector's size (velocity) or component
+    /// (velocity_x), the von Mises stress (stress, von_mises) or a stress component (stress_xy)
+    /// [default: plastic_strain where a body yielded, else von Mises where one carries shear, else pressure].
+    #[arg(long)]
+    pub field: Option<String>,
+    /// Which frame: a time (the nearest frame), `last`, or `all` for an animation (-o …gif).
+    #[arg(long, default_value = "last", value_name = "T|last|all")]
+    pub time: String,
+    /// The view of a 3-D run: along z (xy), along y (xz), along x (yz) or isometric.
+    #[arg(long, value_enum, default_value_t = ViewArg::Iso)]
+    pub view: ViewArg,
+    /// A cut through a 3-D run, e.g. z=0.001: the particles within a spacing of the plane, seen along
+    /// its normal, the nearest to the plane on top.
+    #[arg(long, value_name = "AXIS=VALUE")]
+    pub slice: Option<String>,
+    /// The colour range [default: the field's over the frames drawn].
+    #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true)]
+    pub range: Option<String>,
+    /// Milliseconds between the frames of a GIF.
+    #[arg(long, default_value_t = 200, value_name = "MS")]
+    pub delay: u32,
+    /// The picture (.png or .gif) [default: plot_FIELD.png, or .gif for --time all, in the run folder].
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// `sph plot --view`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ViewArg {
+    /// Along z: x to the right, y up.
+    Xy,
+    /// Along y: x to the right, z up.
+    Xz,
+    /// Along x: y to the right, z up.
+    Yz,
+    /// From (1, 1, 1), y up.
+    Iso,
 }
 
 /// `sph run`.

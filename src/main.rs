@@ -9,6 +9,7 @@ mod info;
 mod output_dir;
 mod particle_io;
 mod paths;
+mod plot;
 mod run;
 
 use std::process::ExitCode;
@@ -32,6 +33,7 @@ fn main() -> ExitCode {
         cli::Command::Generate(g) => generate::generate(g, cli.quiet),
         cli::Command::Convert(a) => convert::convert(a, cli.quiet),
         cli::Command::Info(a) => info::info(a),
+        cli::Command::Plot(a) => plot::plot(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

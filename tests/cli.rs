@@ -34,7 +34,15 @@ fn help_lists_every_command_and_option() {
     let o = sph(&["--help"]);
     assert!(o.status.success());
     let (out, _) = text(&o);
-    for c in ["run", "generate", "convert", "info", "--verbose", "--quiet"] {
+    for c in [
+        "run",
+        "generate",
+        "convert",
+        "info",
+        "plot",
+        "--verbose",
+        "--quiet",
+    ] {
         assert!(out.contains(c), "sph --help lacks {c}:\n{out}");
     }
     let cases: &[(&[&str], &[&str])] = &[
@@ -49,6 +57,12 @@ fn help_lists_every_command_and_option() {
             ],
         ),
         (&["generate", "--help"], &["cube", "revolve"]),
+        (
+            &["plot", "--help"],
+            &[
+                "--field", "--time", "--view", "--slice", "--range", "--delay",
+            ],
+        ),
         (
             &["generate", "cube", "--help"],
             &[

@@ -55,8 +55,9 @@ fn a_plan_runs_the_case_to_its_end_and_writes_every_output() {
     let s = &outcome.summary;
     assert_eq!(s.status, "completed");
     assert_eq!(s.steps, sim.step_count());
-    // the first frame, one every 0.005 before the end, and the last
-    assert_eq!(s.outputs.len(), 5, "{:?}", s.outputs);
+    // the first frame, one every 0.005 before the end, and the last; the picture of the last
+    assert_eq!(s.outputs.len(), 6, "{:?}", s.outputs);
+    assert_eq!(s.outputs.last().map(String::as_str), Some("particles.png"));
     for f in &s.outputs {
         assert!(dir.join(f).is_file(), "{f}");
     }

@@ -129,6 +129,46 @@ impl<'a> Frames<'a> {
         self.records.write(self.dir)
     }
 
+    /// Draws the particles of `sim` as they are now into `particles.png`, coloured by the field that
+    /// matters most for the model (see [`sph_post::picture::default_field`]), seen isometrically in 3-D.
+    pub(super) fn picture<const D: usize>(
+        &self,
+        sim: &Simulation<D>,
+        case: &Case,
+    ) -> Result<String, PostError> {
+        let n_real = sim.n_particles();
+        let indices: Vec<usize> = (0..n_real).collect();
+        let frame = Frame::from_particles(
+            sim.model(),
+            sim.particles(),
+            &indices,
+            n_real,
+            sim.time(),
+            sim.step_count(),
+            sph_post::ALL_FIELDS,
+        );
+        let field = sph_post::picture::default_field(&frame);
+        let units = case.units;
+        let length = units.map(|u| u.unit(sph_prepost::case::units::LENGTH));
+        let spec = sph_post::picture::PictureSpec {
+            field: field.to_string(),
+            label: super::field_label(field, units),
+            title: case.title.clone(),
+            x_label: length.map_or_else(|| "x".to_string(), |l| format!("x [{l}]")),
+            dimension: D,
+            view: sph_post::picture::View::Iso,
+            slice: None,
+            range: None,
+        };
+        let time = format!(
+            "t = {}",
+            sph_prepost::human::time(sim.time(), units.map(|u| u.time_unit()))
+        );
+        let name = "particles.png";
+        sph_post::picture::write_picture(&self.dir.join(name), &[(&frame, time)], &spec, 0)?;
+        Ok(name.to_string())
+    }
+
     /// Closes the files that stay open during the run; returns the names of every particle file written.
     pub(super) fn finish(self) -> Result<Vec<String>, PostError> {
         #[allow(unused_mut)]

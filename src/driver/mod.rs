@@ -209,8 +209,10 @@ impl RunPlan<'_> {
         let recorded = frames
             .records
             .finish(dir, &case.title, (&labels, case.units))?;
+        let picture = frames.picture(sim, case)?;
         let mut outputs = frames.finish()?;
         outputs.extend(recorded);
+        outputs.push(picture);
         outputs.extend(checkpoints.written.iter().cloned());
         history.write(&dir.join("history.csv"))?;
         sph_post::plot::write_history_png(
@@ -285,19 +287,28 @@ fn plot_labels(case: &Case) -> sph_post::plot::Labels {
     }
 }
 
-/// A probe field's axis label (`pressure [Pa]`, `velocity_x [m/s]`, `height [m]`).
-fn field_label(field: &str, units: Option<sph_prepost::case::Units>) -> String {
+/// A field's label with its unit where the run states units and the field has one: `pressure [Pa]`,
+/// `velocity_x [m/s]`, `height [m]`, `von Mises stress [MPa]` (for `stress` and `von_mises` drawn as one
+/// value), `internal_energy [J/kg]`.
+pub fn field_label(field: &str, units: Option<sph_prepost::case::Units>) -> String {
     use sph_prepost::case::units;
-    let base = field.split('_').next().unwrap_or(field);
-    let dimension = match base {
-        "height" => Some(units::LENGTH),
-        "internal" => Some(units::ENERGY),
-        _ => units::of_field(base),
+    // a component's suffix (`_x`, `_xy`) names no other field
+    let base = match field.rsplit_once('_') {
+        Some((b, c)) if c.len() <= 2 && c.chars().all(|c| "xyz".contains(c)) => b,
+        _ => field,
     };
-    match (units, dimension) {
-        (Some(u), Some(d)) if base != "internal" => format!("{field} [{}]", u.unit(d)),
-        (Some(u), Some(d)) => format!("{field} [{}/{}]", u.unit(d), u.unit(units::MASS)),
-        _ => field.to_string(),
+    let (name, dimension) = match base {
+        "stress" if field == "stress" => ("von Mises stress", Some(units::STRESS)),
+        "von_mises" => ("von Mises stress", Some(units::STRESS)),
+        "height" => (field, Some(units::LENGTH)),
+        _ => (field, units::of_field(base)),
+    };
+    match (units, dimension, base) {
+        (Some(u), _, "internal_energy") => {
+            format!("{name} [{}/{}]", u.unit(units::ENERGY), u.unit(units::MASS))
+        }
+        (Some(u), Some(d), _) => format!("{name} [{}]", u.unit(d)),
+        _ => name.to_string(),
     }
 }
 

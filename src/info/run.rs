@@ -173,17 +173,24 @@ fn files(o: &mut String, dir: &std::path::Path) {
         "the case as it ran, every default filled in".into(),
     );
     add("summary.json", "this summary".into());
-    let mut checkpoints: Vec<String> = std::fs::read_dir(dir)
+    let mut names: Vec<String> = std::fs::read_dir(dir)
         .map(|d| {
             d.flatten()
                 .map(|e| e.file_name().to_string_lossy().to_string())
-                .filter(|n| n.ends_with(".sphstate"))
                 .collect()
         })
         .unwrap_or_default();
-    checkpoints.sort();
-    for c in checkpoints {
-        add(&c, "a restart state (sph run --restart)".into());
+    names.sort();
+    for c in names.iter().filter(|n| n.ends_with(".sphstate")) {
+        add(c, "a restart state (sph run --restart)".into());
+    }
+    for p in names.iter().filter(|n| n.starts_with("plot_")) {
+        let what = if p.ends_with(".gif") {
+            "an animation `sph plot --time all` drew"
+        } else {
+            "a picture `sph plot` drew"
+        };
+        add(p, what.into());
     }
     say!(o, "files:");
     for (name, what) in listed {

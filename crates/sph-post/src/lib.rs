@@ -9,6 +9,7 @@ pub mod frame;
 #[cfg(feature = "hdf5")]
 pub mod h5part;
 pub mod history;
+pub mod picture;
 pub mod plot;
 pub mod pvd;
 pub mod state_file;

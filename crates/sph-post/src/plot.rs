@@ -68,6 +68,8 @@ pub struct Panel {
     pub y_label: String,
     /// The curves; those zero throughout are left out.
     pub curves: Vec<Curve>,
+    /// The y axis' range (default: the curves' with a margin).
+    pub y_range: Option<(f64, f64)>,
 }
 
 /// The colours of successive curves.
@@ -98,14 +100,22 @@ fn range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
 }
 
 /// A tick label short enough to read on an axis spanning `span`: zero for what is round-off of the span,
-/// plain decimals between 10⁻³ and 10⁵, else a mantissa of up to three decimals and an exponent.
+/// plain decimals between 10⁻³ and 10⁵ (to three significant digits of the span), else a mantissa of up
+/// to three decimals and an exponent.
 pub fn tick(v: f64, span: f64) -> String {
     let a = v.abs();
     let trim = |s: String| s.trim_end_matches('0').trim_end_matches('.').to_string();
     if a <= 1e-9 * span.abs() || a == 0.0 {
         "0".into()
     } else if (1e-3..1e5).contains(&a) {
-        trim(format!("{v:.4}"))
+        // three significant digits of the span
+        let decimals = (3 - span.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            trim(s)
+        } else {
+            s
+        }
     } else {
         let s = format!("{v:.3e}");
         match s.split_once('e') {
@@ -128,7 +138,7 @@ fn visible(panel: &Panel) -> Vec<&Curve> {
 }
 
 /// Draws one panel into `area`: the chart on the left, its legend in a column on the right.
-fn draw_panel<DB: DrawingBackend>(
+pub(crate) fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     x_label: &str,
     panel: &Panel,
@@ -202,7 +212,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 /// The title in a size that fits `width` pixels (shortened with an ellipsis if even the smallest does
 /// not).
-fn fitted_title<DB: DrawingBackend>(
+pub(crate) fn fitted_title<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     width: u32,
@@ -287,6 +297,7 @@ pub fn write_history_png(
             history_curve(h, "potential", 2, |d| d.potential),
             history_curve(h, "total", 3, |d| d.total),
         ],
+        y_range: None,
     };
     let momentum = Panel {
         y_label: labels.momentum.clone(),
@@ -295,6 +306,7 @@ pub fn write_history_png(
             history_curve(h, "momentum y", 1, |d| d.momentum[1]),
             history_curve(h, "momentum z", 2, |d| d.momentum[2]),
         ],
+        y_range: None,
     };
     write_panels_png(path, title, &labels.time, &[energy, momentum])
 }
@@ -343,10 +355,12 @@ pub fn write_walls_png(path: &Path, table: &Table, title: &str, labels: &Labels)
         Panel {
             y_label: format!("{} on the wall", labels.force),
             curves: forces,
+            y_range: None,
         },
         Panel {
             y_label: format!("normal impulse ({})", labels.momentum),
             curves: impulses,
+            y_range: None,
         },
     ];
     write_panels_png(path, title, &labels.time, &panels)
@@ -378,6 +392,7 @@ pub fn write_probes_png(
                 let panel = Panel {
                     y_label: label(field),
                     curves: Vec::new(),
+                    y_range: None,
                 };
                 panels.push((field.to_string(), panel));
                 panels.len() - 1
@@ -451,12 +466,14 @@ mod tests {
         let panel = Panel {
             y_label: "momentum".into(),
             curves: vec![curve("x", 1.0), curve("y", 1e-15), curve("z", 0.0)],
+            y_range: None,
         };
         let kept: Vec<&str> = visible(&panel).iter().map(|c| c.label.as_str()).collect();
         assert_eq!(kept, ["x"]);
         let zeros = Panel {
             y_label: "momentum".into(),
             curves: vec![curve("z", 0.0)],
+            y_range: None,
         };
         assert!(visible(&zeros).is_empty());
         assert_eq!(tick(0.25, 1.0), "0.25");
@@ -465,5 +482,7 @@ mod tests {
         assert_eq!(tick(2e-5, 8e-5), "2e-5");
         assert_eq!(tick(-1.1e-16, 0.5), "0");
         assert_eq!(tick(0.0, 1.0), "0");
+        assert_eq!(tick(4990.6759, 4954.2), "4991");
+        assert_eq!(tick(1.2275, 1.62), "1.228");
     }
 }
