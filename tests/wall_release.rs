@@ -247,10 +247,14 @@ fn a_bar_that_yields_leaves_at_the_finite_element_bar_s_speed() {
         (0.01, 0.005),
     );
     assert!(v < 0.95, "a yielding bar left at {v} of the impact speed");
-    // 3-D between symmetry planes at 1 mm: 0.8747, 1.4 % slow (the rule before: 0.9022, internal
-    // energy down to −0.3 of the impact's)
-    let rows = bar_history_of(&dir, (3, 1e-3, 4), PLASTIC, ends);
-    let mass = 7850.0 * 0.1 * 16e-6;
-    assert_leaves("3-D plastic", (&rows, mass), reference, (0.03, 0.01));
+    // 2-D and 3-D between symmetry planes at 1 mm, 4 across: 0.8753 and 0.8747, 1.3 and 1.4 % slow,
+    // energy +0.15 and +0.22 % (the rule before, 3-D: 0.9022, internal energy down to −0.3 of the
+    // impact's)
+    for dim in [2, 3] {
+        let rows = bar_history_of(&dir, (dim, 1e-3, 4), PLASTIC, ends);
+        let mass = 7850.0 * 0.1 * 4e-3f64.powi(dim as i32 - 1);
+        let name = format!("{dim}-D plastic");
+        assert_leaves(&name, (&rows, mass), reference, (0.03, 0.01));
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -170,3 +170,42 @@ impl Riemann {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toro_s_five_problems_have_his_star_states() {
+        // Toro, Table 4.2: p* and u* of the tests of Table 4.1 (γ = 1.4)
+        let s = |rho, u, p| State { rho, u, p };
+        let cases = [
+            (s(1.0, 0.0, 1.0), s(0.125, 0.0, 0.1), 0.30313, 0.92745),
+            (s(1.0, -2.0, 0.4), s(1.0, 2.0, 0.4), 0.00189, 0.0),
+            (s(1.0, 0.0, 1000.0), s(1.0, 0.0, 0.01), 460.894, 19.5975),
+            (s(1.0, 0.0, 0.01), s(1.0, 0.0, 100.0), 46.0950, -6.19633),
+            (
+                s(5.99924, 19.5975, 460.894),
+                s(5.99242, -6.19633, 46.0950),
+                1691.64,
+                8.68975,
+            ),
+        ];
+        for (k, (l, r, p, u)) in cases.into_iter().enumerate() {
+            let x = Riemann::new(l, r, 1.4);
+            // (to the digits Toro prints)
+            assert!(
+                (x.p_star - p).abs() < 5e-4 * p + 1e-5,
+                "test {}: p* {}",
+                k + 1,
+                x.p_star
+            );
+            assert!(
+                (x.u_star - u).abs() < 1e-4 * u.abs().max(1.0),
+                "test {}: u* {}",
+                k + 1,
+                x.u_star
+            );
+        }
+    }
+}
