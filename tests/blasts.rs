@@ -23,11 +23,11 @@ const GAMMA: f64 = 1.4;
 fn blast_case(dim: usize, sp: f64, eos: &str, end: f64, interval: f64) -> String {
     let ambient = 1e-5 / (GAMMA - 1.0);
     let share = 0.5f64.powi(dim as i32);
-    let blast = share * ENERGY / (2.0 * sp).powi(dim as i32);
+    let c = 2.0 * sp;
+    let blast = share * ENERGY / c.powi(dim as i32);
     let gas = format!(
         r#""section": {{ "hmax": 10.0 }}, "material": {{ "model": "null", "ro": 1.0 }}, "eos": {eos}"#
     );
-    let c = 2.0 * sp;
     let size = if dim == 3 { 0.5 } else { 1.0 };
     let part = |id: usize, min: Vec<f64>, max: Vec<f64>, e: f64| {
         format!(
@@ -150,7 +150,7 @@ fn check_blast(dir: &Path, name: &str, (dim, sp): (usize, f64), eos: &str) -> Ve
         let want = exact.radius(ENERGY, 1.0, *t);
         let error = density_l1(&particles, &exact, *t);
         println!(
-            "{name}: t = {t}: shock at {r:.4} against {want:.4} ({:+.2} %), density L1 {error:.4}",
+            "Sedov {dim}-D, spacing {sp}, {name}: t = {t:.4}: shock at {r:.4} against {want:.4} ({:+.2} %), density L1 {error:.4}",
             100.0 * (r / want - 1.0)
         );
         l1.push((r / want, error));
@@ -182,7 +182,6 @@ fn a_line_blast_runs_at_the_self_similar_speed_with_either_gas_law() {
     // error falls with the spacing, at the two later frames (the first still remembers the blast's
     // finite start)
     let coarse = check_blast(&dir, "coarse", (2, 0.02), ideal_gas);
-    println!("2-D (R / exact, density L1) at spacing 0.02: {coarse:.4?}; at 0.01: {ideal:.4?}");
     for k in 1..3 {
         assert!(
             ideal[k].1 < 0.8 * coarse[k].1,
@@ -196,9 +195,11 @@ fn a_line_blast_runs_at_the_self_similar_speed_with_either_gas_law() {
 fn a_point_blast_converges_to_the_self_similar_speed() {
     let dir = temp_dir("point_blast");
     let gas = r#"{ "model": "linear_polynomial", "c4": 0.4, "c5": 0.4 }"#;
-    let fine = check_blast(&dir, "fine", (3, 0.02), gas);
-    let coarse = check_blast(&dir, "coarse", (3, 0.025), gas);
-    println!("3-D (R / exact, density L1) at spacing 0.025: {coarse:.4?}; at 0.02: {fine:.4?}");
+    // (at 0.01, 125,000 particles and 9 minutes on one core, the energy drifts 1.7 %, past the 1 %: the
+    // eight particles of the start then hold eight times the energy density; not yet understood)
+    let sp = 0.02;
+    let fine = check_blast(&dir, "fine", (3, sp), gas);
+    let coarse = check_blast(&dir, "coarse", (3, 1.25 * sp), gas);
     // 16 spacings to the shock at t = 0.05 smear it outward by +3.9 % (+4.6 % at 0.025); the offset and
     // the profile's error fall with the spacing at every time, and the shock is within 3 % at the end
     for k in 0..3 {

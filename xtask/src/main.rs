@@ -94,6 +94,10 @@ fn validate() -> Result<(), String> {
         "taylor_bar",
         "--test",
         "oscillating_plate",
+        "--test",
+        "blasts",
+        "--test",
+        "riemann_problems",
         "--",
         "--nocapture",
     ])?;
@@ -112,13 +116,16 @@ fn validate() -> Result<(), String> {
                 || l.starts_with("still")
                 || l.starts_with("Taylor bar")
                 || l.starts_with("oscillating plate")
+                || l.starts_with("Sedov")
+                || l.starts_with("Toro")
         })
         .collect();
     let report = format!(
         "# Validation report\n\nWritten by `cargo xtask validate`. References and pass criteria: the project's \
          validation notes (Sod: Toro's exact solution; dam break: Koshizuka & Oka 1996, Martin & Moyce 1952; \
          still water: p = ρ0 g (H − y); oscillating plate: thin-plate theory, Gray, Monaghan & Swift 2001; \
-         Taylor bar: Johnson & Cook 1983, Lf = 16.21 mm, Df = 13.56 mm).\n\n```text\n{}\n```\n\n{}\n",
+         Taylor bar: Johnson & Cook 1983, Lf = 16.21 mm, Df = 13.56 mm; Sedov–Taylor blast: \
+         the self-similar solution; Toro's five Riemann problems: the exact solution).\n\n```text\n{}\n```\n\n{}\n",
         measured.join("\n"),
         if failed.is_empty() {
             "Every criterion asserted at this resolution holds.".to_string()
