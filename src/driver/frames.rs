@@ -96,23 +96,7 @@ impl<'a> Frames<'a> {
 
     /// Writes the current state of `sim` as the next frame, and the history so far.
     pub(super) fn write<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), PostError> {
-        // real particles in id order (the solver sorts them by cell), then the ghosts if asked for
-        let n_real = sim.n_particles();
-        let ids = &sim.particles().id;
-        let mut indices: Vec<usize> = (0..n_real).collect();
-        indices.sort_by_key(|&i| ids[i]);
-        if self.ghosts {
-            indices.extend(n_real..n_real + sim.n_ghosts());
-        }
-        let frame = Frame::from_particles(
-            sim.model(),
-            sim.particles(),
-            &indices,
-            n_real,
-            sim.time(),
-            sim.step_count(),
-            &self.fields,
-        );
+        let frame = frame_of(sim, self.ghosts, &self.fields);
         #[cfg(feature = "hdf5")]
         if let Some(h5) = self.h5.as_mut() {
             h5.write(&frame)?;
@@ -136,17 +120,7 @@ impl<'a> Frames<'a> {
         sim: &Simulation<D>,
         case: &Case,
     ) -> Result<String, PostError> {
-        let n_real = sim.n_particles();
-        let indices: Vec<usize> = (0..n_real).collect();
-        let frame = Frame::from_particles(
-            sim.model(),
-            sim.particles(),
-            &indices,
-            n_real,
-            sim.time(),
-            sim.step_count(),
-            sph_post::ALL_FIELDS,
-        );
+        let frame = frame_of(sim, false, sph_post::ALL_FIELDS);
         let field = sph_post::picture::default_field(&frame);
         let units = case.units;
         let length = units.map(|u| u.unit(sph_prepost::case::units::LENGTH));
@@ -180,4 +154,25 @@ impl<'a> Frames<'a> {
         }
         Ok(outputs)
     }
+}
+
+/// The frame of `sim` as it is now with `fields`: the real particles in id order (the solver sorts them
+/// by cell), then the ghosts if `ghosts`.
+fn frame_of<const D: usize>(sim: &Simulation<D>, ghosts: bool, fields: &[&str]) -> Frame {
+    let n_real = sim.n_particles();
+    let ids = &sim.particles().id;
+    let mut indices: Vec<usize> = (0..n_real).collect();
+    indices.sort_by_key(|&i| ids[i]);
+    if ghosts {
+        indices.extend(n_real..n_real + sim.n_ghosts());
+    }
+    Frame::from_particles(
+        sim.model(),
+        sim.particles(),
+        &indices,
+        n_real,
+        sim.time(),
+        sim.step_count(),
+        fields,
+    )
 }

@@ -323,11 +323,16 @@ impl<'a> ColumnReader<'a> {
     }
 
     fn find(&self, name: &str) -> Result<&'a ColumnData> {
+        self.lookup(name)
+            .ok_or_else(|| bad(format!("column `{name}` is missing")))
+    }
+
+    /// The column `name`, if the state has it.
+    fn lookup(&self, name: &str) -> Option<&'a ColumnData> {
         self.columns
             .iter()
             .find(|c| c.name == name)
             .map(|c| &c.data)
-            .ok_or_else(|| bad(format!("column `{name}` is missing")))
     }
 
     fn f64s(&self, name: &str, components: usize) -> Result<Vec<f64>> {
@@ -405,12 +410,7 @@ impl<'a> ColumnReader<'a> {
 
     /// A column that may be missing or empty (then empty), else of `n` rows.
     fn optional(&self, name: &str, components: usize) -> Result<Vec<f64>> {
-        match self
-            .columns
-            .iter()
-            .find(|c| c.name == name)
-            .map(|c| &c.data)
-        {
+        match self.lookup(name) {
             None => Ok(Vec::new()),
             Some(ColumnData::F64 { data, .. }) if data.is_empty() => Ok(Vec::new()),
             Some(_) => self.f64s(name, components),
@@ -419,12 +419,7 @@ impl<'a> ColumnReader<'a> {
 
     /// Vectors of one row per plane (any number of rows), or none when the column is missing.
     fn per_plane<const D: usize>(&self, name: &str) -> Result<Vec<Vector<D>>> {
-        match self
-            .columns
-            .iter()
-            .find(|c| c.name == name)
-            .map(|c| &c.data)
-        {
+        match self.lookup(name) {
             None => Ok(Vec::new()),
             Some(ColumnData::F64 { components, data }) if *components == D => Ok(data
                 .chunks_exact(D)

@@ -26,23 +26,20 @@ fn ids(at: &Kw, name: &str) -> Result<Vec<(i64, usize)>> {
 
 /// `*DATABASE_HISTORY_NODE`: nodes by id.
 pub(super) fn history_node(b: &mut Builder, at: &Kw) -> Result<()> {
-    for (id, line) in ids(at, "ID")? {
-        b.histories.push(HistoryRequest {
-            id,
-            set: false,
-            kw: at.index,
-            line,
-        });
-    }
-    Ok(())
+    request_histories(b, at, false)
 }
 
 /// `*DATABASE_HISTORY_NODE_SET`: node sets by id.
 pub(super) fn history_node_set(b: &mut Builder, at: &Kw) -> Result<()> {
+    request_histories(b, at, true)
+}
+
+/// The ids of a history keyword's cards, as nodes or (`set`) node sets, resolved once the parts stand.
+fn request_histories(b: &mut Builder, at: &Kw, set: bool) -> Result<()> {
     for (id, line) in ids(at, "ID")? {
         b.histories.push(HistoryRequest {
             id,
-            set: true,
+            set,
             kw: at.index,
             line,
         });
