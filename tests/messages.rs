@@ -116,6 +116,78 @@ fn spacings_and_counts_that_make_no_body_are_refused_and_counted_right() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A sphere's radii, centre and size are checked at their JSON paths, and a good one runs with the mass of
+/// its lattice cells.
+#[test]
+fn sphere_geometries_are_checked_at_their_keys() {
+    let dir = temp_dir("sphere");
+    let box_ = r#""box": { "min": [0, 0, 0], "max": [0.01, 0.01, 0.01], "spacing": 0.001 }"#;
+    let sphere = |inside: &str| STEEL.replace(box_, &format!("\"sphere\": {{ {inside} }}"));
+    for (name, inside, key, says) in [
+        (
+            "inverted",
+            r#""centre": [0, 0, 0], "radius": 0.005, "inner_radius": 0.006, "spacing": 0.001"#,
+            "parts[0].geometry.sphere.inner_radius",
+            "expected 0 <= inner_radius < radius",
+        ),
+        (
+            "flat",
+            r#""centre": [0, 0], "radius": 0.005, "spacing": 0.001"#,
+            "parts[0].geometry.sphere.centre",
+            "expected 3 components, got 2",
+        ),
+        (
+            "huge",
+            r#""centre": [0, 0, 0], "radius": 1.0, "spacing": 1e-5"#,
+            "parts[0].geometry.sphere",
+            "particles",
+        ),
+    ] {
+        let (code, err) = run_case(&dir, name, &sphere(inside));
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(key) && err.contains(says), "{name}: {err}");
+    }
+    let path = dir.join("ball.json");
+    let ball = r#""centre": [0, 0, 0], "radius": 0.005, "inner_radius": 0.002, "spacing": 0.001"#;
+    std::fs::write(&path, sphere(ball)).expect("write");
+    let o = sph(&["info", s(&path)]);
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(o.status.success(), "{}", stderr(&o));
+    // the cells of 1 mm³ whose centres lie 2 to 5 mm from the centre: 4π/3 (5³ − 2³) mm³ = 490 mm³ exact
+    let count: usize = (-5..5)
+        .flat_map(|i| (-5..5).flat_map(move |j| (-5..5).map(move |k| [i, j, k])))
+        .filter(|c| {
+            let r2: f64 = c.iter().map(|&a| (a as f64 + 0.5).powi(2)).sum();
+            (4.0..25.0).contains(&r2)
+        })
+        .count();
+    assert!((400..560).contains(&count), "{count}");
+    assert!(
+        out.contains(&format!("{count} particles")),
+        "{count}: {out}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The artificial stress's pressure is one of two names.
+#[test]
+fn an_unknown_artificial_stress_pressure_is_refused() {
+    let dir = temp_dir("as-pressure");
+    let json = STEEL.replace(
+        "\"initial_velocity\"",
+        "\"section\": { \"artificial_stress_pressure\": \"own\" },\n      \"initial_velocity\"",
+    );
+    assert!(json.contains("\"own\""), "the case changed");
+    let (code, err) = run_case(&dir, "own", &json);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("parts[0].section.artificial_stress_pressure")
+            && err.contains("expected neighbourhood or particle"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn overlapping_parts_are_named_by_their_parts() {
     let dir = temp_dir("overlap");

@@ -31,6 +31,21 @@ pub struct Section {
     pub artificial_stress: f64,
     /// The exponent n of the artificial stress, (W(r)/W(Δp))ⁿ (4).
     pub artificial_stress_n: f64,
+    /// Which pressure the artificial stress's σ = −p I + S takes.
+    pub artificial_stress_pressure: ArtificialStressPressure,
+}
+
+/// The pressure in the stress σ = −p I + S whose tensile principal values Monaghan's artificial stress
+/// acts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ArtificialStressPressure {
+    /// The Shepard average over the particle's neighbourhood (sph's default): the remedy follows tension on
+    /// the kernel's scale and ignores the particle-scale scatter of the pressure in a dense solid under
+    /// impact.
+    #[default]
+    Neighbourhood,
+    /// The particle's own pressure, as Gray, Monaghan & Swift (2001) and PySPH have it.
+    Particle,
 }
 
 impl Default for Section {
@@ -43,6 +58,7 @@ impl Default for Section {
             law: Arc::new(DivergenceLaw),
             artificial_stress: 0.0,
             artificial_stress_n: defaults::ARTIFICIAL_STRESS_N,
+            artificial_stress_pressure: ArtificialStressPressure::Neighbourhood,
         }
     }
 }

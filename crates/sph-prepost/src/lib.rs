@@ -14,6 +14,7 @@ pub mod mesh;
 pub mod particle_set;
 pub mod regularity;
 pub mod revolve;
+pub mod sphere;
 
 pub use error::PrepostError;
 

@@ -11,7 +11,7 @@ use crate::exec::{for_chunks, slab_waves, SlabOut};
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
 use crate::memory::room_for;
-use crate::model::Part;
+use crate::model::{ArtificialStressPressure, Part};
 use crate::neighbours::{Exact, RowBuf, Rows};
 use crate::packed::{SymSliceMut, SymTensors};
 use crate::particles::Particles;
@@ -392,8 +392,11 @@ impl<const D: usize, K: Kernel> GradientPass<'_, D, K> {
         }
         let eps = part.section.artificial_stress;
         let art = if eps > 0.0 {
-            // with the neighbourhood's pressure: see [`Simulation::smoothed_pressure`]
-            let p_bar = Simulation::<D, K>::p_bar(rates, i);
+            // with the neighbourhood's pressure by default: see [`Simulation::smoothed_pressure`]
+            let p_bar = match part.section.artificial_stress_pressure {
+                ArtificialStressPressure::Neighbourhood => Simulation::<D, K>::p_bar(rates, i),
+                ArtificialStressPressure::Particle => p.p[i],
+            };
             let sigma = p.deviatoric_stress(i) - Tensor::<D>::identity() * p_bar;
             crate::solid::artificial_stress(&sigma, p.rho[i], eps)
         } else {

@@ -10,7 +10,7 @@ use crate::error::CoreError;
 use crate::formulation::Iform;
 use crate::material::{Material, NullMaterial};
 use crate::model::Model;
-use crate::model::{Control, Part, Section};
+use crate::model::{ArtificialStressPressure, Control, Part, Section};
 use crate::packed::SymTensors;
 use crate::particles::Particles;
 use crate::symmetry_plane::SymmetryPlane;
@@ -263,10 +263,11 @@ fn a_shared_artificial_stress_exponent_is_taken_only_when_every_part_has_it() {
 /// The artificial stress reads the kernel-averaged pressure: a block at rest, compressed by 1 % on
 /// average with a checkerboard of ±2 % in its density, has tensile particle pressures in every other
 /// particle but no tension on the scale of the kernel, so its inside carries no Rᵢ; a block in uniform
-/// tension carries the Rᵢ of its particles' own stress.
+/// tension carries the Rᵢ of its particles' own stress. Asked for the particle's own pressure (Gray et al.),
+/// the checkerboard's tensile particles carry theirs.
 #[test]
 fn artificial_stress_ignores_particle_scale_pressure_scatter() {
-    let block = |rho_of: &dyn Fn(usize, usize) -> f64| {
+    let block = |rho_of: &dyn Fn(usize, usize) -> f64, pressure: ArtificialStressPressure| {
         let mut p = Particles::<2>::new();
         let mut id = 1;
         for i in 0..14 {
@@ -288,6 +289,7 @@ fn artificial_stress_ignores_particle_scale_pressure_scatter() {
                 }),
                 section: Section {
                     artificial_stress: 0.3,
+                    artificial_stress_pressure: pressure,
                     ..Section::default()
                 },
             }],
@@ -308,7 +310,14 @@ fn artificial_stress_ignores_particle_scale_pressure_scatter() {
         let x = sim.particles().x[i];
         (3.0..11.0).contains(&x[0]) && (3.0..11.0).contains(&x[1])
     };
-    let scattered = block(&|i, j| 1.01 + if (i + j) % 2 == 0 { 0.02 } else { -0.02 });
+    let checkerboard = |i: usize, j: usize| {
+        1.01 + if (i + j).is_multiple_of(2) {
+            0.02
+        } else {
+            -0.02
+        }
+    };
+    let scattered = block(&checkerboard, ArtificialStressPressure::Neighbourhood);
     let p = scattered.particles();
     let n = scattered.n_particles();
     let (mut tensile, mut count) = (0, 0);
@@ -329,8 +338,21 @@ fn artificial_stress_ignores_particle_scale_pressure_scatter() {
         );
     }
     assert!(2 * tensile >= count && count > 0, "{tensile} of {count}");
+    let own_pressure = block(&checkerboard, ArtificialStressPressure::Particle);
+    let p = own_pressure.particles();
+    let mut carried = 0;
+    for i in (0..n).filter(|&i| inside(&own_pressure, i)) {
+        let own =
+            crate::solid::artificial_stress(&(Tensor::<2>::identity() * -p.p[i]), p.rho[i], 0.3);
+        assert!(
+            (own_pressure.grad.art.get(i) - own).norm() <= 1e-12 * own.norm(),
+            "particle {i}"
+        );
+        carried += usize::from(own != Tensor::<2>::zeros());
+    }
+    assert_eq!(carried, tensile);
     // uniform tension: the averaged pressure is the particles' own to round-off, and so is Rᵢ
-    let stretched = block(&|_, _| 0.99);
+    let stretched = block(&|_, _| 0.99, ArtificialStressPressure::Neighbourhood);
     let p = stretched.particles();
     for i in (0..stretched.n_particles()).filter(|&i| inside(&stretched, i)) {
         assert!(p.p[i] < 0.0);

@@ -7,8 +7,9 @@ use sph_core::eos::{Eos, Gruneisen, IdealGas, LinearPolynomial, Murnaghan};
 use sph_core::monaghan_viscosity::MonaghanViscosity;
 use sph_core::smoothing_length::{ConstantLaw, DensityLaw, DivergenceLaw, SmoothingLengthLaw};
 use sph_core::{
-    Control, DensityUpdate, ElasticMaterial, Iform, JohnsonCook, Material, Model, NullMaterial,
-    Part, Particles, PlasticKinematic, Section, SymmetryPlane, Vector,
+    ArtificialStressPressure, Control, DensityUpdate, ElasticMaterial, Iform, JohnsonCook,
+    Material, Model, NullMaterial, Part, Particles, PlasticKinematic, Section, SymmetryPlane,
+    Vector,
 };
 
 use super::load::LoadedCase;
@@ -69,6 +70,7 @@ pub fn part_particles(
         GeometrySpec::Particles(p) => return file_particles(&g, p, files),
         GeometrySpec::Mesh(m) => mesh_particles(&g, m, first_id, warnings),
         GeometrySpec::Revolve(r) => revolve_particles(&g, r, first_id),
+        GeometrySpec::Sphere(s) => sphere_particles(&g, s, first_id),
     }?;
     // a geometry coarser than its spacing makes nothing (a file's particles are taken as given)
     if set.is_empty() {
@@ -146,6 +148,23 @@ fn box_particles(
         message: e.to_string(),
     })?;
     Ok(lattice.generate(rho, part.id, first_id))
+}
+
+/// A (hollow) sphere, disc or segment cut from a lattice centred on it.
+fn sphere_particles(g: &PartGeometry, s: &SphereSpec, first_id: u64) -> Result<ParticleSet> {
+    let lattice = crate::sphere::SphereLattice::new(
+        g.dim,
+        pad3(&s.centre),
+        s.radius,
+        s.inner_radius,
+        s.spacing,
+    )
+    .map_err(|e| PrepostError::Invalid {
+        path: g.loaded.path.clone(),
+        json_path: format!("{}.sphere", g.at),
+        message: e.to_string(),
+    })?;
+    Ok(lattice.generate(g.rho, g.part.id, first_id))
 }
 
 /// The `*ELEMENT_SPH` particles of an LS-DYNA file (each file read once per case), of one of its parts if
@@ -610,6 +629,11 @@ fn section_of(s: &SectionSpec, material: &Material) -> Section {
             0.0
         }),
         artificial_stress_n: s.artificial_stress_n,
+        artificial_stress_pressure: if s.artificial_stress_pressure == "particle" {
+            ArtificialStressPressure::Particle
+        } else {
+            ArtificialStressPressure::Neighbourhood
+        },
     }
 }
 

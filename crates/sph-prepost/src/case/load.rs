@@ -373,6 +373,15 @@ fn validate_section(ck: &Checker, s: &SectionSpec, at: &dyn Fn(&str) -> String) 
         ck.non_negative(&at("section.artificial_stress"), eps)?;
     }
     ck.positive(&at("section.artificial_stress_n"), s.artificial_stress_n)?;
+    if !["neighbourhood", "particle"].contains(&s.artificial_stress_pressure.as_str()) {
+        return Err(ck.invalid(
+            at("section.artificial_stress_pressure"),
+            format!(
+                "unknown pressure `{}`; expected neighbourhood or particle",
+                s.artificial_stress_pressure
+            ),
+        ));
+    }
     Ok(())
 }
 
@@ -633,6 +642,24 @@ fn validate_geometry(
             }
         }
         GeometrySpec::Particles(p) => ck.file(dir, &format!("{at}.particles.file"), &p.file)?,
+        GeometrySpec::Sphere(s) => {
+            let at = format!("{at}.sphere");
+            if s.centre.len() != idim {
+                return Err(ck.invalid(
+                    format!("{at}.centre"),
+                    format!("expected {idim} components, got {}", s.centre.len()),
+                ));
+            }
+            ck.finite(&format!("{at}.centre"), &s.centre)?;
+            ck.positive(&format!("{at}.radius"), s.radius)?;
+            ck.positive(&format!("{at}.spacing"), s.spacing)?;
+            if !(s.inner_radius >= 0.0 && s.inner_radius < s.radius) {
+                return Err(ck.invalid(
+                    format!("{at}.inner_radius"),
+                    format!("expected 0 <= inner_radius < radius = {}", s.radius),
+                ));
+            }
+        }
     }
     Ok(())
 }

@@ -258,6 +258,9 @@ pub enum GeometrySpec {
     Mesh(MeshSpec),
     /// A 2-D profile revolved about an axis.
     Revolve(RevolveSpec),
+    /// A sphere, disc or segment (hollow if asked) cut from a lattice.
+    #[serde(alias = "disc")]
+    Sphere(SphereSpec),
     /// Particles read from a file (.k with `*NODE` + `*ELEMENT_SPH`, or an sph `.vtu`).
     Particles(ParticleFileSpec),
 }
@@ -289,6 +292,22 @@ pub struct FillSpec {
     pub axis: String,
     /// Percentage of the box's cells along that axis, counted from `min` (0 < percent ≤ 100).
     pub percent: f64,
+}
+
+/// A sphere (a disc in 2-D, a segment in 1-D) of cells of a lattice centred on it, hollow when
+/// `inner_radius` > 0.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSpec {
+    /// Centre (`idim` components).
+    pub centre: Vec<f64>,
+    /// Outer radius.
+    pub radius: f64,
+    /// Inner radius (0: solid).
+    #[serde(default)]
+    pub inner_radius: f64,
+    /// Lattice spacing d.
+    pub spacing: f64,
 }
 
 /// A hexahedral mesh file.
@@ -392,6 +411,14 @@ pub struct SectionSpec {
     /// Its exponent n (default 4).
     #[serde(default = "d_four")]
     pub artificial_stress_n: f64,
+    /// The pressure its stress takes: `neighbourhood` (default, the Shepard average) or `particle` (Gray,
+    /// Monaghan & Swift's own).
+    #[serde(default = "d_neighbourhood")]
+    pub artificial_stress_pressure: String,
+}
+
+fn d_neighbourhood() -> String {
+    "neighbourhood".into()
 }
 
 fn d_four() -> f64 {
@@ -412,6 +439,7 @@ impl Default for SectionSpec {
             h_law: d_law(),
             artificial_stress: None,
             artificial_stress_n: d_four(),
+            artificial_stress_pressure: d_neighbourhood(),
         }
     }
 }

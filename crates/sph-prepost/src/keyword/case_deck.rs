@@ -297,9 +297,13 @@ fn part_keywords(
     } else {
         0.0
     };
-    if sec.artificial_stress.unwrap_or(default_as) != default_as || sec.artificial_stress_n != 4.0 {
+    if sec.artificial_stress.unwrap_or(default_as) != default_as
+        || sec.artificial_stress_n != 4.0
+        || sec.artificial_stress_pressure != "neighbourhood"
+    {
         warnings.push(format!(
-            "{at}.section.artificial_stress: sph's own option, not in a deck (sph uses ε = {default_as}, n = 4 for decks)"
+            "{at}.section.artificial_stress: sph's own option, not in a deck (sph uses ε = {default_as}, n = 4 \
+             and the neighbourhood's pressure for decks)"
         ));
     }
     material_cards(s, pid, &part.material);
