@@ -188,6 +188,65 @@ fn an_unknown_artificial_stress_pressure_is_refused() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Periodic boundaries are checked at their keys: an axis the case lacks, an axis twice, a span the
+/// bodies cross; and a case with one is not written as a deck (LS-DYNA's SPH has no such keyword). A
+/// no-slip rigid wall is refused.
+#[test]
+fn periodic_boundaries_are_checked_at_their_keys() {
+    let dir = temp_dir("periodic");
+    let with = |boundaries: &str| {
+        STEEL.replace(
+            "\n  ]\n}",
+            &format!("\n  ],\n  \"boundaries\": [{boundaries}]\n}}"),
+        )
+    };
+    let x = r#"{ "periodic": { "axis": "x", "min": 0.0, "max": 0.01 } }"#;
+    for (name, boundaries, key, says) in [
+        (
+            "axis",
+            r#"{ "periodic": { "axis": "w", "min": 0.0, "max": 0.01 } }"#.to_string(),
+            "boundaries[0].periodic.axis",
+            "expected one of the case's 3 axes (xyz), got `w`",
+        ),
+        (
+            "twice",
+            format!("{x}, {x}"),
+            "boundaries[1].periodic.axis",
+            "axis x is already periodic",
+        ),
+        (
+            "short",
+            r#"{ "periodic": { "axis": "y", "min": 0.0, "max": 0.005 } }"#.to_string(),
+            "boundaries[0].periodic",
+            "outside the periodic span [0, 0.005)",
+        ),
+        (
+            "sticky",
+            r#"{ "rigid_wall": { "tail": [0, 0, 0], "head": [0, 0, 1], "no_slip": true } }"#
+                .to_string(),
+            "boundaries[0].rigid_wall.no_slip",
+            "not supported yet",
+        ),
+    ] {
+        let json = with(&boundaries);
+        assert!(json.contains(boundaries.as_str()), "the case changed");
+        let (code, err) = run_case(&dir, name, &json);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(key) && err.contains(says), "{name}: {err}");
+    }
+    let case = dir.join("box.json");
+    std::fs::write(&case, with(x)).expect("write");
+    let deck = dir.join("box.k");
+    let o = sph(&["convert", s(&case), "-o", s(&deck)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("boundaries[0].periodic") && !deck.exists(),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn overlapping_parts_are_named_by_their_parts() {
     let dir = temp_dir("overlap");

@@ -35,7 +35,7 @@ pub use error::CoreError;
 pub use formulation::{DensityUpdate, Iform};
 pub use kernel::{CubicSpline, Kernel};
 pub use material::{ElasticMaterial, JohnsonCook, Material, NullMaterial, PlasticKinematic};
-pub use model::{ActiveBox, ArtificialStressPressure, Control, Model, Part, Section};
+pub use model::{ActiveBox, ArtificialStressPressure, Control, Model, Part, Section, ViscousTerm};
 pub use particles::Particles;
 pub use simulation::Simulation;
 pub use state::State;

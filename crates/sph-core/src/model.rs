@@ -127,6 +127,20 @@ pub struct Control {
     pub density: DensityUpdate,
     /// Artificial viscosity.
     pub viscosity: MonaghanViscosity,
+    /// How a fluid's physical viscosity (`*MAT_NULL` MU) enters the momentum equation.
+    pub viscous_term: ViscousTerm,
+}
+
+/// The physical viscosity's term in the momentum equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ViscousTerm {
+    /// As a stress, S = 2μ dev D from the velocity gradient, divided like any stress (LS-DYNA's way for a
+    /// material with viscosity): two kernel sums, blind to a velocity alternating particle by particle.
+    #[default]
+    Stress,
+    /// Morris, Fox & Zhu's (1997) pair term, Σⱼ mⱼ (μᵢ + μⱼ) xᵢⱼ·∇Wᵢⱼ vᵢⱼ / (ρᵢρⱼ (rᵢⱼ² + 0.01 h̄²)): one
+    /// kernel sum, which damps every mode.
+    Morris,
 }
 
 impl Default for Control {
@@ -146,6 +160,7 @@ impl Default for Control {
             dt_min_factor: 0.0,
             density: DensityUpdate::Continuity,
             viscosity: MonaghanViscosity::lsdyna_default(),
+            viscous_term: ViscousTerm::Stress,
         }
     }
 }

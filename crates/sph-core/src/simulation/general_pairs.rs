@@ -7,7 +7,8 @@ use rayon::prelude::*;
 
 use super::pair_arrays::{FluidArrays, RowDistances};
 use super::pair_terms::{
-    artificial_stress_weight, continuity_term, energy_term, gradient_factors, stress_terms,
+    artificial_stress_weight, continuity_term, energy_term, gradient_factors, morris_factor,
+    stress_terms,
 };
 use super::rates::{Rate, StressRate};
 use super::Simulation;
@@ -73,6 +74,8 @@ pub(super) struct GeneralPairs<'a, const D: usize, K: Kernel> {
     pub(super) form: Iform,
     pub(super) renorm: bool,
     pub(super) visc: crate::monaghan_viscosity::MonaghanViscosity,
+    /// Morris's pair term for the physical viscosity (see [`crate::model::ViscousTerm`]).
+    pub(super) morris: bool,
     pub(super) n: usize,
     pub(super) artificial: bool,
     pub(super) walls: bool,
@@ -106,6 +109,8 @@ pub(super) struct GeneralSide<const D: usize> {
     pub(super) spacing: f64,
     /// The rigid walls i stands off by more than half its spacing (see [`super::ghosts::Ghosts::left`]).
     pub(super) off_walls: u64,
+    /// Its dynamic viscosity, for Morris's term (zero without it).
+    pub(super) mu: f64,
 }
 
 /// One pair's terms, as particle i sees them; j's are the same with the two swapped:
@@ -184,6 +189,11 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
                 0.0
             },
             off_walls: self.ghosts.off_walls.get(i).copied().unwrap_or(0),
+            mu: if self.morris {
+                self.parts[self.part[i]].material.viscosity()
+            } else {
+                0.0
+            },
         }
     }
 
@@ -284,6 +294,18 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
             t.wi += w;
             t.wj += w;
             t.mu = mu.abs();
+        }
+        if self.morris {
+            let mu_sum = me.mu + self.parts[self.part[j]].material.viscosity();
+            if mu_sum > 0.0 {
+                // with the renormalised gradients where the form has them: their second moment is exact
+                let x_dot_grad = xij.dot(&((ti + tj) * 0.5));
+                let k = morris_factor(mu_sum, x_dot_grad, (me.rho, p.rho[j]), r2, h_bar);
+                t.force += vij * k;
+                let w = -0.5 * k * vij.dot(&vij);
+                t.wi += w;
+                t.wj += w;
+            }
         }
         t
     }
@@ -632,6 +654,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             form: self.model.control.iform.base(),
             renorm: self.model.control.iform.is_renormalised(),
             visc: self.model.control.viscosity,
+            morris: self.needs.viscous
+                && self.model.control.viscous_term == crate::model::ViscousTerm::Morris,
             n: self.n_real,
             artificial: self.needs.artificial,
             walls: self.needs.walls,

@@ -1,5 +1,5 @@
-//! Ghost particles of symmetry planes and rigid walls: made when the lists are built, moved with their
-//! parents between builds.
+//! Ghost particles of symmetry planes, rigid walls and periodic faces: made when the lists are built, moved
+//! with their parents between builds.
 
 use super::Simulation;
 use crate::kernel::Kernel;
@@ -7,7 +7,8 @@ use crate::memory::keep_room;
 use crate::types::{Tensor, Vector};
 
 /// The ghosts appended to the particles, one entry each: the real particle whose state it carries, the
-/// reflection that made it from that one, the rigid wall's normal (into the body) if it images one, the
+/// reflection that made it from that one, the sign its deviatoric stress takes (−1 after an odd number of
+/// no-slip planes) and the map its velocity takes, the rigid wall's normal (into the body) if it images one, the
 /// particle it was mirrored from (real or ghost), the plane, and whether it is in the plane's range now (a
 /// ghost made for the skin but out of range interacts with nothing). With rigid walls, `lifted` holds for
 /// each ghost the walls (bit k: plane k) its particle stands off by more than half its spacing, and
@@ -16,6 +17,8 @@ use crate::types::{Tensor, Vector};
 pub(super) struct Ghosts<const D: usize> {
     pub(super) of: Vec<usize>,
     pub(super) reflection: Vec<Tensor<D>>,
+    pub(super) sign: Vec<f64>,
+    pub(super) velocity_map: Vec<Tensor<D>>,
     pub(super) wall: Vec<Option<Vector<D>>>,
     pub(super) parent: Vec<usize>,
     pub(super) plane: Vec<usize>,
@@ -53,13 +56,13 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             let k = self.ghosts.parent[g];
             let plane = &self.model.planes[self.ghosts.plane[g]];
             let d = plane.distance(&p.x[k]);
-            let x = plane.reflect_point(&p.x[k]);
-            let v = plane.reflect_vector(&p.v[k]);
+            let x = plane.image_point(&p.x[k]);
+            let v = plane.image_vector(&p.v[k]);
             // (no reflection of a stress the particles do not carry: set_image keeps none)
             let s = if p.s.is_empty() {
                 Tensor::<D>::zeros()
             } else {
-                plane.reflect_tensor(&p.s.get(k))
+                plane.image_tensor(&p.s.get(k))
             };
             p.set_image(n + g, k, x, v, s);
             self.ghosts.live[g] = p.active[k]
@@ -76,6 +79,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let before = [
             self.ghosts.of.capacity(),
             self.ghosts.reflection.capacity(),
+            self.ghosts.sign.capacity(),
+            self.ghosts.velocity_map.capacity(),
             self.ghosts.wall.capacity(),
             self.ghosts.parent.capacity(),
             self.ghosts.plane.capacity(),
@@ -83,6 +88,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         ];
         self.ghosts.of.clear();
         self.ghosts.reflection.clear();
+        self.ghosts.sign.clear();
+        self.ghosts.velocity_map.clear();
         self.ghosts.wall.clear();
         self.ghosts.parent.clear();
         self.ghosts.plane.clear();
@@ -92,7 +99,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         for (plane_index, plane) in self.model.planes.iter().enumerate() {
             let m = p.len();
             for k in 0..m {
-                if !p.active[k] {
+                // (a periodic face leaves its partner's ghosts alone: it would move them back onto their
+                // particles)
+                if !p.active[k]
+                    || (k >= n && plane.is_partner_of(&self.model.planes[self.ghosts.plane[k - n]]))
+                {
                     continue;
                 }
                 let d = plane.distance(&p.x[k]);
@@ -110,17 +121,24 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     } else {
                         self.ghosts.reflection[k - n]
                     };
-                    let r = Tensor::<D>::identity() - plane.normal * plane.normal.transpose() * 2.0;
-                    self.ghosts.reflection.push(r * parent);
-                    let x = plane.reflect_point(&p.x[k]);
-                    let v = plane.reflect_vector(&p.v[k]);
-                    let s = plane.reflect_tensor(&p.deviatoric_stress(k));
+                    self.ghosts.reflection.push(plane.image_matrix() * parent);
+                    let sign = if k < n { 1.0 } else { self.ghosts.sign[k - n] };
+                    self.ghosts.sign.push(plane.image_sign() * sign);
+                    let map = if k < n {
+                        Tensor::<D>::identity()
+                    } else {
+                        self.ghosts.velocity_map[k - n]
+                    };
+                    self.ghosts.velocity_map.push(plane.velocity_matrix() * map);
+                    let x = plane.image_point(&p.x[k]);
+                    let v = plane.image_vector(&p.v[k]);
+                    let s = plane.image_tensor(&p.deviatoric_stress(k));
                     p.push_image(k, x, v, s);
                     self.ghosts.of.push(src);
                     let wall = if plane.wall {
                         Some(plane.normal)
                     } else if k >= n {
-                        self.ghosts.wall[k - n].map(|w| plane.reflect_vector(&w))
+                        self.ghosts.wall[k - n].map(|w| plane.image_matrix() * w)
                     } else {
                         None
                     };
@@ -132,10 +150,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         // plane, as a bar upsets on a wall, or a body spreading along it)
         keep_room(&mut self.ghosts.of, before[0]);
         keep_room(&mut self.ghosts.reflection, before[1]);
-        keep_room(&mut self.ghosts.wall, before[2]);
-        keep_room(&mut self.ghosts.parent, before[3]);
-        keep_room(&mut self.ghosts.plane, before[4]);
-        keep_room(&mut self.ghosts.live, before[5]);
+        keep_room(&mut self.ghosts.sign, before[2]);
+        keep_room(&mut self.ghosts.velocity_map, before[3]);
+        keep_room(&mut self.ghosts.wall, before[4]);
+        keep_room(&mut self.ghosts.parent, before[5]);
+        keep_room(&mut self.ghosts.plane, before[6]);
+        keep_room(&mut self.ghosts.live, before[7]);
         self.find_gaps();
     }
 

@@ -11,7 +11,7 @@ use crate::exec::{for_chunks, slab_waves, SlabOut};
 use crate::formulation::Iform;
 use crate::kernel::Kernel;
 use crate::memory::room_for;
-use crate::model::{ArtificialStressPressure, Part};
+use crate::model::{ArtificialStressPressure, Part, ViscousTerm};
 use crate::neighbours::{Exact, RowBuf, Rows};
 use crate::packed::{SymSliceMut, SymTensors};
 use crate::particles::Particles;
@@ -180,7 +180,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// The viscous stress of `*MAT_NULL` MU, left in the stress rates by the pass, moved to the particles'
     /// deviatoric stress.
     fn move_viscous_stress(&mut self) {
-        if !self.needs.viscous {
+        // (Morris's term is a pair term of the rates: no stress)
+        if !self.needs.viscous || self.model.control.viscous_term == ViscousTerm::Morris {
             return;
         }
         let (p, parts) = (&mut self.model.particles, &self.model.parts);
@@ -193,7 +194,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     }
 
     /// Every ghost's C, R and viscous stress: its source's, reflected (R C Rᵀ with R the reflection that
-    /// made it).
+    /// made it; the viscous stress with its sign, opposite after a no-slip plane).
     fn reflect_gradients_to_ghosts(&mut self) {
         let n = self.n_real;
         let (p, parts) = (&mut self.model.particles, &self.model.parts);
@@ -209,7 +210,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     .set(k, &(r * self.grad.art.get(src) * r.transpose()));
             }
             if parts[p.part[src]].material.viscosity() > 0.0 {
-                p.s.set(k, &(r * p.s.get(src) * r.transpose()));
+                let sign = self.ghosts.sign[g];
+                p.s.set(k, &(r * p.s.get(src) * r.transpose() * sign));
             }
         }
     }

@@ -534,6 +534,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 "ghosts and order",
                 used(&self.ghosts.of)
                     + used(&self.ghosts.reflection)
+                    + used(&self.ghosts.sign)
+                    + used(&self.ghosts.velocity_map)
                     + used(&self.ghosts.wall)
                     + used(&self.ghosts.parent)
                     + used(&self.ghosts.plane)

@@ -41,6 +41,25 @@ pub(super) fn energy_term<const D: usize>(vij: &Vector<D>, phi_i: &Vector<D>) ->
     -vij.dot(phi_i)
 }
 
+/// η²/h̄² of Morris's term, which keeps it finite as r → 0. Morris et al. take η = 0.1 h, which softens
+/// the nearest pairs (r ≈ h/1.2) by 1.4 %: in Poiseuille flow at 20–80 particles across that was the whole
+/// of the error left (0.7 % of the peak, not falling); with η = 0.01 h the error falls at second order.
+pub(super) const MORRIS_ETA2: f64 = 1e-4;
+
+/// Morris, Fox & Zhu's (1997) viscous factor of pair i, j: aᵢ += mⱼ k vᵢⱼ with
+/// k = (μᵢ + μⱼ) xᵢⱼ·∇Wᵢⱼ / (ρᵢρⱼ (r² + η²)) ≤ 0, the pair's heating −½ k |vᵢⱼ|² per unit mass of the
+/// other (so kinetic + internal energy is kept pair by pair).
+#[inline(always)]
+pub(super) fn morris_factor(
+    mu_sum: f64,
+    x_dot_grad: f64,
+    (rho_i, rho_j): (f64, f64),
+    r2: f64,
+    h_bar: f64,
+) -> f64 {
+    mu_sum * x_dot_grad / (rho_i * rho_j * (r2 + MORRIS_ETA2 * h_bar * h_bar))
+}
+
 /// Particle i's continuity term of pair i, j from vg = vᵢⱼ · tᵢ: mⱼ vg (IFORM 0, 2), ρᵢ (mⱼ/ρⱼ) vg (IFORM 5,
 /// LS-DYNA's default continuity form).
 #[inline(always)]

@@ -266,8 +266,9 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.reflect_at_walls();
     }
 
-    /// Rigid walls: particles that crossed a plane are reflected back, each plane in turn. The corrector
-    /// cannot take a reflected half-step velocity from the start's, so it is kept.
+    /// Rigid walls: particles that crossed a plane are reflected back, each plane in turn, and those that
+    /// crossed a periodic face come in through its partner. The corrector cannot take a reflected half-step
+    /// velocity from the start's, so it is kept.
     fn reflect_at_walls(&mut self) {
         let (dt, n) = (self.dt, self.n_real);
         self.half.reflected.clear();
@@ -282,7 +283,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         for i in 0..n {
             let mut v_half = None;
             for (k, plane) in planes.iter().enumerate() {
-                if plane.distance(&x[i]) < 0.0 {
+                if let (Some(shift), true) = (plane.shift, plane.distance(&x[i]) < 0.0) {
+                    // out through a periodic face, in through its partner (the lists see the jump and are
+                    // rebuilt)
+                    x[i] += shift;
+                } else if plane.distance(&x[i]) < 0.0 {
                     x[i] = plane.reflect_point(&x[i]);
                     v[i] = plane.reflect_vector(&v[i]);
                     // (the predictor's, as it computed it from the same start)

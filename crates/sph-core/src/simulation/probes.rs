@@ -115,11 +115,16 @@ impl<const D: usize, K: Kernel> Probes<'_, D, K> {
         };
         self.each_near(x, |j, k, vw| {
             // a ghost carries its real particle's current values, reflected
-            let r = (j >= n).then(|| sim.ghosts.reflection[j - n]);
             let (v, dev) = (p.v[k], p.deviatoric_stress(k));
-            let (v, dev) = match r {
-                Some(r) => (r * v, r * dev * r.transpose()),
-                None => (v, dev),
+            let (v, dev) = if j >= n {
+                let g = j - n;
+                let (r, sign) = (sim.ghosts.reflection[g], sim.ghosts.sign[g]);
+                (
+                    sim.ghosts.velocity_map[g] * v,
+                    r * dev * r.transpose() * sign,
+                )
+            } else {
+                (v, dev)
             };
             weight += vw;
             s.density += vw * p.rho[k];

@@ -9,7 +9,7 @@ use sph_core::smoothing_length::{ConstantLaw, DensityLaw, DivergenceLaw, Smoothi
 use sph_core::{
     ArtificialStressPressure, Control, DensityUpdate, ElasticMaterial, Iform, JohnsonCook,
     Material, Model, NullMaterial, Part, Particles, PlasticKinematic, Section, SymmetryPlane,
-    Vector,
+    Vector, ViscousTerm,
 };
 
 use super::load::LoadedCase;
@@ -460,6 +460,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
     check_unique_ids(&particles, path)?;
     if with_particles {
         check_followed_ids(&case.output.history_particles, &particles, path)?;
+        check_inside_periodic(case, &particles, path)?;
     }
     let c = &case.control;
     let model = Model {
@@ -481,6 +482,39 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         },
     })?;
     Ok(BuiltModel { model, warnings })
+}
+
+/// Every particle lies within the span [min, max) of each periodic boundary: one outside would be imaged
+/// onto the far side's particles.
+fn check_inside_periodic<const D: usize>(
+    case: &Case,
+    particles: &Particles<D>,
+    path: &std::path::Path,
+) -> Result<()> {
+    for (k, b) in case.boundaries.iter().enumerate() {
+        let BoundarySpec::Periodic(s) = b else {
+            continue;
+        };
+        let a = axis_index(&s.axis);
+        if let Some(i) =
+            (0..particles.len()).find(|&i| !(s.min..s.max).contains(&particles.x[i][a]))
+        {
+            return Err(PrepostError::Invalid {
+                path: path.to_path_buf(),
+                json_path: format!("boundaries[{k}].periodic"),
+                message: format!(
+                    "particle {} lies at {} = {}, outside the periodic span [{}, {}); the bodies must fill \
+                     the span from min, not cross it",
+                    particles.id[i],
+                    s.axis,
+                    crate::human::number(particles.x[i][a]),
+                    crate::human::number(s.min),
+                    crate::human::number(s.max)
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Every id `output.history_particles` names is a particle's.
@@ -538,6 +572,10 @@ fn control_of(c: &ControlSpec, path: &std::path::Path) -> Result<Control> {
         viscosity: MonaghanViscosity {
             alpha: visc.alpha.unwrap_or(visc.q2),
             beta: visc.beta.unwrap_or(visc.q1),
+        },
+        viscous_term: match c.viscous_term {
+            ViscousTermSpec::Stress => ViscousTerm::Stress,
+            ViscousTermSpec::Morris => ViscousTerm::Morris,
         },
     })
 }
@@ -790,7 +828,8 @@ fn check_unique_ids<const D: usize>(
     Ok(())
 }
 
-/// The symmetry planes and rigid walls of the case.
+/// The symmetry planes, rigid walls and periodic faces of the case, in its order (a periodic boundary as
+/// its two faces).
 fn planes_of<const D: usize>(case: &Case, path: &std::path::Path) -> Result<Vec<SymmetryPlane<D>>> {
     let mut planes = Vec::new();
     for (k, b) in case.boundaries.iter().enumerate() {
@@ -798,7 +837,11 @@ fn planes_of<const D: usize>(case: &Case, path: &std::path::Path) -> Result<Vec<
             BoundarySpec::SymmetryPlane(s) | BoundarySpec::RigidWall(s) => {
                 let wall = matches!(b, BoundarySpec::RigidWall(_));
                 let plane = SymmetryPlane::<D>::from_tail_head(vec_d(&s.tail), vec_d(&s.head))
-                    .map(|p| SymmetryPlane { wall, ..p })
+                    .map(|p| SymmetryPlane {
+                        wall,
+                        no_slip: s.no_slip,
+                        ..p
+                    })
                     .map_err(|e| PrepostError::Invalid {
                         path: path.to_path_buf(),
                         json_path: format!(
@@ -808,6 +851,15 @@ fn planes_of<const D: usize>(case: &Case, path: &std::path::Path) -> Result<Vec<
                         message: e.to_string(),
                     })?;
                 planes.push(plane);
+            }
+            BoundarySpec::Periodic(s) => {
+                let pair = SymmetryPlane::<D>::periodic_pair(axis_index(&s.axis), s.min, s.max)
+                    .map_err(|e| PrepostError::Invalid {
+                        path: path.to_path_buf(),
+                        json_path: format!("boundaries[{k}].periodic"),
+                        message: e.to_string(),
+                    })?;
+                planes.extend(pair);
             }
         }
     }

@@ -435,6 +435,43 @@ fn validate_boundaries(ck: &Checker, case: &Case, idim: usize) -> Result<()> {
                 if s.tail == s.head {
                     return Err(ck.invalid(format!("{at}.head"), "head must differ from tail"));
                 }
+                if s.no_slip && kind == "rigid_wall" {
+                    return Err(ck.invalid(
+                        format!("{at}.no_slip"),
+                        "a no-slip rigid wall is not supported yet; no_slip is for symmetry planes",
+                    ));
+                }
+            }
+            BoundarySpec::Periodic(s) => {
+                let at = format!("boundaries[{k}].periodic");
+                let axis = ["x", "y", "z"].iter().position(|a| *a == s.axis);
+                if axis.is_none_or(|a| a >= idim) {
+                    return Err(ck.invalid(
+                        format!("{at}.axis"),
+                        format!(
+                            "expected one of the case's {idim} axes ({}), got `{}`",
+                            &"xyz"[..idim],
+                            s.axis
+                        ),
+                    ));
+                }
+                ck.finite(&format!("{at}.min"), &[s.min])?;
+                ck.finite(&format!("{at}.max"), &[s.max])?;
+                if s.max <= s.min {
+                    return Err(ck.invalid(
+                        format!("{at}.max"),
+                        format!("must be greater than min = {}", s.min),
+                    ));
+                }
+                let twice = case.boundaries[..k]
+                    .iter()
+                    .any(|b| matches!(b, BoundarySpec::Periodic(o) if o.axis == s.axis));
+                if twice {
+                    return Err(ck.invalid(
+                        format!("{at}.axis"),
+                        format!("axis {} is already periodic", s.axis),
+                    ));
+                }
             }
         }
     }

@@ -142,6 +142,20 @@ pub struct ControlSpec {
     /// Artificial viscosity.
     #[serde(default)]
     pub viscosity: ViscositySpec,
+    /// How `*MAT_NULL` MU enters the momentum equation: `stress` (default) or `morris`.
+    #[serde(default)]
+    pub viscous_term: ViscousTermSpec,
+}
+
+/// The physical viscosity's term.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscousTermSpec {
+    /// S = 2μ dev D, as any stress (LS-DYNA's way).
+    #[default]
+    Stress,
+    /// Morris, Fox & Zhu (1997).
+    Morris,
 }
 
 /// Density update.
@@ -680,6 +694,21 @@ pub enum BoundarySpec {
     SymmetryPlane(SymmetryPlaneSpec),
     /// `*RIGIDWALL_PLANAR` (frictionless): like a symmetry plane, but it pushes only.
     RigidWall(SymmetryPlaneSpec),
+    /// A periodic pair of faces across one axis (sph's own; LS-DYNA's SPH has no keyword for it).
+    Periodic(PeriodicSpec),
+}
+
+/// Periodic boundaries along one axis: what leaves through one face comes in through the other, and the
+/// particles near either face see those near the other as neighbours.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicSpec {
+    /// `x`, `y` or `z`.
+    pub axis: String,
+    /// The lower face's coordinate.
+    pub min: f64,
+    /// The upper face's coordinate (the period is max − min).
+    pub max: f64,
 }
 
 /// A symmetry plane by LS-DYNA's tail and head vectors (normal from tail to head, into the body).
@@ -690,6 +719,10 @@ pub struct SymmetryPlaneSpec {
     pub tail: Vec<f64>,
     /// VHX, VHY, VHZ.
     pub head: Vec<f64>,
+    /// A no-slip plane (sph's own, symmetry planes only): the whole velocity vanishes on it, not only its
+    /// normal part.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub no_slip: bool,
 }
 
 fn d_formats() -> Vec<String> {

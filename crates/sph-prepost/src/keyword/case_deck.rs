@@ -230,6 +230,20 @@ pub fn write_case_deck<const D: usize>(
     for (k, part) in case.parts.iter().enumerate() {
         part_keywords(&mut s, case_path, k, part, &mut warnings)?;
     }
+    for (k, b) in case.boundaries.iter().enumerate() {
+        let (at, what) = match b {
+            BoundarySpec::Periodic(_) => ("periodic", "a periodic boundary"),
+            BoundarySpec::SymmetryPlane(p) if p.no_slip => {
+                ("symmetry_plane.no_slip", "a no-slip symmetry plane")
+            }
+            _ => continue,
+        };
+        return Err(not_expressible(
+            case_path,
+            &format!("boundaries[{k}].{at}"),
+            what,
+        ));
+    }
     boundary_cards(&mut s, case);
     body_load_cards(&mut s, c);
     let part_ids: Vec<u32> = case.parts.iter().map(|p| p.id).collect();
@@ -473,6 +487,8 @@ fn boundary_cards(s: &mut String, case: &Case) {
                     &[r(t[0]), r(t[1]), r(t[2]), r(h[0]), r(h[1]), r(h[2]), r(0.0)],
                 );
             }
+            // refused before the deck is begun
+            BoundarySpec::Periodic(_) => {}
         }
     }
 }

@@ -20,6 +20,7 @@ pub(super) fn symmetry_plane(b: &mut Builder, at: &Kw) -> Result<()> {
             .push(BoundarySpec::SymmetryPlane(SymmetryPlaneSpec {
                 tail: v[..3].to_vec(),
                 head: v[3..].to_vec(),
+                no_slip: false,
             }));
     }
     Ok(())
@@ -90,6 +91,7 @@ pub(super) fn rigid_wall(b: &mut Builder, at: &Kw) -> Result<()> {
         plane: SymmetryPlaneSpec {
             tail: v[..3].to_vec(),
             head: v[3..].to_vec(),
+            no_slip: false,
         },
         nsid: (nsid != 0).then_some(nsid),
         nsidex: (nsidex != 0).then_some(nsidex),

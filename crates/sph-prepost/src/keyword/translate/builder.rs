@@ -187,6 +187,7 @@ impl<'a> Builder<'a> {
                 gravity_curve: Vec::new(),
                 density_update: DensityUpdateSpec::Continuity,
                 viscosity: ViscositySpec::default(),
+                viscous_term: Default::default(),
             },
             output: OutputSpec::default(),
             sections: HashMap::new(),
