@@ -227,6 +227,13 @@ fn periodic_boundaries_are_checked_at_their_keys() {
             "boundaries[0].rigid_wall.no_slip",
             "not supported yet",
         ),
+        (
+            "lifting",
+            r#"{ "symmetry_plane": { "tail": [0, 0, 0], "head": [0, 0, 1], "no_slip": true, "velocity": [0, 0, 1] } }"#
+                .to_string(),
+            "boundaries[0].symmetry_plane.velocity",
+            "must be normal to tail → head",
+        ),
     ] {
         let json = with(&boundaries);
         assert!(json.contains(boundaries.as_str()), "the case changed");

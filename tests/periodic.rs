@@ -43,6 +43,7 @@ fn example(per_side: usize, drift: f64, walls: bool) -> LoadedCase {
                 tail: tail.to_vec(),
                 head: head.to_vec(),
                 no_slip: false,
+                velocity: None,
             })
         };
         loaded.case.boundaries.truncate(1);

@@ -37,6 +37,8 @@ pub struct SymmetryPlane<const D: usize> {
     /// A no-slip plane at rest: its ghosts carry the opposite of their particle's whole velocity (and so of
     /// its deviatoric stress), so the velocity vanishes on the plane rather than only its normal part.
     pub no_slip: bool,
+    /// The velocity a no-slip plane slides at, along itself (zero: at rest; a Couette flow's moving plate).
+    pub velocity: Vector<D>,
     /// A face of a periodic pair rather than a mirror: the translation to the partner face's side. Its
     /// ghosts are the particles in front of it moved by `shift` (velocity and stress unchanged), and a
     /// particle that crosses it moves by `shift` too.
@@ -59,6 +61,7 @@ impl<const D: usize> SymmetryPlane<D> {
             normal: n / len,
             wall: false,
             no_slip: false,
+            velocity: Vector::<D>::zeros(),
             shift: None,
         })
     }
@@ -82,6 +85,7 @@ impl<const D: usize> SymmetryPlane<D> {
             normal: e * sign,
             wall: false,
             no_slip: false,
+            velocity: Vector::<D>::zeros(),
             shift: Some(e * (sign * length)),
         };
         Ok([face(min, 1.0), face(max, -1.0)])
@@ -101,18 +105,29 @@ impl<const D: usize> SymmetryPlane<D> {
         }
     }
 
-    /// The ghost of a velocity: mirrored, its opposite at a no-slip plane (normal and tangential parts
-    /// reversed), or unchanged across a periodic face.
+    /// The ghost of a velocity: mirrored; at a no-slip plane its opposite about the plane's own velocity,
+    /// 2 v_w − v (normal and tangential parts reversed, so the mean on the plane is v_w); or unchanged
+    /// across a periodic face.
     #[inline(always)]
     pub fn image_vector(&self, v: &Vector<D>) -> Vector<D> {
         match (self.shift, self.no_slip) {
             (Some(_), _) => *v,
-            (None, true) => -v,
+            (None, true) => self.velocity * 2.0 - v,
             (None, false) => self.reflect_vector(v),
         }
     }
 
-    /// The linear map [`Self::image_vector`] applies: R, −I at a no-slip plane, or I across a periodic face.
+    /// The constant part of [`Self::image_vector`], which is `velocity_matrix() · v + velocity_offset()`:
+    /// twice a no-slip plane's own velocity, else zero.
+    pub fn velocity_offset(&self) -> Vector<D> {
+        if self.no_slip && self.shift.is_none() {
+            self.velocity * 2.0
+        } else {
+            Vector::<D>::zeros()
+        }
+    }
+
+    /// The linear part of [`Self::image_vector`]: R, −I at a no-slip plane, or I across a periodic face.
     pub fn velocity_matrix(&self) -> Tensor<D> {
         match (self.shift, self.no_slip) {
             (Some(_), _) => Tensor::<D>::identity(),
@@ -207,6 +222,15 @@ mod tests {
                 .unwrap()
         };
         assert_eq!(floor.image_vector(&v), -v);
+        let lid = SymmetryPlane::<2> {
+            velocity: Vector::<2>::new(3.0, 0.0),
+            ..floor
+        };
+        assert_eq!(lid.image_vector(&v), Vector::<2>::new(4.0, 1.0));
+        assert_eq!(
+            lid.velocity_matrix() * v + lid.velocity_offset(),
+            lid.image_vector(&v)
+        );
         let s = Tensor::<2>::new(1.0, 0.5, 0.5, -1.0);
         assert_eq!(
             floor.image_tensor(&s),

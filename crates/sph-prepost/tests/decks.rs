@@ -434,11 +434,13 @@ fn every_translated_keyword_in_fixed_free_and_long_format() {
                     tail: vec![0.0; 3],
                     head: vec![1.0, 0.0, 0.0],
                     no_slip: false,
+                    velocity: None,
                 }),
                 BoundarySpec::RigidWall(SymmetryPlaneSpec {
                     tail: vec![0.0, -5.0, 0.0],
                     head: vec![0.0, -4.0, 0.0],
                     no_slip: false,
+                    velocity: None,
                 }),
             ]
         );

@@ -8,7 +8,7 @@ use crate::types::{Tensor, Vector};
 
 /// The ghosts appended to the particles, one entry each: the real particle whose state it carries, the
 /// reflection that made it from that one, the sign its deviatoric stress takes (−1 after an odd number of
-/// no-slip planes) and the map its velocity takes, the rigid wall's normal (into the body) if it images one, the
+/// no-slip planes) and the affine map its velocity takes (v ↦ M v + o), the rigid wall's normal (into the body) if it images one, the
 /// particle it was mirrored from (real or ghost), the plane, and whether it is in the plane's range now (a
 /// ghost made for the skin but out of range interacts with nothing). With rigid walls, `lifted` holds for
 /// each ghost the walls (bit k: plane k) its particle stands off by more than half its spacing, and
@@ -19,6 +19,7 @@ pub(super) struct Ghosts<const D: usize> {
     pub(super) reflection: Vec<Tensor<D>>,
     pub(super) sign: Vec<f64>,
     pub(super) velocity_map: Vec<Tensor<D>>,
+    pub(super) velocity_offset: Vec<Vector<D>>,
     pub(super) wall: Vec<Option<Vector<D>>>,
     pub(super) parent: Vec<usize>,
     pub(super) plane: Vec<usize>,
@@ -81,6 +82,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             self.ghosts.reflection.capacity(),
             self.ghosts.sign.capacity(),
             self.ghosts.velocity_map.capacity(),
+            self.ghosts.velocity_offset.capacity(),
             self.ghosts.wall.capacity(),
             self.ghosts.parent.capacity(),
             self.ghosts.plane.capacity(),
@@ -90,6 +92,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.ghosts.reflection.clear();
         self.ghosts.sign.clear();
         self.ghosts.velocity_map.clear();
+        self.ghosts.velocity_offset.clear();
         self.ghosts.wall.clear();
         self.ghosts.parent.clear();
         self.ghosts.plane.clear();
@@ -124,12 +127,19 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     self.ghosts.reflection.push(plane.image_matrix() * parent);
                     let sign = if k < n { 1.0 } else { self.ghosts.sign[k - n] };
                     self.ghosts.sign.push(plane.image_sign() * sign);
-                    let map = if k < n {
-                        Tensor::<D>::identity()
+                    let (map, offset) = if k < n {
+                        (Tensor::<D>::identity(), Vector::<D>::zeros())
                     } else {
-                        self.ghosts.velocity_map[k - n]
+                        (
+                            self.ghosts.velocity_map[k - n],
+                            self.ghosts.velocity_offset[k - n],
+                        )
                     };
-                    self.ghosts.velocity_map.push(plane.velocity_matrix() * map);
+                    let m = plane.velocity_matrix();
+                    self.ghosts.velocity_map.push(m * map);
+                    self.ghosts
+                        .velocity_offset
+                        .push(m * offset + plane.velocity_offset());
                     let x = plane.image_point(&p.x[k]);
                     let v = plane.image_vector(&p.v[k]);
                     let s = plane.image_tensor(&p.deviatoric_stress(k));
@@ -152,10 +162,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         keep_room(&mut self.ghosts.reflection, before[1]);
         keep_room(&mut self.ghosts.sign, before[2]);
         keep_room(&mut self.ghosts.velocity_map, before[3]);
-        keep_room(&mut self.ghosts.wall, before[4]);
-        keep_room(&mut self.ghosts.parent, before[5]);
-        keep_room(&mut self.ghosts.plane, before[6]);
-        keep_room(&mut self.ghosts.live, before[7]);
+        keep_room(&mut self.ghosts.velocity_offset, before[4]);
+        keep_room(&mut self.ghosts.wall, before[5]);
+        keep_room(&mut self.ghosts.parent, before[6]);
+        keep_room(&mut self.ghosts.plane, before[7]);
+        keep_room(&mut self.ghosts.live, before[8]);
         self.find_gaps();
     }
 

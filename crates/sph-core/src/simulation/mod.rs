@@ -536,6 +536,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     + used(&self.ghosts.reflection)
                     + used(&self.ghosts.sign)
                     + used(&self.ghosts.velocity_map)
+                    + used(&self.ghosts.velocity_offset)
                     + used(&self.ghosts.wall)
                     + used(&self.ghosts.parent)
                     + used(&self.ghosts.plane)

@@ -119,10 +119,8 @@ impl<const D: usize, K: Kernel> Probes<'_, D, K> {
             let (v, dev) = if j >= n {
                 let g = j - n;
                 let (r, sign) = (sim.ghosts.reflection[g], sim.ghosts.sign[g]);
-                (
-                    sim.ghosts.velocity_map[g] * v,
-                    r * dev * r.transpose() * sign,
-                )
+                let v = sim.ghosts.velocity_map[g] * v + sim.ghosts.velocity_offset[g];
+                (v, r * dev * r.transpose() * sign)
             } else {
                 (v, dev)
             };

@@ -840,6 +840,7 @@ fn planes_of<const D: usize>(case: &Case, path: &std::path::Path) -> Result<Vec<
                     .map(|p| SymmetryPlane {
                         wall,
                         no_slip: s.no_slip,
+                        velocity: s.velocity.as_deref().map_or_else(Vector::<D>::zeros, vec_d),
                         ..p
                     })
                     .map_err(|e| PrepostError::Invalid {

@@ -435,6 +435,25 @@ fn validate_boundaries(ck: &Checker, case: &Case, idim: usize) -> Result<()> {
                 if s.tail == s.head {
                     return Err(ck.invalid(format!("{at}.head"), "head must differ from tail"));
                 }
+                if let Some(v) = &s.velocity {
+                    ck.vector(&format!("{at}.velocity"), v, idim, false)?;
+                    if !s.no_slip {
+                        return Err(ck.invalid(
+                            format!("{at}.velocity"),
+                            "only a no-slip plane slides: give \"no_slip\": true",
+                        ));
+                    }
+                    let normal: Vec<f64> = (0..idim).map(|a| s.head[a] - s.tail[a]).collect();
+                    let along: f64 = v.iter().zip(&normal).map(|(a, b)| a * b).sum();
+                    let scale = v.iter().map(|a| a * a).sum::<f64>().sqrt()
+                        * normal.iter().map(|a| a * a).sum::<f64>().sqrt();
+                    if along.abs() > 1e-12 * scale {
+                        return Err(ck.invalid(
+                            format!("{at}.velocity"),
+                            "a plane slides along itself: the velocity must be normal to tail → head",
+                        ));
+                    }
+                }
                 if s.no_slip && kind == "rigid_wall" {
                     return Err(ck.invalid(
                         format!("{at}.no_slip"),

@@ -723,6 +723,9 @@ pub struct SymmetryPlaneSpec {
     /// normal part.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub no_slip: bool,
+    /// A no-slip plane's velocity along itself (`idim` components; default at rest): a Couette flow's lid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Vec<f64>>,
 }
 
 fn d_formats() -> Vec<String> {

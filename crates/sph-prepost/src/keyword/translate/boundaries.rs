@@ -21,6 +21,7 @@ pub(super) fn symmetry_plane(b: &mut Builder, at: &Kw) -> Result<()> {
                 tail: v[..3].to_vec(),
                 head: v[3..].to_vec(),
                 no_slip: false,
+                velocity: None,
             }));
     }
     Ok(())
@@ -92,6 +93,7 @@ pub(super) fn rigid_wall(b: &mut Builder, at: &Kw) -> Result<()> {
             tail: v[..3].to_vec(),
             head: v[3..].to_vec(),
             no_slip: false,
+            velocity: None,
         },
         nsid: (nsid != 0).then_some(nsid),
         nsidex: (nsidex != 0).then_some(nsidex),
