@@ -138,8 +138,8 @@ pub enum ViscousTerm {
     /// material with viscosity): two kernel sums, blind to a velocity alternating particle by particle.
     #[default]
     Stress,
-    /// Morris, Fox & Zhu's (1997) pair term, Σⱼ mⱼ (μᵢ + μⱼ) xᵢⱼ·∇Wᵢⱼ vᵢⱼ / (ρᵢρⱼ (rᵢⱼ² + 0.01 h̄²)): one
-    /// kernel sum, which damps every mode.
+    /// Morris, Fox & Zhu's (1997) pair term, Σⱼ mⱼ (μᵢ + μⱼ) xᵢⱼ·∇Wᵢⱼ vᵢⱼ / (ρᵢρⱼ (rᵢⱼ² + η²)), η = 0.01 h̄:
+    /// one kernel sum, which damps every mode.
     Morris,
 }
 

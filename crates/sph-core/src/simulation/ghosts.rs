@@ -7,12 +7,13 @@ use crate::memory::keep_room;
 use crate::types::{Tensor, Vector};
 
 /// The ghosts appended to the particles, one entry each: the real particle whose state it carries, the
-/// reflection that made it from that one, the sign its deviatoric stress takes (−1 after an odd number of
-/// no-slip planes) and the affine map its velocity takes (v ↦ M v + o), the rigid wall's normal (into the body) if it images one, the
-/// particle it was mirrored from (real or ghost), the plane, and whether it is in the plane's range now (a
-/// ghost made for the skin but out of range interacts with nothing). With rigid walls, `lifted` holds for
-/// each ghost the walls (bit k: plane k) its particle stands off by more than half its spacing, and
-/// `off_walls` the same for each real particle: a pair of the two has left the wall ([`Self::left`]).
+/// reflection that made it from that one, the sign its deviatoric stress takes (−1 after an odd number
+/// of no-slip planes) and the affine map its velocity takes (v ↦ M v + o), the rigid wall's normal
+/// (into the body) if it images one, the particle it was mirrored from (real or ghost), the plane, and
+/// whether it is in the plane's range now (a ghost made for the skin but out of range interacts with
+/// nothing). With rigid walls, `lifted` holds for each ghost the walls (bit k: plane k) its particle
+/// stands off by more than half its spacing, and `off_walls` the same for each real particle: a pair of
+/// the two has left the wall ([`Self::left`]).
 #[derive(Debug, Default)]
 pub(super) struct Ghosts<const D: usize> {
     pub(super) of: Vec<usize>,
@@ -148,7 +149,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     let wall = if plane.wall {
                         Some(plane.normal)
                     } else if k >= n {
-                        self.ghosts.wall[k - n].map(|w| plane.image_matrix() * w)
+                        // (a direction: mirrored by a mirror of either kind, kept across a periodic face)
+                        self.ghosts.wall[k - n].map(|w| match plane.shift {
+                            Some(_) => w,
+                            None => plane.reflect_vector(&w),
+                        })
                     } else {
                         None
                     };
