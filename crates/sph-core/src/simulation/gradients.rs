@@ -73,12 +73,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         let n = self.n_real;
         let form = self.model.control.iform;
         let renorm = form.is_renormalised();
-        if !(renorm || self.needs.solid || self.needs.viscous || self.needs.artificial) {
+        // (Morris's viscous term is a pair term of the rates: it needs no viscous stress)
+        let viscous_stress =
+            self.needs.viscous && self.model.control.viscous_term == ViscousTerm::Stress;
+        if !(renorm || self.needs.solid || viscous_stress || self.needs.artificial) {
             return;
         }
         // the half lists' pass below sums M into `corr` and L₀ into the stress rates, and the averaged
         // pressure's sums into the rates when the model needs them (one sweep over the pairs for both)
-        let accumulate = self.lists.cells.is_half() && (renorm || self.needs.viscous);
+        let accumulate = self.lists.cells.is_half() && (renorm || viscous_stress);
         let fused = accumulate && self.needs.artificial;
         if self.needs.artificial && !fused {
             self.smoothed_pressure();
@@ -94,6 +97,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             renorm,
             symmetric: form.base() == Iform::Symmetric,
             fused,
+            viscous_stress,
             _kernel: PhantomData,
         };
         if accumulate {
@@ -180,8 +184,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// The viscous stress of `*MAT_NULL` MU, left in the stress rates by the pass, moved to the particles'
     /// deviatoric stress.
     fn move_viscous_stress(&mut self) {
-        // (Morris's term is a pair term of the rates: no stress)
-        if !self.needs.viscous || self.model.control.viscous_term == ViscousTerm::Morris {
+        if !self.needs.viscous {
             return;
         }
         let (p, parts) = (&mut self.model.particles, &self.model.parts);
@@ -231,6 +234,8 @@ struct GradientPass<'a, const D: usize, K: Kernel> {
     symmetric: bool,
     /// Whether the half lists' sweep also sums the averaged pressure.
     fused: bool,
+    /// Whether `*MAT_NULL` MU enters as a stress (not as Morris's pair term).
+    viscous_stress: bool,
     _kernel: PhantomData<K>,
 }
 
@@ -255,7 +260,7 @@ impl<const D: usize, K: Kernel> GradientPass<'_, D, K> {
         if material.is_solid() {
             self.renorm
         } else {
-            material.viscosity() > 0.0
+            self.viscous_stress && material.viscosity() > 0.0
         }
     }
 

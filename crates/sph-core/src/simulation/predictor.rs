@@ -283,11 +283,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         for i in 0..n {
             let mut v_half = None;
             for (k, plane) in planes.iter().enumerate() {
-                if let (Some(shift), true) = (plane.shift, plane.distance(&x[i]) < 0.0) {
+                let behind = plane.distance(&x[i]) < 0.0;
+                if !behind {
+                    continue;
+                }
+                if let Some(shift) = plane.shift {
                     // out through a periodic face, in through its partner (the lists see the jump and are
                     // rebuilt)
                     x[i] += shift;
-                } else if plane.distance(&x[i]) < 0.0 {
+                } else {
                     x[i] = plane.reflect_point(&x[i]);
                     v[i] = plane.reflect_vector(&v[i]);
                     // (the predictor's, as it computed it from the same start)

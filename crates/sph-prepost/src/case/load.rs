@@ -109,6 +109,20 @@ impl Checker<'_> {
         }
     }
 
+    /// An axis name (`x`, `y`, `z`) that the case's `idim` axes include.
+    fn axis(&self, json_path: &str, name: &str, idim: usize) -> Result<()> {
+        match ["x", "y", "z"].iter().position(|a| *a == name) {
+            Some(a) if a < idim => Ok(()),
+            _ => Err(self.invalid(
+                json_path,
+                format!(
+                    "expected one of the case's {idim} axes ({}), got `{name}`",
+                    &"xyz"[..idim]
+                ),
+            )),
+        }
+    }
+
     fn positive(&self, json_path: &str, v: f64) -> Result<()> {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -463,17 +477,7 @@ fn validate_boundaries(ck: &Checker, case: &Case, idim: usize) -> Result<()> {
             }
             BoundarySpec::Periodic(s) => {
                 let at = format!("boundaries[{k}].periodic");
-                let axis = ["x", "y", "z"].iter().position(|a| *a == s.axis);
-                if axis.is_none_or(|a| a >= idim) {
-                    return Err(ck.invalid(
-                        format!("{at}.axis"),
-                        format!(
-                            "expected one of the case's {idim} axes ({}), got `{}`",
-                            &"xyz"[..idim],
-                            s.axis
-                        ),
-                    ));
-                }
+                ck.axis(&format!("{at}.axis"), &s.axis, idim)?;
                 ck.finite(&format!("{at}.min"), &[s.min])?;
                 ck.finite(&format!("{at}.max"), &[s.max])?;
                 if s.max <= s.min {
@@ -626,16 +630,7 @@ fn validate_geometry(
                 }
             }
             if let Some(f) = &b.fill {
-                let axis = ["x", "y", "z"].iter().position(|a| *a == f.axis);
-                if axis.is_none_or(|a| a >= idim) {
-                    return Err(ck.invalid(
-                        format!("{at}.fill.axis"),
-                        format!(
-                            "expected one of the case's {idim} axes (x, y, z), got `{}`",
-                            f.axis
-                        ),
-                    ));
-                }
+                ck.axis(&format!("{at}.fill.axis"), &f.axis, idim)?;
                 if !(f.percent > 0.0 && f.percent <= 100.0) {
                     return Err(ck.invalid(
                         format!("{at}.fill.percent"),
