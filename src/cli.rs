@@ -196,6 +196,10 @@ pub struct RevolveArgs {
     /// CSLH written to *SECTION_SPH and used for h = CSLH × spacing.
     #[arg(long, value_name = "CSLH", default_value_t = 1.2)]
     pub cslh: f64,
+    /// The profile's own lattice for an axisymmetric model (IDIM = -2: x the radius, y the axis, masses
+    /// per radian) instead of the revolved body; needs --axis y and the whole revolution.
+    #[arg(long)]
+    pub axisymmetric: bool,
     /// Output file: .k or .vtu.
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,

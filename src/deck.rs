@@ -151,7 +151,7 @@ fn json_to_deck_dim<const D: usize>(loaded: &LoadedCase, out: &Path, quiet: bool
 /// `sph convert DECK.k -o CASE.json`: the case, with the particles in `CASE.particles.k` beside it.
 pub fn deck_to_json(input: &Path, out: &Path, allow_unsupported: bool, quiet: bool) -> CmdResult {
     let loaded = load_deck(input, None, allow_unsupported)?;
-    match loaded.case.control.idim {
+    match loaded.case.control.dimension() {
         1 => deck_to_json_dim::<1>(&loaded, out, quiet),
         2 => deck_to_json_dim::<2>(&loaded, out, quiet),
         _ => deck_to_json_dim::<3>(&loaded, out, quiet),
@@ -161,7 +161,7 @@ pub fn deck_to_json(input: &Path, out: &Path, allow_unsupported: bool, quiet: bo
 /// `sph convert CASE.json -o DECK.k`: a deck LS-DYNA reads for the SPH parts.
 pub fn json_to_deck(input: &Path, out: &Path, quiet: bool) -> CmdResult {
     let loaded = load_case(input).map_err(input_error)?;
-    match loaded.case.control.idim {
+    match loaded.case.control.dimension() {
         1 => json_to_deck_dim::<1>(&loaded, out, quiet),
         2 => json_to_deck_dim::<2>(&loaded, out, quiet),
         _ => json_to_deck_dim::<3>(&loaded, out, quiet),

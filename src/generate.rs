@@ -105,9 +105,19 @@ fn revolve(a: &RevolveArgs, quiet: bool) -> CmdResult {
     if a.part == 0 {
         return Err(bad_input(anyhow!("--part must be a positive part id")));
     }
-    let set = sph_prepost::revolve::revolve(
-        &profile, axis, a.spacing, a.angle, a.density, a.part, a.first_id,
-    )
+    let set = if a.axisymmetric {
+        if !matches!(a.axis, Axis::Y) || a.angle != 360.0 {
+            return Err(bad_input(anyhow!(
+                "--axisymmetric: an axisymmetric model's axis is y over the whole revolution (--axis y, \
+                 --angle 360)"
+            )));
+        }
+        sph_prepost::revolve::profile_lattice(&profile, a.spacing, a.density, a.part, a.first_id)
+    } else {
+        sph_prepost::revolve::revolve(
+            &profile, axis, a.spacing, a.angle, a.density, a.part, a.first_id,
+        )
+    }
     .map_err(|e| bad_input(anyhow!("{}: {e}", a.profile.display())))?;
     if set.is_empty() {
         return Err(bad_input(anyhow!(

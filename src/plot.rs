@@ -105,7 +105,7 @@ fn resolved_case(dir: &Path) -> Option<sph_prepost::case::Case> {
 /// The run's dimension: its case's, else what the positions span.
 fn dimension(case: Option<&sph_prepost::case::Case>, frame: &Frame) -> usize {
     if let Some(c) = case {
-        return c.control.idim.unsigned_abs().clamp(1, 3) as usize;
+        return c.control.dimension();
     }
     let spans = |a: usize| frame.points.iter().any(|p| p[a] != 0.0);
     if spans(2) {

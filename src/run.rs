@@ -89,7 +89,7 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
         (_, Some(file)) => {
             let saved = read_saved(file, args.step)?;
             let loaded = saved_case(&saved.case, file).map_err(input_error)?;
-            if saved.dimension != loaded.case.control.idim as usize {
+            if saved.dimension != loaded.case.control.dimension() {
                 return Err(bad_input(anyhow!(
                     "{}: the state is {}-D but its case says control.idim = {}",
                     file.display(),
@@ -133,7 +133,7 @@ pub fn run(args: &RunArgs, quiet: bool) -> CmdResult {
     if let (Err(e), Some(n)) = (sph::join_thread_pool(args.threads), args.threads) {
         return Err(run_failed(anyhow!("cannot start {n} threads: {e}")));
     }
-    match loaded.case.control.idim {
+    match loaded.case.control.dimension() {
         1 => run_dim::<1>(&loaded, saved, args, quiet),
         2 => run_dim::<2>(&loaded, saved, args, quiet),
         _ => run_dim::<3>(&loaded, saved, args, quiet),

@@ -204,7 +204,10 @@ fn bad_case_files_exit_2_with_file_and_json_path() {
     let (code, err) = bad_case(
         &dir,
         "axisymmetric",
-        &GOOD.replace("\"idim\": 2,", "\"idim\": -2,"),
+        &GOOD.replace(
+            "\"idim\": 2,",
+            "\"idim\": -2, \"density_update\": \"summation\",",
+        ),
     );
     assert_eq!(code, 2);
     assert!(
@@ -481,14 +484,14 @@ fn decks_and_missing_features_say_not_supported_yet() {
     assert!(err.contains("deck.k") && err.contains("end time"), "{err}");
     std::fs::write(
         &deck,
-        "*KEYWORD\n*CONTROL_TERMINATION\n1e-3\n*CONTROL_SPH\n1,0,0,-2\n*END\n",
+        "*KEYWORD\n*CONTROL_TERMINATION\n1e-3\n*CONTROL_SPH\n1,0,0,3,150,4\n*END\n",
     )
     .expect("write");
     let o = sph(&["run", deck.to_str().expect("utf-8"), "--allow-unsupported"]);
     assert_eq!(o.status.code(), Some(2));
     let err = text(&o).1;
     assert!(
-        err.contains("axisymmetric SPH is not supported yet"),
+        err.contains("FORM 4: this particle approximation is not supported yet"),
         "{err}"
     );
     let o = sph(&[
@@ -827,6 +830,40 @@ fn generate_revolve_makes_a_cylinder_with_the_exact_mass() {
     assert!(
         bb["max"][0].as_f64().unwrap_or(9.0) <= 0.5 && bb["max"][1].as_f64().unwrap_or(9.0) < 2.0
     );
+    // the same profile's own lattice for an axisymmetric model: 10 × 40 rings, 2π Σ m the same mass
+    let rings = dir.join("rings.k");
+    let axisymmetric = |axis: &str, out: &Path| {
+        sph(&[
+            "generate",
+            "revolve",
+            "--profile",
+            csv.to_str().expect("utf-8"),
+            "--axis",
+            axis,
+            "--spacing",
+            "0.05",
+            "--density",
+            "8960",
+            "--axisymmetric",
+            "-o",
+            out.to_str().expect("utf-8"),
+        ])
+    };
+    let o = axisymmetric("y", &rings);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let v: serde_json::Value =
+        serde_json::from_slice(&sph(&["info", rings.to_str().expect("utf-8"), "--json"]).stdout)
+            .expect("json");
+    let per_radian = v["total_mass"].as_f64().expect("mass");
+    let ring_mass = 2.0 * std::f64::consts::PI * per_radian;
+    assert!(
+        (ring_mass / exact - 1.0).abs() < 1e-12,
+        "{ring_mass} vs {exact}"
+    );
+    assert_eq!(v["particles"], 400, "{v}");
+    let o = axisymmetric("x", &dir.join("about_x.k"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("--axis y"), "{}", text(&o).1);
     // a bad profile line is named
     std::fs::write(&csv, "0,0\n0.5,zero\n0.5,2\n").expect("write");
     let o = sph(&[

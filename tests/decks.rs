@@ -152,6 +152,50 @@ fn shipped_cases_write_decks_that_run() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// An axisymmetric case written as a deck has IDIM = -2 and its masses per radian, and runs as the case
+/// does: the same steps and energies to the deck's 9-digit rounding.
+#[test]
+fn an_axisymmetric_case_and_its_deck_run_alike() {
+    let dir = temp_dir("axisymmetric_deck");
+    let case = root().join("examples/taylor_bar_axisymmetric.json");
+    let deck = dir.join("taylor.k");
+    let o = sph(&["convert", s(&case), "-o", s(&deck)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&deck).expect("deck");
+    let control = text.split("*CONTROL_SPH").nth(1).expect("*CONTROL_SPH");
+    let card = control
+        .lines()
+        .find(|l| !l.starts_with('$') && !l.trim().is_empty());
+    let idim = card.expect("card").split_whitespace().nth(3);
+    assert_eq!(idim, Some("-2"));
+    let history = |input: &Path, out: &str| {
+        let out = dir.join(out);
+        let o = sph(&["run", s(input), "--end-time", "4e-6", "-o", s(&out), "-q"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(out.join("history.csv")).expect("history");
+        let last: Vec<f64> = text
+            .lines()
+            .last()
+            .expect("a row")
+            .split(',')
+            .map(|v| v.parse().expect("number"))
+            .collect();
+        last
+    };
+    let (a, b) = (history(&case, "case"), history(&deck, "deck"));
+    // time, step, dt, kinetic, internal, potential, total
+    assert_eq!(a[1], b[1], "steps");
+    for k in [3, 4, 6] {
+        assert!(
+            (a[k] / b[k] - 1.0).abs() < 1e-6,
+            "column {k}: {} vs {}",
+            a[k],
+            b[k]
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn a_malformed_deck_exits_2_with_file_and_line() {
     let dir = temp_dir("malformed");

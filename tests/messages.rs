@@ -169,6 +169,90 @@ fn sphere_geometries_are_checked_at_their_keys() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// An axisymmetric case (idim = -2) lies in x > 0, takes its revolved profile about y over the whole
+/// revolution, and says what its terms do not cover yet, each at its JSON path; a good one reports the
+/// mass per radian of its rings.
+#[test]
+fn axisymmetric_cases_are_checked_at_their_keys() {
+    let dir = temp_dir("axisymmetric");
+    let base = STEEL
+        .replace(r#""idim": 3"#, r#""idim": -2"#)
+        .replace(
+            r#""min": [0, 0, 0], "max": [0.01, 0.01, 0.01]"#,
+            r#""min": [0, 0], "max": [0.01, 0.01]"#,
+        )
+        .replace("[0, 0, -10]", "[0, -10]");
+    let revolve = |axis: &str, angle: &str| {
+        base.replace(
+            r#""box": { "min": [0, 0], "max": [0.01, 0.01], "spacing": 0.001 }"#,
+            &format!(
+                r#""revolve": {{ "profile": [[0, 0], [0.01, 0], [0.01, 0.01], [0, 0.01]], "axis": "{axis}", "spacing": 0.001{angle} }}"#
+            ),
+        )
+    };
+    for (name, json, code_wanted, key, says) in [
+        (
+            "across_the_axis",
+            base.replace(r#""min": [0, 0]"#, r#""min": [-0.005, 0]"#),
+            2,
+            "parts[0].geometry",
+            "lies in x > 0",
+        ),
+        (
+            "about_x",
+            revolve("x", ""),
+            2,
+            "parts[0].geometry.revolve.axis",
+            "axis is y",
+        ),
+        (
+            "sector",
+            revolve("y", r#", "angle": 90"#),
+            2,
+            "parts[0].geometry.revolve.angle",
+            "expected 360",
+        ),
+        (
+            "artificial_stress",
+            base.replace(
+                r#""initial_velocity""#,
+                r#""section": { "artificial_stress": 0.3 }, "initial_velocity""#,
+            ),
+            2,
+            "parts[0].section.artificial_stress",
+            "not supported yet",
+        ),
+        (
+            "summation",
+            base.replace(
+                r#""end_time": 1e-5"#,
+                r#""end_time": 1e-5, "density_update": "summation""#,
+            ),
+            2,
+            "control.density_update",
+            "not supported yet",
+        ),
+    ] {
+        let (code, err) = run_case(&dir, name, &json);
+        assert_eq!(code, code_wanted, "{name}: {err}");
+        assert!(err.contains(key) && err.contains(says), "{name}: {err}");
+    }
+    // the 10 × 10 rings of a 1 cm square profile: 2π Σ m = ρ π R² L = 7850 π 1e-6 kg
+    let path = dir.join("rings.json");
+    std::fs::write(&path, revolve("y", "")).expect("write");
+    let o = sph(&["info", s(&path), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let info: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let mass = info["parts"][0]["mass"].as_f64().expect("mass");
+    let exact = 7850.0 * std::f64::consts::PI * 1e-6 / (2.0 * std::f64::consts::PI);
+    assert!(
+        (mass / exact - 1.0).abs() < 1e-12,
+        "{mass} per radian, exact {exact}"
+    );
+    assert_eq!(info["particles"], 100);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// The artificial stress's pressure is one of two names.
 #[test]
 fn an_unknown_artificial_stress_pressure_is_refused() {

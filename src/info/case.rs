@@ -75,7 +75,7 @@ fn by_dimension(
     loaded: &LoadedCase,
     extra: serde_json::Value,
 ) -> CmdResult {
-    match loaded.case.control.idim {
+    match loaded.case.control.dimension() {
         1 => report::<1>(o, a, loaded, extra),
         2 => report::<2>(o, a, loaded, extra),
         _ => report::<3>(o, a, loaded, extra),
@@ -171,10 +171,14 @@ fn report<const D: usize>(
     }
     say!(
         o,
-        "case: {} (schema {}, {}-D, IFORM {}{})",
+        "case: {} (schema {}, {}, IFORM {}{})",
         c.title,
         c.schema_version,
-        c.control.idim,
+        if c.control.axisymmetric() {
+            "axisymmetric 2-D (x the radius, y the axis, masses per radian)".to_string()
+        } else {
+            format!("{}-D", c.control.idim)
+        },
         c.control.iform,
         units.map_or(String::new(), |u| format!(", units \"{}\"", u.name()))
     );

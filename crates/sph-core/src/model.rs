@@ -129,6 +129,9 @@ pub struct Control {
     pub viscosity: MonaghanViscosity,
     /// How a fluid's physical viscosity (`*MAT_NULL` MU) enters the momentum equation.
     pub viscous_term: ViscousTerm,
+    /// LS-DYNA's IDIM = −2: a 2-D model of a body of revolution, x the radius and y the axis, masses per
+    /// radian (see `crate::simulation`'s axisymmetric room).
+    pub axisymmetric: bool,
 }
 
 /// The physical viscosity's term in the momentum equation.
@@ -161,6 +164,7 @@ impl Default for Control {
             density: DensityUpdate::Continuity,
             viscosity: MonaghanViscosity::lsdyna_default(),
             viscous_term: ViscousTerm::Stress,
+            axisymmetric: false,
         }
     }
 }
@@ -278,11 +282,68 @@ impl<const D: usize> Model<D> {
                 message: "times must be finite and non-decreasing, values finite".into(),
             });
         }
+        if c.axisymmetric {
+            self.validate_axisymmetric()?;
+        }
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(CoreError::InvalidParameter {
                 what: "gravity".into(),
                 message: "must be finite".into(),
             });
+        }
+        Ok(())
+    }
+
+    /// IDIM = −2: a 2-D model in the (r, z) half-plane x > 0, and only what the axisymmetric terms cover.
+    fn validate_axisymmetric(&self) -> Result<()> {
+        let unsupported =
+            |what: &str| Err(CoreError::NotSupported(format!("{what} with IDIM = -2")));
+        if D != 2 {
+            return Err(CoreError::InvalidParameter {
+                what: "axisymmetric model".into(),
+                message: format!("must be 2-D (x the radius, y the axis), is {D}-D"),
+            });
+        }
+        let p = &self.particles;
+        if let Some(i) = (0..p.len()).find(|&i| !(p.x[i][0] > 0.0)) {
+            return Err(CoreError::InvalidParameter {
+                what: format!("particle {}", p.id[i]),
+                message: format!(
+                    "x = {} is not a radius: an axisymmetric model's particles lie at x > 0 (y is the axis)",
+                    p.x[i][0]
+                ),
+            });
+        }
+        if self.control.density == DensityUpdate::Summation {
+            return unsupported("summation density");
+        }
+        if self
+            .parts
+            .iter()
+            .any(|part| part.material.viscosity() > 0.0)
+        {
+            return unsupported("a physical viscosity (*MAT_NULL MU)");
+        }
+        if self
+            .parts
+            .iter()
+            .any(|part| part.section.artificial_stress > 0.0)
+        {
+            return unsupported("the artificial stress");
+        }
+        if self
+            .parts
+            .iter()
+            .any(|part| part.section.law.name() == "density")
+        {
+            return unsupported("the smoothing-length law `density`");
+        }
+        if self
+            .planes
+            .iter()
+            .any(|pl| pl.shift.is_some_and(|s| s[0] != 0.0))
+        {
+            return unsupported("a periodic boundary along the radius");
         }
         Ok(())
     }

@@ -30,6 +30,22 @@ pub fn deviator<const D: usize>(d: &Tensor<D>) -> Tensor<D> {
     d - Tensor::<D>::identity() * (d.trace() / 3.0)
 }
 
+/// The in-plane part of the 3-D deviator of a 2-D strain rate `d` with the out-of-plane normal component
+/// `hoop` (D_θθ = v_r / r of an axisymmetric model): D − ((tr D + D_θθ) / 3) I. Its own out-of-plane part
+/// is −tr of the result, as [`full_contraction`] and [`stress3`] take it.
+#[inline]
+pub fn deviator_with_hoop<const D: usize>(d: &Tensor<D>, hoop: f64) -> Tensor<D> {
+    d - Tensor::<D>::identity() * ((d.trace() + hoop) / 3.0)
+}
+
+/// [`effective_strain_rate`] of a 2-D strain rate with the out-of-plane normal component `hoop`.
+#[inline]
+pub fn effective_strain_rate_with_hoop<const D: usize>(d: &Tensor<D>, hoop: f64) -> f64 {
+    let dev = deviator_with_hoop(d, hoop);
+    let out = dev.trace();
+    (2.0 / 3.0 * (dev.component_mul(&dev).sum() + out * out)).sqrt()
+}
+
 /// S:S of the full 3-D deviator whose in-plane part is `s` (the implied out-of-plane components included).
 #[inline]
 pub fn full_contraction<const D: usize>(s: &Tensor<D>) -> f64 {
@@ -451,6 +467,26 @@ mod tests {
 
     /// The bounded test answers as the eigenvalues do, for thresholds below, between and above its bounds,
     /// in 1-D, 2-D and 3-D.
+    #[test]
+    fn the_hoop_strain_rate_enters_the_deviator_as_the_third_normal_component() {
+        // D = diag(a, b, c) in 3-D against its in-plane part with the hoop rate c
+        let (a, b, c) = (0.3, -0.7, 0.25);
+        let d2 = Matrix2::new(a, 0.1, 0.1, b);
+        let d3 = Matrix3::new(a, 0.1, 0.0, 0.1, b, 0.0, 0.0, 0.0, c);
+        let dev2 = deviator_with_hoop(&d2, c);
+        let dev3 = deviator(&d3);
+        for (i, j) in [(0, 0), (0, 1), (1, 1)] {
+            assert!((dev2[(i, j)] - dev3[(i, j)]).abs() < 1e-15);
+        }
+        // the implied out-of-plane component is the 3-D deviator's
+        assert!((-dev2.trace() - dev3[(2, 2)]).abs() < 1e-15);
+        assert!(
+            (effective_strain_rate_with_hoop(&d2, c) - effective_strain_rate(&d3)).abs() < 1e-15
+        );
+        // without a hoop rate it is plane strain
+        assert_eq!(deviator_with_hoop(&d2, 0.0), deviator(&d2));
+    }
+
     #[test]
     fn principal_threshold_matches_the_eigenvalues() {
         let mut seed = 12345u64;

@@ -113,6 +113,46 @@ pub fn revolve(
     part: u32,
     first_id: u64,
 ) -> Result<ParticleSet, RevolveError> {
+    let poly = checked_profile(profile, d)?;
+    if !(angle_deg > 0.0 && angle_deg <= 360.0) {
+        return Err(RevolveError::BadParameter(format!(
+            "angle {angle_deg} must be in (0, 360] degrees"
+        )));
+    }
+    let theta = angle_deg.to_radians();
+    let full = angle_deg == 360.0;
+    let (nr, nz, _) = lattice_over(&poly, d);
+    let r_max = nr as f64 * d;
+    let estimate = nr as f64 * nz as f64 * (theta * r_max / d + 1.0);
+    if estimate > crate::MAX_GENERATED_PARTICLES {
+        return Err(RevolveError::TooMany(estimate));
+    }
+    let (origin, [ea, eb, ec]) = axis.frame().ok_or_else(|| {
+        RevolveError::BadParameter("the axis needs a finite point and a non-zero direction".into())
+    })?;
+    let mut set = ParticleSet::new(3);
+    let mut id = first_id;
+    for (i, r, z) in cells_inside(&poly, d) {
+        let n = ((theta * r / d).round() as usize).max(1);
+        let dtheta = theta / n as f64;
+        let offset = if full && i % 2 == 1 { 0.5 } else { 0.0 };
+        let volume = d * d * theta * r / n as f64;
+        for k in 0..n {
+            let phi = (k as f64 + 0.5 + offset) * dtheta;
+            let (u, w) = (r * phi.cos(), r * phi.sin());
+            let mut x = [0.0; 3];
+            for k in 0..3 {
+                x[k] = origin[k] + z * ea[k] + u * eb[k] + w * ec[k];
+            }
+            set.push(id, part, x, rho * volume, volume, d);
+            id += 1;
+        }
+    }
+    Ok(set)
+}
+
+/// The profile as an open polygon of at least 3 finite points at r ≥ 0, checked with the spacing `d`.
+fn checked_profile(profile: &[[f64; 2]], d: f64) -> Result<Vec<[f64; 2]>, RevolveError> {
     let mut poly: Vec<[f64; 2]> = profile.to_vec();
     if poly.len() > 1 && poly.first() == poly.last() {
         poly.pop();
@@ -134,49 +174,52 @@ pub fn revolve(
             "spacing {d} must be positive"
         )));
     }
-    if !(angle_deg > 0.0 && angle_deg <= 360.0) {
-        return Err(RevolveError::BadParameter(format!(
-            "angle {angle_deg} must be in (0, 360] degrees"
-        )));
-    }
-    let theta = angle_deg.to_radians();
-    let full = angle_deg == 360.0;
+    Ok(poly)
+}
+
+/// The cells of the lattice over the polygon whose centres lie inside it, row by row from the lowest z:
+/// (column, r, z) of each centre.
+fn cells_inside(poly: &[[f64; 2]], d: f64) -> impl Iterator<Item = (usize, f64, f64)> + '_ {
+    let (nr, nz, z_min) = lattice_over(poly, d);
+    (0..nz).flat_map(move |j| {
+        let z = z_min + (j as f64 + 0.5) * d;
+        (0..nr)
+            .map(move |i| (i, (i as f64 + 0.5) * d, z))
+            .filter(move |&(_, r, z)| inside(poly, r, z))
+    })
+}
+
+/// The lattice over the polygon: its cells along r and z and the lowest z (cell edges on r = 0 and there).
+fn lattice_over(poly: &[[f64; 2]], d: f64) -> (usize, usize, f64) {
     let r_max = poly.iter().map(|p| p[0]).fold(0.0, f64::max);
     let z_min = poly.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
     let z_max = poly.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
-    let nr = (r_max / d).ceil() as usize;
-    let nz = ((z_max - z_min) / d).ceil() as usize;
-    let estimate = nr as f64 * nz as f64 * (theta * r_max / d + 1.0);
-    if estimate > crate::MAX_GENERATED_PARTICLES {
-        return Err(RevolveError::TooMany(estimate));
+    (
+        (r_max / d).ceil() as usize,
+        ((z_max - z_min) / d).ceil() as usize,
+        z_min,
+    )
+}
+
+/// The profile's lattice itself, for an axisymmetric model (IDIM = −2): a particle at (x, y) = (r, z) for
+/// every cell of the lattice [`revolve`] lays whose centre is inside, with its mass per radian
+/// ρ ∫ r dr dz = ρ d² r (exact: r is the cell's centroid radius) and that volume per radian.
+pub fn profile_lattice(
+    profile: &[[f64; 2]],
+    d: f64,
+    rho: f64,
+    part: u32,
+    first_id: u64,
+) -> Result<ParticleSet, RevolveError> {
+    let poly = checked_profile(profile, d)?;
+    let (nr, nz, _) = lattice_over(&poly, d);
+    if nr as f64 * nz as f64 > crate::MAX_GENERATED_PARTICLES {
+        return Err(RevolveError::TooMany(nr as f64 * nz as f64));
     }
-    let (origin, [ea, eb, ec]) = axis.frame().ok_or_else(|| {
-        RevolveError::BadParameter("the axis needs a finite point and a non-zero direction".into())
-    })?;
-    let mut set = ParticleSet::new(3);
-    let mut id = first_id;
-    for j in 0..nz {
-        let z = z_min + (j as f64 + 0.5) * d;
-        for i in 0..nr {
-            let r = (i as f64 + 0.5) * d;
-            if !inside(&poly, r, z) {
-                continue;
-            }
-            let n = ((theta * r / d).round() as usize).max(1);
-            let dtheta = theta / n as f64;
-            let offset = if full && i % 2 == 1 { 0.5 } else { 0.0 };
-            let volume = d * d * theta * r / n as f64;
-            for k in 0..n {
-                let phi = (k as f64 + 0.5 + offset) * dtheta;
-                let (u, w) = (r * phi.cos(), r * phi.sin());
-                let mut x = [0.0; 3];
-                for k in 0..3 {
-                    x[k] = origin[k] + z * ea[k] + u * eb[k] + w * ec[k];
-                }
-                set.push(id, part, x, rho * volume, volume, d);
-                id += 1;
-            }
-        }
+    let mut set = ParticleSet::new(2);
+    for (id, (_, r, z)) in (first_id..).zip(cells_inside(&poly, d)) {
+        let volume = d * d * r;
+        set.push(id, part, [r, z, 0.0], rho * volume, volume, d);
     }
     Ok(set)
 }
@@ -229,6 +272,25 @@ mod tests {
             set.x.iter().all(|p| p[2] >= 0.0 && p[0] >= 0.0),
             "axis y: radial directions z and x"
         );
+    }
+
+    #[test]
+    fn the_profile_lattice_carries_the_rings_exact_masses_per_radian() {
+        // a tube r = 1..3, z = 0..2 at d = 0.25: 2π Σ m = ρ π (3² − 1²) 2 exactly
+        let tube = [[1.0, 0.0], [3.0, 0.0], [3.0, 2.0], [1.0, 2.0]];
+        let set = profile_lattice(&tube, 0.25, 2.0, 1, 1).expect("lattice");
+        assert_eq!((set.dim, set.len()), (2, 8 * 8));
+        let ring_mass = 2.0 * std::f64::consts::PI * set.total_mass();
+        let exact = 2.0 * std::f64::consts::PI * (9.0 - 1.0) * 2.0;
+        assert!(
+            (ring_mass / exact - 1.0).abs() < 1e-14,
+            "{ring_mass} vs {exact}"
+        );
+        // every particle in the half-plane, at its cell's centre, mass ρ d² r
+        for (x, m) in set.x.iter().zip(&set.mass) {
+            assert!(x[0] > 1.0 && x[0] < 3.0 && x[2] == 0.0);
+            assert!((m - 2.0 * 0.0625 * x[0]).abs() < 1e-15);
+        }
     }
 
     #[test]

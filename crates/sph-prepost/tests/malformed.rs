@@ -308,7 +308,7 @@ fn check(p: &Path, ext: &str) -> Result<(), sph_prepost::PrepostError> {
         read_sph_particles(&deck)?;
         if let Ok(dc) = deck_to_case(p, None) {
             if let Ok(loaded) = checked_case(dc.case, p) {
-                match loaded.case.control.idim {
+                match loaded.case.control.dimension() {
                     1 => build_model::<1>(&loaded).map(|_| ())?,
                     2 => build_model::<2>(&loaded).map(|_| ())?,
                     _ => build_model::<3>(&loaded).map(|_| ())?,

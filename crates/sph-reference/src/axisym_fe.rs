@@ -57,7 +57,14 @@ pub fn from_case(loaded: &sph_prepost::case::LoadedCase) -> Result<Bar, String> 
         .profile
         .as_ref()
         .ok_or("the bar is expected with an inline profile")?;
-    let built = sph_prepost::case::build_model::<3>(loaded).map_err(|e| e.to_string())?;
+    // (the material alone: the bar may be a 3-D or an axisymmetric case)
+    let material = match loaded.case.control.dimension() {
+        2 => sph_prepost::case::build_model_without_particles::<2>(loaded)
+            .map(|m| m.parts[0].material.clone()),
+        _ => sph_prepost::case::build_model_without_particles::<3>(loaded)
+            .map(|m| m.parts[0].material.clone()),
+    }
+    .map_err(|e| e.to_string())?;
     Ok(Bar {
         radius: profile.iter().map(|p| p[0]).fold(0.0, f64::max),
         length: profile.iter().map(|p| p[1]).fold(0.0, f64::max),
@@ -67,7 +74,7 @@ pub fn from_case(loaded: &sph_prepost::case::LoadedCase) -> Result<Bar, String> 
             .map(|v| v * v)
             .sum::<f64>()
             .sqrt(),
-        material: built.model.parts[0].material.clone(),
+        material,
     })
 }
 

@@ -19,12 +19,17 @@ pub struct Shape {
     pub profile: Vec<(f64, f64)>,
 }
 
-fn radius(x: &Vector<3>) -> f64 {
-    (x[0] * x[0] + x[2] * x[2]).sqrt()
+/// The distance from the bar's axis y: of a 3-D particle, or x of an axisymmetric model's.
+fn radius<const D: usize>(x: &Vector<D>) -> f64 {
+    if D == 3 {
+        (x[0] * x[0] + x[2] * x[2]).sqrt()
+    } else {
+        x[0].abs()
+    }
 }
 
 /// Measures the bar of `sim`, made at lattice `spacing`.
-pub fn measure(sim: &Simulation<3>, spacing: f64) -> Shape {
+pub fn measure<const D: usize>(sim: &Simulation<D>, spacing: f64) -> Shape {
     let p = sim.particles();
     let n = sim.n_particles();
     let (ymin, ymax) = (0..n).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), i| {
@@ -106,8 +111,8 @@ pub fn profile_path(root: &std::path::Path) -> std::path::PathBuf {
     root.join("tests/data/validation/taylor_cu_190ms_profile.csv")
 }
 
-/// The bar's kinetic energy (J).
-pub fn kinetic_energy(sim: &Simulation<3>) -> f64 {
+/// The bar's kinetic energy (J; per radian in an axisymmetric model).
+pub fn kinetic_energy<const D: usize>(sim: &Simulation<D>) -> f64 {
     let p = sim.particles();
     (0..sim.n_particles())
         .map(|i| 0.5 * p.mass[i] * p.v[i].norm_squared())
@@ -116,7 +121,7 @@ pub fn kinetic_energy(sim: &Simulation<3>) -> f64 {
 
 /// The plastic work that the adiabatic temperature rise of particle i counts, m CP (T − TR) (J): all of
 /// its plastic work in Johnson–Cook's model; zero for materials that do not heat.
-fn particle_heat(sim: &Simulation<3>, i: usize) -> f64 {
+fn particle_heat<const D: usize>(sim: &Simulation<D>, i: usize) -> f64 {
     let p = sim.particles();
     match &sim.model().parts[p.part[i]].material {
         Material::JohnsonCook(m) => p.mass[i] * m.cp * (p.temperature[i] - m.tr),
@@ -125,14 +130,14 @@ fn particle_heat(sim: &Simulation<3>, i: usize) -> f64 {
 }
 
 /// The bar's plastic work as its temperature counts it, Σ m CP (T − TR) (J).
-pub fn plastic_heat(sim: &Simulation<3>) -> f64 {
+pub fn plastic_heat<const D: usize>(sim: &Simulation<D>) -> f64 {
     (0..sim.n_particles()).map(|i| particle_heat(sim, i)).sum()
 }
 
 /// The plastic heat ([`plastic_heat`]) of 0.5 mm slices of the bar from its impact face: where the work
 /// was done. (The study prints it; the test does not.)
 #[allow(dead_code)]
-pub fn plastic_heat_by_slice(sim: &Simulation<3>, slices: usize) -> Vec<f64> {
+pub fn plastic_heat_by_slice<const D: usize>(sim: &Simulation<D>, slices: usize) -> Vec<f64> {
     let p = sim.particles();
     let n = sim.n_particles();
     let ymin = (0..n).map(|i| p.x[i][1]).fold(f64::INFINITY, f64::min);

@@ -237,7 +237,10 @@ impl<const D: usize> CorrectorInputs<'_, D> {
             } else {
                 // the time step it allows at its new state (the rates are this evaluation's)
                 let state = (c, &v[k], h[k], rho[k]);
-                found.offer(self.limits.dt(state, part[k], r, corr.get(k)), base + k);
+                found.offer(
+                    self.limits.dt(state, &x[k], part[k], r, corr.get(k)),
+                    base + k,
+                );
             }
         }
         found
@@ -286,7 +289,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             reflected: &self.half.reflected[..],
             corr: kept_corrections(control, &self.grad.corr, n),
             parts: &self.model.parts,
-            limits: StepLimits::of(control, &self.model.parts, self.needs.viscous),
+            limits: StepLimits::of(
+                control,
+                &self.model.parts,
+                self.needs.viscous,
+                0.5 * K::SUPPORT,
+            ),
             kinematic: self.needs.kinematic,
             summation: control.density == DensityUpdate::Summation,
             maxvel: control.maxvel,

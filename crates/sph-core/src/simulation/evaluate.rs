@@ -52,12 +52,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             if self.model.control.density == DensityUpdate::Summation {
                 self.summation_density();
             }
+            if self.axis.on {
+                self.enter_planar();
+            }
             self.fill_inverses();
             self.gradients();
             self.pair_loop(PairLoop::Fastest);
-            if self.needs.walls {
-                self.wall_forces();
-            }
         } else {
             self.ballistic_rates();
             self.walls.force.fill(Vector::<D>::zeros());
@@ -276,7 +276,8 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         self.scratch.summed = rho;
     }
 
-    /// Runs the pair loop: the fastest one that is exact for the model, or the general one.
+    /// Runs the pair loop (the fastest one that is exact for the model, or the general one), then the rigid
+    /// walls' loads, the hoop terms of an axisymmetric model and the solids' stress rates.
     pub(super) fn pair_loop(&mut self, choice: PairLoop) {
         let plain = !(self.needs.solid || self.needs.viscous);
         let scalar = self.scalar_pair_loop();
@@ -300,6 +301,15 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 self.model.particles.s = SymTensors::new();
             }
             _ => self.interactions::<true>(),
+        }
+        if self.needs.walls {
+            self.wall_forces();
+        }
+        if self.axis.on {
+            // (an axisymmetric evaluation entered the planar fields before the gradient pass)
+            self.hoop_factors();
+            self.leave_planar();
+            self.add_hoop_terms();
         }
         if self.needs.solid {
             self.finish_stress_rates();

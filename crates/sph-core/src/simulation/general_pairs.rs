@@ -73,6 +73,10 @@ pub(super) struct GeneralPairs<'a, const D: usize, K: Kernel> {
     pub(super) art_n: Option<f64>,
     pub(super) form: Iform,
     pub(super) renorm: bool,
+    /// Whether L₀ takes i's own density, Σⱼ (mⱼ/ρᵢ) (vⱼ − vᵢ) ⊗ ∇ᵢW: the velocity gradient the energy
+    /// equation of IFORM 0–3 implies, for an axisymmetric model, whose planar density varies too much for
+    /// Vⱼ (the stress would do other work than the internal energy takes; see `axisymmetric.rs`).
+    pub(super) l_own_density: bool,
     pub(super) visc: crate::monaghan_viscosity::MonaghanViscosity,
     /// Morris's pair term for the physical viscosity (see [`crate::model::ViscousTerm`]).
     pub(super) morris: bool,
@@ -322,7 +326,12 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
         let mj = self.a.mass[j];
         let inv_rhoj = self.a.inv_rho[j];
         if G::SUMS {
-            *l0 -= t.vij * (t.gi.transpose() * (mj * inv_rhoj));
+            let inv_rho = if self.l_own_density {
+                me.inv_rho
+            } else {
+                inv_rhoj
+            };
+            *l0 -= t.vij * (t.gi.transpose() * (mj * inv_rho));
         }
         sum.a += t.force * mj;
         sum.de += mj * t.wi;
@@ -444,7 +453,12 @@ impl<const D: usize, K: Kernel> GeneralPairs<'_, D, K> {
                     self.add_to_i::<G>((&mut sum, &mut l0), &me, &t, j);
                     if j < n {
                         if G::SUMS {
-                            l[j - base].add(-(t.vij * (t.gj.transpose() * vol_i)));
+                            let w = if self.l_own_density {
+                                me.mass * p.inv_rho[j]
+                            } else {
+                                vol_i
+                            };
+                            l[j - base].add(-(t.vij * (t.gj.transpose() * w)));
                         }
                         // j sees xⱼᵢ = −xᵢⱼ, vⱼᵢ = −vᵢⱼ and its own gradient −tⱼ
                         let rj = &mut rates[j - base];
@@ -469,17 +483,30 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Whether the general pair loops sum the solids' plain velocity gradients (with the plain forms; the
     /// renormalised ones sum them with M in the gradient pass).
     pub(super) fn pair_loop_sums_l(&self) -> bool {
-        self.needs.solid && !self.model.control.iform.is_renormalised()
+        self.needs.solid && (!self.model.control.iform.is_renormalised() || self.l_own_density())
+    }
+
+    /// Whether the solids' L₀ takes each particle's own density ([`GeneralPairs::l_own_density`]; the pair
+    /// loop then sums it for the renormalised forms too).
+    pub(super) fn l_own_density(&self) -> bool {
+        self.axis.on
+            && matches!(
+                self.model.control.iform.base(),
+                Iform::Standard | Iform::Symmetric
+            )
     }
 
     /// The stress rates of solid particles from the plain velocity gradients L₀ left in `ds` (by the pair
     /// loop, or by the gradient pass for the renormalised forms):
     /// L = L₀ Cᵀ (renormalised forms), D = ½ (L + Lᵀ), Ω = ½ (L − Lᵀ), Ṡ = 2G dev D + (Ω S − S Ω), α̇ its
-    /// Jaumann part, the effective strain rate; the other particles' slots go back to zero.
+    /// Jaumann part, the effective strain rate (dev D with the hoop strain rate in an axisymmetric model);
+    /// the other particles' slots go back to zero.
     pub(super) fn finish_stress_rates(&mut self) {
         let n = self.n_real;
         let renorm = self.model.control.iform.is_renormalised();
         let (p, parts, corr) = (&self.model.particles, &self.model.parts, &self.grad.corr);
+        // (axisymmetric models: the hoop strain rates D_θθ; empty otherwise)
+        let hoop = &self.axis.hoop_rate;
         // particle i's Ṡ and ε̄̇ into `rate`, and α̇ into `dalpha` where the model keeps it
         let finish = |i: usize, rate: &mut StressRate<D>, dalpha: Option<&mut [f64]>| {
             let material = &parts[p.part[i]].material;
@@ -490,9 +517,18 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                 let l = if renorm { l0 * corr[i].transpose() } else { l0 };
                 let d = (l + l.transpose()) * 0.5;
                 let w = (l - l.transpose()) * 0.5;
-                rate.eps_rate = crate::solid::effective_strain_rate(&d);
+                let dev = match hoop.get(i) {
+                    Some(&d_tt) => {
+                        rate.eps_rate = crate::solid::effective_strain_rate_with_hoop(&d, d_tt);
+                        crate::solid::deviator_with_hoop(&d, d_tt)
+                    }
+                    None => {
+                        rate.eps_rate = crate::solid::effective_strain_rate(&d);
+                        crate::solid::deviator(&d)
+                    }
+                };
                 if !p.failed[i] {
-                    rate.ds = crate::solid::deviator(&d) * (2.0 * material.shear_modulus())
+                    rate.ds = dev * (2.0 * material.shear_modulus())
                         + crate::solid::jaumann(&p.s.get(i), &w);
                     if dalpha.is_some() {
                         da = crate::solid::jaumann(&p.alpha.get(i), &w);
@@ -653,6 +689,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             art_n: self.uniform_artificial_stress_n(),
             form: self.model.control.iform.base(),
             renorm: self.model.control.iform.is_renormalised(),
+            l_own_density: self.l_own_density(),
             visc: self.model.control.viscosity,
             morris: self.needs.viscous
                 && self.model.control.viscous_term == crate::model::ViscousTerm::Morris,

@@ -99,9 +99,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// Whether the pair loop of an evaluation (`interacting` or not) tests the Verlet lists' candidates
     /// itself rather than reading refined exact lists: the plain-fluid half loop, the only pass that reads
     /// lists in its models, with lists that have a skin. It reads the candidates once, which a refinement
-    /// would read and copy first, and needs no exact lists.
+    /// would read and copy first, and needs no exact lists (the hoop terms of an axisymmetric model read
+    /// them).
     pub(super) fn loop_narrows(&self, interacting: bool) -> bool {
         interacting
+            && !self.axis.on
             && self.lists.narrow_in_loop
             && self.lists.cells.is_half()
             && self.scalar_pair_loop()

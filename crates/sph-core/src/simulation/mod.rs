@@ -36,12 +36,13 @@
 //! API (construction, resume, state, accessors, the memory report); `step.rs` the step as a sequence,
 //! `predictor.rs` and `corrector.rs` its two halves, `evaluate.rs` the phase order, `timestep.rs` the CFL
 //! step, `rollback.rs` the saved start of a step and the checks after it, `lists.rs` the Verlet lists,
-//! `ghosts.rs` the mirror and wall ghosts, `gradients.rs` the gradient pass, `averaged_pressure.rs` the
+//! `ghosts.rs` the mirror and wall ghosts, `axisymmetric.rs` the planar fields and hoop terms of IDIM = −2, `gradients.rs` the gradient pass, `averaged_pressure.rs` the
 //! artificial stress's pressure, `fluid_pairs.rs` and `general_pairs.rs` the two families of pair loops
 //! over `pair_arrays.rs`, with the physics of one pair in `pair_terms.rs`; the threads' chunks and slabs
 //! are `crate::exec`'s.
 
 mod averaged_pressure;
+mod axisymmetric;
 mod corrector;
 mod evaluate;
 mod fluid_pairs;
@@ -74,6 +75,7 @@ use crate::packed::SymTensors;
 use crate::permutation::Cycles;
 use crate::state::{Rates, State};
 use crate::types::Tensor;
+use axisymmetric::Axisymmetry;
 use ghosts::Ghosts;
 use gradients::Gradients;
 use lists::VerletLists;
@@ -125,6 +127,8 @@ pub struct Simulation<const D: usize, K: Kernel = CubicSpline> {
     ghosts: Ghosts<D>,
     /// The force and impulse every rigid wall takes.
     walls: WallBooks<D>,
+    /// The planar fields and hoop terms of an axisymmetric model.
+    axis: Axisymmetry<D>,
     lists: VerletLists<D>,
     scratch: Scratch,
     threads: ThreadPolicy,
@@ -354,6 +358,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             saved: Saved::default(),
             ghosts: Ghosts::default(),
             walls: WallBooks::default(),
+            axis: Axisymmetry::default(),
             lists: VerletLists::new(cells),
             scratch: Scratch {
                 // (sized here, so that the first sort by cell, some steps into the run, allocates nothing)
@@ -417,6 +422,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
                     p.active[i] = false;
                 }
             }
+        }
+        if sim.model.control.axisymmetric {
+            sim.axis.on = true;
+            sim.add_axis_plane()?;
         }
         sim.needs.walls = sim.model.planes.iter().any(|p| p.wall);
         sim.walls = WallBooks::new(sim.model.planes.len());

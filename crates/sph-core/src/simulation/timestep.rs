@@ -16,6 +16,17 @@ pub(super) struct StepLimits<'a> {
     pub(super) viscous: bool,
     pub(super) tssfac: f64,
     pub(super) parts: &'a [crate::model::Part],
+    /// An axisymmetric model's half kernel support (in h): see [`axis_stiffening`].
+    pub(super) axis: Option<f64>,
+}
+
+/// How much the rings next to the axis of an axisymmetric model are stiffened: a particle's mass is ∝ r,
+/// and its pair forces are those of the rings around it, out to r + support, so its highest frequency
+/// grows like √(1 + ½ support / r) (a ring at r = Δ/2 with h = 1.2 Δ: 1.8×). The CFL signal speed is scaled
+/// by this factor; far from the axis it tends to 1.
+#[inline(always)]
+pub(super) fn axis_stiffening(half_support: f64, h: f64, radius: f64) -> f64 {
+    (1.0 + half_support * h / radius).sqrt()
 }
 
 impl<'a> StepLimits<'a> {
@@ -24,31 +35,38 @@ impl<'a> StepLimits<'a> {
         control: &crate::model::Control,
         parts: &'a [crate::model::Part],
         viscous: bool,
+        half_support: f64,
     ) -> Self {
         Self {
             visc: control.viscosity,
             viscous,
             tssfac: control.tssfac,
             parts,
+            axis: control.axisymmetric.then_some(half_support),
         }
     }
 
     /// The time step (before TSSFAC) a particle of sound speed c, velocity v, smoothing length h and
     /// density ρ allows (`state`), of part `part`, with its rates `r` and renormalisation correction `corr`
-    /// if it has one: h over the signal speed, the viscous diffusion limit and √(h/|a|).
+    /// if it has one (and its position `x`, for an axisymmetric model's [`axis_stiffening`]): h over the
+    /// signal speed, the viscous diffusion limit and √(h/|a|).
     #[inline(always)]
     pub(super) fn dt<const D: usize>(
         &self,
         (c, v, h, rho): (f64, &Vector<D>, f64, f64),
+        x: &Vector<D>,
         part: usize,
         r: &Rate<D>,
         corr: Option<&Tensor<D>>,
     ) -> f64 {
         // a renormalised gradient stiffens the particle by up to the size of its correction Cᵢ
-        let stiffening = match corr {
+        let mut stiffening = match corr {
             Some(corr) => (corr.norm() / (D as f64).sqrt()).max(1.0),
             None => 1.0,
         };
+        if let Some(half_support) = self.axis {
+            stiffening *= axis_stiffening(half_support, h, x[0]);
+        }
         let visc = self.visc;
         let signal = c * stiffening + v.norm() + 0.6 * (visc.alpha * c + visc.beta * r.mu_max);
         let mut dt = h / signal;
@@ -136,7 +154,12 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
     /// [`Corrected`]; this pass serves the first step).
     pub(super) fn next_dt(&mut self) -> Result<f64> {
         let p = &self.model.particles;
-        let limits = StepLimits::of(&self.model.control, &self.model.parts, self.needs.viscous);
+        let limits = StepLimits::of(
+            &self.model.control,
+            &self.model.parts,
+            self.needs.viscous,
+            0.5 * K::SUPPORT,
+        );
         let mut best = Corrected::default();
         // (cut to one length, so that one bounds check serves every array)
         let n = self.n_real;
@@ -146,7 +169,10 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
         for i in 0..n {
             if active[i] {
                 let state = (c[i], &v[i], h[i], rho[i]);
-                best.offer(limits.dt(state, part[i], &rates[i], corr.get(i)), i);
+                best.offer(
+                    limits.dt(state, &p.x[i], part[i], &rates[i], corr.get(i)),
+                    i,
+                );
             }
         }
         self.finish_dt(best)

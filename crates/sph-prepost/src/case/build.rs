@@ -62,18 +62,22 @@ pub fn part_particles(
         loaded,
         part,
         at: format!("parts[{k}].geometry"),
-        dim: case.control.idim as usize,
+        dim: case.control.dimension(),
         rho: material_density(&part.material),
     };
-    let set = match &part.geometry {
+    let mut set = match &part.geometry {
         GeometrySpec::Box(b) => box_particles(&g, b, first_id, warnings),
-        GeometrySpec::Particles(p) => return file_particles(&g, p, files),
+        GeometrySpec::Particles(p) => file_particles(&g, p, files),
         GeometrySpec::Mesh(m) => mesh_particles(&g, m, first_id, warnings),
         GeometrySpec::Revolve(r) => revolve_particles(&g, r, first_id),
         GeometrySpec::Sphere(s) => sphere_particles(&g, s, first_id),
     }?;
-    // a geometry coarser than its spacing makes nothing (a file's particles are taken as given)
-    if set.is_empty() {
+    if case.control.axisymmetric() {
+        per_radian(&g, &mut set)?;
+    }
+    // a geometry coarser than its spacing makes nothing (a file's particles are taken as given, and it
+    // says where it has none)
+    if set.is_empty() && !matches!(part.geometry, GeometrySpec::Particles(_)) {
         return Err(PrepostError::Invalid {
             path: loaded.path.clone(),
             json_path: g.at.clone(),
@@ -91,6 +95,39 @@ struct PartGeometry<'a> {
     at: String,
     dim: usize,
     rho: f64,
+}
+
+/// An axisymmetric case's particles: in the half-plane x > 0 (x the radius), the planar lattices' masses
+/// and volumes made per radian (ρ A r, exact for a lattice cell, whose centroid radius is r; a revolved
+/// profile's and a file's are per radian already, a file's spacing taken from its area).
+fn per_radian(g: &PartGeometry, set: &mut ParticleSet) -> Result<()> {
+    if let Some(i) = set.x.iter().position(|x| !(x[0] > 0.0)) {
+        return Err(PrepostError::Invalid {
+            path: g.loaded.path.clone(),
+            json_path: g.at.clone(),
+            message: format!(
+                "particle {} lies at x = {}: an axisymmetric case (idim = -2) lies in x > 0, x the radius \
+                 and y the axis",
+                set.ids[i], set.x[i][0]
+            ),
+        });
+    }
+    match g.part.geometry {
+        GeometrySpec::Box(_) | GeometrySpec::Sphere(_) => {
+            for ((x, m), v) in set.x.iter().zip(&mut set.mass).zip(&mut set.volume) {
+                *m *= x[0];
+                *v *= x[0];
+            }
+        }
+        GeometrySpec::Particles(_) => {
+            // a file's spacing from its area in the half-plane, m / (ρ r), not from its volume per radian
+            for ((x, v), d) in set.x.iter().zip(&set.volume).zip(&mut set.spacing) {
+                *d = (v / x[0]).sqrt();
+            }
+        }
+        _ => {}
+    }
+    Ok(())
 }
 
 /// "not supported yet" at the part's geometry.
@@ -272,11 +309,15 @@ fn mesh_particles(
 /// A profile revolved about an axis, with Pappus masses.
 fn revolve_particles(g: &PartGeometry, r: &RevolveSpec, first_id: u64) -> Result<ParticleSet> {
     let (part, at, dim, rho) = (g.part, &g.at, g.dim, g.rho);
-    if dim != 3 {
+    let axisymmetric = g.loaded.case.control.axisymmetric();
+    if dim != 3 && !axisymmetric {
         return Err(PrepostError::Invalid {
             path: g.loaded.path.clone(),
             json_path: format!("{at}.revolve"),
-            message: format!("revolved bodies are 3-D; this case has idim = {dim}"),
+            message: format!(
+                "revolved bodies are 3-D, or the profile of an axisymmetric case (idim = -2); this case \
+                 has idim = {dim}"
+            ),
         });
     }
     let profile = match (&r.profile, &r.profile_file) {
@@ -301,13 +342,34 @@ fn revolve_particles(g: &PartGeometry, r: &RevolveSpec, first_id: u64) -> Result
             direction: l.direction,
         },
     };
-    crate::revolve::revolve(&profile, axis, r.spacing, r.angle, rho, part.id, first_id).map_err(
-        |e| PrepostError::Invalid {
-            path: g.loaded.path.clone(),
-            json_path: format!("{at}.revolve"),
-            message: e.to_string(),
-        },
-    )
+    let made = if axisymmetric {
+        if !matches!(&r.axis, AxisSpec::Named(a) if a == "y") {
+            return Err(PrepostError::Invalid {
+                path: g.loaded.path.clone(),
+                json_path: format!("{at}.revolve.axis"),
+                message: "an axisymmetric case's axis is y (x the radius): expected \"y\"".into(),
+            });
+        }
+        if r.angle != 360.0 {
+            return Err(PrepostError::Invalid {
+                path: g.loaded.path.clone(),
+                json_path: format!("{at}.revolve.angle"),
+                message: format!(
+                    "an axisymmetric case models the whole revolution (masses per radian): expected \
+                     360, got {}",
+                    r.angle
+                ),
+            });
+        }
+        crate::revolve::profile_lattice(&profile, r.spacing, rho, part.id, first_id)
+    } else {
+        crate::revolve::revolve(&profile, axis, r.spacing, r.angle, rho, part.id, first_id)
+    };
+    made.map_err(|e| PrepostError::Invalid {
+        path: g.loaded.path.clone(),
+        json_path: format!("{at}.revolve"),
+        message: e.to_string(),
+    })
 }
 
 /// The density that the particles' masses imply on their lattice: ρ₀ / r^D with r the median nearest-
@@ -414,7 +476,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
                 spec.name.clone()
             },
             material: material.clone(),
-            section: section_of(&spec.section, &material),
+            section: section_of(spec, case.control.axisymmetric()),
         });
         if !with_particles {
             continue;
@@ -438,7 +500,22 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
             });
         }
         let e0 = initial_energy(spec, rho0, material.eos(), &at, path)?;
-        report_regularity::<D>(spec, &set, rho0, &mut warnings);
+        if case.control.axisymmetric() {
+            // a lattice in the half-plane: masses and volumes per unit length of it
+            let mut planar = set.clone();
+            for ((x, m), v) in planar
+                .x
+                .iter()
+                .zip(&mut planar.mass)
+                .zip(&mut planar.volume)
+            {
+                *m /= x[0];
+                *v /= x[0];
+            }
+            report_regularity::<D>(spec, &planar, rho0, &mut warnings);
+        } else {
+            report_regularity::<D>(spec, &set, rho0, &mut warnings);
+        }
         let start = PartStart {
             part_index,
             rho0,
@@ -550,6 +627,7 @@ fn control_of(c: &ControlSpec, path: &std::path::Path) -> Result<Control> {
     })?;
     let visc = &c.viscosity;
     Ok(Control {
+        axisymmetric: c.axisymmetric(),
         iform,
         ncbs: c.ncbs,
         nnei: c.nnei,
@@ -649,7 +727,9 @@ fn material_of(spec: &PartSpec, rho0: f64, at: &str, path: &std::path::Path) -> 
 }
 
 /// The solver's section of a part of `material` from the case's.
-fn section_of(s: &SectionSpec, material: &Material) -> Section {
+/// A part's section (its artificial stress by default [`SectionSpec::default_artificial_stress`]).
+fn section_of(spec: &PartSpec, axisymmetric: bool) -> Section {
+    let s = &spec.section;
     let law: Arc<dyn SmoothingLengthLaw> = match s.h_law.as_str() {
         "constant" => Arc::new(ConstantLaw),
         "density" => Arc::new(DensityLaw),
@@ -661,10 +741,8 @@ fn section_of(s: &SectionSpec, material: &Material) -> Section {
         hmax: s.hmax,
         sphini: s.sphini,
         law,
-        artificial_stress: s.artificial_stress.unwrap_or(if material.is_solid() {
-            sph_core::defaults::ARTIFICIAL_STRESS_SOLID
-        } else {
-            0.0
+        artificial_stress: s.artificial_stress.unwrap_or_else(|| {
+            SectionSpec::default_artificial_stress(&spec.material, axisymmetric)
         }),
         artificial_stress_n: s.artificial_stress_n,
         artificial_stress_pressure: if s.artificial_stress_pressure == "particle" {

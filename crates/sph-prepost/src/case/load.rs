@@ -98,9 +98,20 @@ struct Checker<'a> {
     /// Whether files the case names must exist (not for a case saved in a restart file, whose
     /// particles come from the saved state).
     check_files: bool,
+    /// Whether the case is axisymmetric (IDIM = −2).
+    axisymmetric: bool,
 }
 
 impl Checker<'_> {
+    /// "not supported yet" at `json_path`.
+    fn not_yet(&self, json_path: impl Into<String>, what: impl Into<String>) -> PrepostError {
+        PrepostError::NotSupported {
+            path: self.path.to_path_buf(),
+            json_path: json_path.into(),
+            what: what.into(),
+        }
+    }
+
     fn invalid(&self, json_path: impl Into<String>, message: impl Into<String>) -> PrepostError {
         PrepostError::Invalid {
             path: self.path.to_path_buf(),
@@ -184,7 +195,11 @@ impl Checker<'_> {
 }
 
 fn validate(case: &Case, path: &Path, dir: &Path, check_files: bool) -> Result<()> {
-    let ck = Checker { path, check_files };
+    let ck = Checker {
+        path,
+        check_files,
+        axisymmetric: case.control.axisymmetric(),
+    };
     if case.schema_version != SCHEMA_VERSION {
         return Err(ck.invalid(
             "schema_version",
@@ -223,15 +238,8 @@ fn validate_control(ck: &Checker, case: &Case) -> Result<usize> {
     let path = ck.path;
     let c = &case.control;
     let idim = match c.idim {
-        1..=3 => c.idim as usize,
-        -2 => {
-            return Err(PrepostError::NotSupported {
-                path: path.to_path_buf(),
-                json_path: "control.idim".into(),
-                what: "axisymmetric models (IDIM = -2)".into(),
-            })
-        }
-        v => return Err(ck.invalid("control.idim", format!("expected 1, 2 or 3, got {v}"))),
+        1..=3 | -2 => c.dimension(),
+        v => return Err(ck.invalid("control.idim", format!("expected 1, 2, 3 or -2, got {v}"))),
     };
     if let Err(e) = sph_core::Iform::try_from(c.iform) {
         return Err(match e {
@@ -311,17 +319,39 @@ fn validate_control(ck: &Checker, case: &Case) -> Result<usize> {
     if let Some(b) = v.beta {
         ck.non_negative("control.viscosity.beta", b)?;
     }
+    if c.axisymmetric() && c.density_update == DensityUpdateSpec::Summation {
+        return Err(ck.not_yet(
+            "control.density_update",
+            "summation density in an axisymmetric case (idim = -2)",
+        ));
+    }
     Ok(idim)
 }
 
 /// Checks part `k`, `p`, of a case of dimension `idim`.
 fn validate_part(ck: &Checker, dir: &Path, k: usize, p: &PartSpec, idim: usize) -> Result<()> {
     let at = |s: &str| format!("parts[{k}].{s}");
+    let axisymmetric = ck.axisymmetric;
     if p.id == 0 {
         return Err(ck.invalid(at("id"), "part ids must be positive"));
     }
     validate_geometry(ck, dir, &p.geometry, idim, &at("geometry"))?;
     validate_section(ck, &p.section, &at)?;
+    if axisymmetric {
+        // (what the axisymmetric terms do not cover yet; the model refuses the rest)
+        if p.section.artificial_stress.is_some_and(|a| a > 0.0) {
+            return Err(ck.not_yet(
+                at("section.artificial_stress"),
+                "the artificial stress in an axisymmetric case (idim = -2)",
+            ));
+        }
+        if p.section.h_law == "density" {
+            return Err(ck.not_yet(
+                at("section.h_law"),
+                "the smoothing-length law `density` in an axisymmetric case (idim = -2)",
+            ));
+        }
+    }
     if let Some(c) = &p.initial_velocity_curve {
         validate_velocity_curve(ck, c, idim, &at)?;
     }
@@ -812,12 +842,9 @@ fn resolve(case: &mut Case) {
     if case.output.fields.is_none() {
         case.output.fields = Some(sph_fields().iter().map(|s| s.to_string()).collect());
     }
+    let axisymmetric = case.control.axisymmetric();
     for p in case.parts.iter_mut() {
-        let solid = !matches!(p.material, MaterialSpec::Null(_));
-        p.section.artificial_stress.get_or_insert(if solid {
-            sph_core::defaults::ARTIFICIAL_STRESS_SOLID
-        } else {
-            0.0
-        });
+        let default = SectionSpec::default_artificial_stress(&p.material, axisymmetric);
+        p.section.artificial_stress.get_or_insert(default);
     }
 }

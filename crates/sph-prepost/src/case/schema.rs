@@ -85,7 +85,8 @@ fn d_fs() -> f64 {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ControlSpec {
-    /// Space dimension: 1, 2 or 3 (LS-DYNA IDIM; −2, axisymmetric, is not supported yet).
+    /// Space dimension: 1, 2 or 3, or −2: axisymmetric, 2-D with x the radius and y the axis, masses per
+    /// radian (LS-DYNA IDIM).
     pub idim: i32,
     /// Particle approximation (IFORM): 0 standard, 2 symmetric, 5 fluid.
     #[serde(default = "d_iform")]
@@ -145,6 +146,22 @@ pub struct ControlSpec {
     /// How `*MAT_NULL` MU enters the momentum equation: `stress` (default) or `morris`.
     #[serde(default)]
     pub viscous_term: ViscousTermSpec,
+}
+
+impl ControlSpec {
+    /// The dimension of the model's space: `idim`, or 2 for an axisymmetric case.
+    pub fn dimension(&self) -> usize {
+        if self.axisymmetric() {
+            2
+        } else {
+            self.idim.clamp(1, 3) as usize
+        }
+    }
+
+    /// Whether the case is axisymmetric (IDIM = −2).
+    pub fn axisymmetric(&self) -> bool {
+        self.idim == -2
+    }
 }
 
 /// The physical viscosity's term.
@@ -429,6 +446,18 @@ pub struct SectionSpec {
     /// Monaghan & Swift's own).
     #[serde(default = "d_neighbourhood")]
     pub artificial_stress_pressure: String,
+}
+
+impl SectionSpec {
+    /// The artificial stress of a part whose section names none: sph's default for a solid, none for a
+    /// fluid or in an axisymmetric case (which has no artificial stress yet).
+    pub fn default_artificial_stress(material: &MaterialSpec, axisymmetric: bool) -> f64 {
+        if matches!(material, MaterialSpec::Null(_)) || axisymmetric {
+            0.0
+        } else {
+            sph_core::defaults::ARTIFICIAL_STRESS_SOLID
+        }
+    }
 }
 
 fn d_neighbourhood() -> String {

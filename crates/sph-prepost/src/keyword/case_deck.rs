@@ -228,7 +228,13 @@ pub fn write_case_deck<const D: usize>(
         }
     }
     for (k, part) in case.parts.iter().enumerate() {
-        part_keywords(&mut s, case_path, k, part, &mut warnings)?;
+        part_keywords(
+            &mut s,
+            (case_path, case.control.axisymmetric()),
+            k,
+            part,
+            &mut warnings,
+        )?;
     }
     for (k, b) in case.boundaries.iter().enumerate() {
         let (at, what) = match b {
@@ -257,7 +263,7 @@ pub fn write_case_deck<const D: usize>(
 /// the deck does not carry, refuses what would run differently.
 fn part_keywords(
     s: &mut String,
-    case_path: &Path,
+    (case_path, axisymmetric): (&Path, bool),
     k: usize,
     part: &PartSpec,
     warnings: &mut Vec<String>,
@@ -305,12 +311,7 @@ fn part_keywords(
             sec.h_law
         ));
     }
-    let solid = !matches!(part.material, MaterialSpec::Null(_));
-    let default_as = if solid {
-        defaults::ARTIFICIAL_STRESS_SOLID
-    } else {
-        0.0
-    };
+    let default_as = SectionSpec::default_artificial_stress(&part.material, axisymmetric);
     if sec.artificial_stress.unwrap_or(default_as) != default_as
         || sec.artificial_stress_n != 4.0
         || sec.artificial_stress_pressure != "neighbourhood"

@@ -11,7 +11,7 @@ use crate::case::schema::ActiveBoxSpec;
 use crate::error::Result;
 
 /// `*CONTROL_SPH` NCBS (0 → 1) → `ncbs`; BOXID → `box` (its `*DEFINE_BOX`); DT (0 → 1e20) → `death_time`; IDIM
-/// (0 → 3; −2 fatal) → `idim`; NMNEIGH (0 → 150) → `nnei`; FORM → `iform` (other than 0, 1, 2, 3, 5, 6
+/// (0 → 3; −2 axisymmetric, masses per radian) → `idim`; NMNEIGH (0 → 150) → `nnei`; FORM → `iform` (other than 0, 1, 2, 3, 5, 6
 /// fatal); START → `start`; MAXV (0 → 1e15; < 0 unsupported) → `maxvel`; CONT → `cont`; DERIV, IEROD,
 /// IAVIS, ISTAB, QL, ISHIFT ≠ 0 unsupported; INI, ISHOW, ICONT, ISYMP, ITHK, SPHSORT ignored.
 pub(super) fn control_sph(b: &mut Builder, at: &Kw) -> Result<()> {
@@ -39,19 +39,12 @@ pub(super) fn control_sph(b: &mut Builder, at: &Kw) -> Result<()> {
         3 => 3,
         2 => 2,
         1 => 1,
-        -2 => {
-            notes.card(
-                NoteKind::Fatal,
-                kw,
-                c1,
-                "IDIM -2: axisymmetric SPH is not supported yet",
-            );
-            3
-        }
+        // axisymmetric: x the radius, y the axis, *ELEMENT_SPH MASS per radian
+        -2 => -2,
         v => return Err(f.error(format!("IDIM {v}: expected 3, 2, -2 or 1"))),
     };
     control.active_box = active_box.map(|bx| {
-        let dim = control.idim.clamp(1, 3) as usize;
+        let dim = control.dimension();
         ActiveBoxSpec {
             min: (0..dim).map(|a| bx[2 * a]).collect(),
             max: (0..dim).map(|a| bx[2 * a + 1]).collect(),
