@@ -66,8 +66,9 @@ fn the_incompressible_deck_is_refused_clearly() {
         let o = sph(&args);
         assert_eq!(o.status.code(), Some(2));
         let err = stderr(&o);
+        // its *DEFINE_SPH_MESH_BOX is read now (the water it fills is *MAT_SPH_INCOMPRESSIBLE_FLUID)
         assert!(
-            err.contains("FORM 13") && err.contains("*DEFINE_SPH_MESH_BOX"),
+            err.contains("FORM 13") && !err.contains("*DEFINE_SPH_MESH_BOX"),
             "{err}"
         );
         assert!(!err.contains("panicked"), "{err}");
@@ -192,6 +193,67 @@ fn an_axisymmetric_case_and_its_deck_run_alike() {
             a[k],
             b[k]
         );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A deck of water with LS-DYNA's box generator (XMIN YMIN ZMIN XLEN YLEN ZLEN / IPID NX NY NZ IDSEG SFSP).
+fn mesh_box_deck(boxes: &str) -> String {
+    format!(
+        "*KEYWORD\n*CONTROL_TERMINATION\n1e-4\n*CONTROL_SPH\n1,0,0,3\n*PART\nwater\n6,6,6,6\n\
+         *SECTION_SPH\n6,1.2\n*MAT_NULL\n6,1000.0\n*EOS_MURNAGHAN\n6,7.0,2.2e9\n{boxes}*END\n"
+    )
+}
+
+/// `*DEFINE_SPH_MESH_BOX` fills its box with NX × NY × NZ particles at the cells' centres, each with its
+/// cell's mass (isph.k's water box: 98 × 98 × 17 particles 12 mm apart), and what it cannot do is said.
+#[test]
+fn the_mesh_box_generator_fills_its_box_with_the_cells_mass() {
+    let dir = temp_dir("mesh_box");
+    let deck = dir.join("box.k");
+    std::fs::write(
+        &deck,
+        mesh_box_deck("*DEFINE_SPH_MESH_BOX\n0.0,0.0,0.0,0.2,0.1,0.05\n6,20,10,5,0,0.0\n"),
+    )
+    .expect("write");
+    let o = sph(&["info", s(&deck), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let info: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(info["particles"], 1000, "{info}");
+    let mass = info["parts"][0]["mass"].as_f64().expect("mass");
+    assert!(
+        (mass / (1000.0 * 0.2 * 0.1 * 0.05) - 1.0).abs() < 1e-12,
+        "{mass}"
+    );
+    let out = dir.join("run");
+    let o = sph(&["run", s(&deck), "-o", s(&out), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // the cells' centres: 5 mm from the box's faces, 10 mm apart
+    let frame = std::fs::read_to_string(out.join("resolved_case.json")).expect("case");
+    assert!(frame.contains("\"counts\""), "{frame}");
+    // a segment set that removes particles is not supported yet; an undefined part is an error
+    for (name, boxes, says) in [
+        (
+            "segments",
+            "*DEFINE_SPH_MESH_BOX\n0.0,0.0,0.0,0.2,0.1,0.05\n6,20,10,5,3,0.0\n",
+            "IDSEG 3",
+        ),
+        (
+            "no_part",
+            "*DEFINE_SPH_MESH_BOX\n0.0,0.0,0.0,0.2,0.1,0.05\n9,20,10,5,0,0.0\n",
+            "part 9 is not defined",
+        ),
+        (
+            "empty",
+            "*DEFINE_SPH_MESH_BOX\n0.0,0.0,0.0,0.2,0.1,0.05\n6,20,0,5,0,0.0\n",
+            "NY 0",
+        ),
+    ] {
+        let deck = dir.join(format!("{name}.k"));
+        std::fs::write(&deck, mesh_box_deck(boxes)).expect("write");
+        let o = sph(&["run", s(&deck), "-o", s(&dir.join(name))]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        assert!(stderr(&o).contains(says), "{name}: {}", stderr(&o));
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -151,6 +151,8 @@ pub(super) struct Builder<'a> {
     pub(super) eoses: HashMap<i64, Defined<EosDef>>,
     pub(super) hourglass: HashMap<i64, HourglassQ>,
     pub(super) part_cards: Vec<PartCard>,
+    /// The `*DEFINE_SPH_MESH_BOX` of each part that has one.
+    pub(super) mesh_boxes: HashMap<i64, Defined<super::generators::MeshBox>>,
     pub(super) boundaries: Vec<BoundarySpec>,
     pub(super) walls: Vec<Wall>,
     pub(super) body_loads: Vec<BodyLoad>,
@@ -195,6 +197,7 @@ impl<'a> Builder<'a> {
             eoses: HashMap::new(),
             hourglass: HashMap::new(),
             part_cards: Vec::new(),
+            mesh_boxes: HashMap::new(),
             boundaries: Vec::new(),
             walls: Vec::new(),
             body_loads: Vec::new(),

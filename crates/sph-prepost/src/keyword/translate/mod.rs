@@ -17,6 +17,7 @@
 mod boundaries;
 mod builder;
 mod control;
+mod generators;
 mod histories;
 mod loads;
 mod materials;

@@ -187,13 +187,29 @@ pub(super) fn assemble_parts(b: &mut Builder) -> Result<Assembled> {
             });
         }
     }
+    for (pid, m) in &b.mesh_boxes {
+        if !by_pid.contains_key(pid) {
+            return Err(PrepostError::Parse {
+                path: b.keyword(m.kw).file.clone(),
+                line: m.line,
+                message: format!("*DEFINE_SPH_MESH_BOX: part {pid} is not defined by a *PART"),
+            });
+        }
+    }
+    // a mesh box's particles are numbered after the deck's own
+    let mut next_box_id = particles.ids.iter().max().map_or(1, |&id| id + 1);
     let mut parts = Vec::new();
     let mut kept_pids: Vec<i64> = Vec::new();
     let mut qs: Vec<(f64, f64, i64)> = Vec::new();
     let mut start_death: Vec<(f64, f64)> = Vec::new();
     for pc in &part_cards {
         let n = counts.get(&(pc.pid as u32)).copied().unwrap_or(0);
-        if let Some(kept) = kept_part(b, pc, n)? {
+        let n = n + b.mesh_boxes.get(&pc.pid).map_or(0, |m| m.value.count());
+        if let Some(mut kept) = kept_part(b, pc, n)? {
+            if let GeometrySpec::Box(_) = kept.spec.geometry {
+                kept.spec.first_id = Some(next_box_id);
+                next_box_id += n as u64;
+            }
             qs.push((kept.q.0, kept.q.1, pc.pid));
             start_death.push(kept.start_death);
             kept_pids.push(pc.pid);
@@ -279,13 +295,24 @@ fn kept_part(b: &mut Builder, pc: &PartCard, n: usize) -> Result<Option<Kept>> {
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let spec = PartSpec {
-        id: pid,
-        name: pc.heading.clone(),
-        geometry: GeometrySpec::Particles(ParticleFileSpec {
+    let geometry = match b.mesh_boxes.get(&pc.pid) {
+        Some(m) if n > m.value.count() => {
+            let what = format!(
+                "part {}: both *ELEMENT_SPH particles and a *DEFINE_SPH_MESH_BOX (one or the other)",
+                pc.pid
+            );
+            return Err(part_error(b, pc, what));
+        }
+        Some(m) => GeometrySpec::Box(m.value.spec(b.control.dimension())),
+        None => GeometrySpec::Particles(ParticleFileSpec {
             file,
             file_part: Some(pid),
         }),
+    };
+    let spec = PartSpec {
+        id: pid,
+        name: pc.heading.clone(),
+        geometry,
         section: section.spec,
         material,
         eos,

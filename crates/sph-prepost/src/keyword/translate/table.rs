@@ -7,6 +7,7 @@ use super::control::{
     control_bulk_viscosity, control_sph, control_termination, control_timestep, d3plot, glstat,
     hourglass,
 };
+use super::generators::mesh_box;
 use super::histories::{history_node, history_node_set};
 use super::loads::load_body;
 use super::materials::{eos, material};
@@ -137,6 +138,7 @@ pub(super) const TABLE: &[Entry] = &[
             "contact is not supported yet (it may involve SPH particles)",
         ),
     ),
+    row("DEFINE_SPH_MESH_BOX", Titled, Translate(mesh_box)),
     row(
         "DEFINE_SPH",
         Prefix,
@@ -216,7 +218,8 @@ mod tests {
         assert_eq!(kind("ELEMENT_SOLID"), "ignored");
         assert_eq!(kind("BOUNDARY_PRESCRIBED_MOTION_RIGID"), "ignored");
         assert_eq!(kind("BOUNDARY_SPH_NON_REFLECTING"), "changes the physics");
-        assert_eq!(kind("DEFINE_SPH_MESH_BOX"), "changes the physics");
+        assert_eq!(kind("DEFINE_SPH_MESH_BOX"), "translated");
+        assert_eq!(kind("DEFINE_SPH_MESH_SURFACE"), "changes the physics");
         assert_eq!(kind("PART_CONTACT"), "translated");
         assert_eq!(kind("DATABASE_SPHOUT"), "ignored");
         // a translated keyword has no _TITLE form: one in a deck is not read, and says so
