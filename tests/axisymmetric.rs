@@ -1,20 +1,35 @@
 //! Axisymmetric models (IDIM = −2): the copper Taylor bar of `examples/taylor_bar_axisymmetric.json`
 //! (12 particles across the radius) against the same model on a converged axisymmetric finite-element mesh
 //! (`sph_reference::axisym_fe`), the criteria: final length within 2 %, foot diameter within 5 %,
-//! plastic work 95–105 % of the impact energy (here at least 93 %: see `validation/axisymmetric.md`).
+//! plastic work 95–105 % of the impact energy (at the example's spacing at least 93 %: see
+//! `validation/axisymmetric.md`). `cargo xtask validate` (SPH_VALIDATE_FULL) runs both cases at finer
+//! spacings and asks for the criteria themselves.
 
 use sph::core::Simulation;
-use sph::prepost::case::{build_model, load_case};
+use sph::prepost::case::schema::GeometrySpec;
+use sph::prepost::case::{build_model, load_case, LoadedCase};
+
+fn full() -> bool {
+    std::env::var_os("SPH_VALIDATE_FULL").is_some()
+}
+
+/// A shipped example.
+fn example(name: &str) -> LoadedCase {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    load_case(&path).expect("example loads")
+}
 use sph_reference::axisym_fe as fe;
 use sph_reference::taylor as measure;
 
 #[test]
 fn axisymmetric_taylor_bar_matches_its_finite_element_reference() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join("taylor_bar_axisymmetric.json");
-    let loaded = load_case(&path).expect("example loads");
-    let spacing = 0.0003175;
+    let mut loaded = example("taylor_bar_axisymmetric.json");
+    let spacing = if full() { 0.000254 } else { 0.0003175 };
+    if let GeometrySpec::Revolve(r) = &mut loaded.case.parts[0].geometry {
+        r.spacing = spacing;
+    }
     let built = build_model::<2>(&loaded).expect("model");
     let mut sim = Simulation::<2>::new(built.model).expect("simulation");
     let kinetic = measure::kinetic_energy(&sim);
@@ -50,8 +65,10 @@ fn axisymmetric_taylor_bar_matches_its_finite_element_reference() {
         (df / dr - 1.0).abs() < 0.05,
         "Df {df} mm, reference {dr} mm"
     );
-    // the artificial viscosity's heat is the rest of the internal energy (6 % here, 4.5 % at 0.254 mm)
-    assert!((0.93..1.05).contains(&heat), "plastic work {heat}");
+    // the artificial viscosity's heat is the rest of the internal energy (6 % at 0.3175 mm, 4.5 % at
+    // 0.254 mm)
+    let least = if full() { 0.95 } else { 0.93 };
+    assert!((least..1.05).contains(&heat), "plastic work {heat}");
     assert!(
         (d.total / e0 - 1.0).abs() < 1e-3,
         "energy {e0} -> {}",
@@ -84,14 +101,16 @@ fn radial_density(sim: &Simulation<2>, width: f64, bins: usize) -> Vec<f64> {
 /// Noh's cylindrical implosion (`examples/noh_cylindrical.json`): cold gas at unit speed toward the axis,
 /// γ = 5/3. Exact: a shock at r = t/3 with density 16 behind it, (1 + t/r) ahead. At 0.01 (shock 20
 /// spacings out at t = 0.6) the shock is where it should be and the gas ahead of it as dense as it should
-/// be (within 1 %); behind it the density is 12–14 away from the axis (−15 %; −13 % at 0.005) and 8.5 on the axis
+/// be (within 1 %); behind it the density is 12–14 away from the axis (−15 %; 13.6–14.1 at 0.005) and 8.5 on the axis
 /// (the wall heating the artificial viscosity leaves there).
 #[test]
 fn cylindrical_noh_implosion_puts_the_shock_at_a_third_of_the_time() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join("noh_cylindrical.json");
-    let loaded = load_case(&path).expect("example loads");
+    let mut loaded = example("noh_cylindrical.json");
+    // (validation: half the spacing, and the exact density behind the shock within 5 %)
+    let spacing = if full() { 0.005 } else { 0.01 };
+    if let GeometrySpec::Box(b) = &mut loaded.case.parts[0].geometry {
+        b.spacing = Some(spacing);
+    }
     let built = build_model::<2>(&loaded).expect("model");
     let mut sim = Simulation::<2>::new(built.model).expect("simulation");
     let e0 = sim.diagnostics().total;
@@ -102,17 +121,18 @@ fn cylindrical_noh_implosion_puts_the_shock_at_a_third_of_the_time() {
     }
     let width = 0.02;
     let rho = radial_density(&sim, width, 25);
-    println!("Noh, t = {end}: density in bins of {width}: {rho:.2?}");
+    println!("Noh, spacing {spacing}, t = {end}: density in bins of {width}: {rho:.2?}");
     // the shock: where the density falls through half of 16 + 3 (the exact values either side at t = 0.6)
     let k = rho.iter().skip(2).position(|&r| r < 9.5).expect("a shock") + 2;
     let shock = k as f64 * width;
     assert!(
-        (shock - end / 3.0).abs() <= 2.0 * 0.01 + width,
+        (shock - end / 3.0).abs() <= 2.0 * spacing + width,
         "shock at {shock}"
     );
-    // behind it, away from the axis
+    // behind it, away from the axis: 16 within 5 % for the validation
+    let behind = if full() { 15.2..16.8 } else { 11.5..16.5 };
     for (k, &r) in rho.iter().enumerate().take(k - 1).skip(3) {
-        assert!((11.5..16.5).contains(&r), "bin {k}: density {r}");
+        assert!(behind.contains(&r), "bin {k}: density {r}");
     }
     // ahead of it: 1 + t/r
     for (k, &r) in rho.iter().enumerate().skip(k + 2).take(5) {

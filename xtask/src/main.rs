@@ -98,6 +98,12 @@ fn validate() -> Result<(), String> {
         "blasts",
         "--test",
         "riemann_problems",
+        "--test",
+        "axisymmetric",
+        "--test",
+        "channel_flows",
+        "--test",
+        "periodic",
         "--",
         "--nocapture",
     ])?;
@@ -118,6 +124,11 @@ fn validate() -> Result<(), String> {
                 || l.starts_with("oscillating plate")
                 || l.starts_with("Sedov")
                 || l.starts_with("Toro")
+                || l.starts_with("axisymmetric Taylor")
+                || l.starts_with("Noh")
+                || l.starts_with("Poiseuille")
+                || l.starts_with("Couette")
+                || l.starts_with("shear wave")
         })
         .collect();
     let report = format!(
@@ -125,7 +136,9 @@ fn validate() -> Result<(), String> {
          validation notes (Sod: Toro's exact solution; dam break: Koshizuka & Oka 1996, Martin & Moyce 1952; \
          still water: p = ρ0 g (H − y); oscillating plate: thin-plate theory, Gray, Monaghan & Swift 2001; \
          Taylor bar: Johnson & Cook 1983, Lf = 16.21 mm, Df = 13.56 mm; Sedov–Taylor blast: \
-         the self-similar solution; Toro's five Riemann problems: the exact solution).\n\n```text\n{}\n```\n\n{}\n",
+         the self-similar solution; Toro's five Riemann problems: the exact solution; the axisymmetric Taylor bar: \
+         the same model on a converged finite-element mesh; Noh's cylindrical implosion: Noh 1987; \
+         Poiseuille and Couette flow: Morris, Fox & Zhu 1997; the shear wave: exp(−ν k² t)).\n\n```text\n{}\n```\n\n{}\n",
         measured.join("\n"),
         if failed.is_empty() {
             "Every criterion asserted at this resolution holds.".to_string()
