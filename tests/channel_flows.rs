@@ -154,11 +154,17 @@ fn the_stress_form_leaves_a_layered_error_by_the_walls() {
 #[test]
 fn couette_flow_converges_to_the_series_solution() {
     let times = [0.0225, 0.045, 0.1125, 0.225, 0.5];
-    let errors: Vec<Vec<f64>> = [20, 40]
+    // (`cargo xtask validate`: a third resolution)
+    let resolutions: &[usize] = if std::env::var_os("SPH_VALIDATE_FULL").is_some() {
+        &[20, 40, 80]
+    } else {
+        &[20, 40]
+    };
+    let errors: Vec<Vec<f64>> = resolutions
         .iter()
         .map(|&n| run_flow(Flow::Couette, n, ViscousTermSpec::Morris, &times))
         .collect();
-    for (n, e) in [20, 40].iter().zip(&errors) {
+    for (n, e) in resolutions.iter().zip(&errors) {
         let shown: Vec<String> = e.iter().map(|x| format!("{x:.2e}")).collect();
         println!("Couette, {n} across, RMS error / V0 at {times:?} s: {shown:?}");
     }
@@ -166,7 +172,9 @@ fn couette_flow_converges_to_the_series_solution() {
         assert!(e[4] < 0.02, "{e:?}");
         assert!(e[..4].iter().all(|&x| x < 0.05), "{e:?}");
     }
-    for k in 0..times.len() {
-        assert!(errors[1][k] < errors[0][k], "{errors:?}");
+    for pair in errors.windows(2) {
+        for k in 0..times.len() {
+            assert!(pair[1][k] < pair[0][k], "{errors:?}");
+        }
     }
 }
