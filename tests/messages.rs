@@ -250,6 +250,13 @@ fn axisymmetric_cases_are_checked_at_their_keys() {
         "{mass} per radian, exact {exact}"
     );
     assert_eq!(info["particles"], 100);
+    // and says so, and reads the rings as the lattice they are in the half-plane
+    let o = sph(&["info", s(&path)]);
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        text.contains("kg per radian") && text.contains("lattice: regular"),
+        "{text}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

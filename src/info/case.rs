@@ -92,7 +92,8 @@ struct PartFigures {
 }
 
 /// The particles of a simulation as a set for the regularity report, with volumes m/ρ, and the median
-/// ratio of h to the spacing those volumes give.
+/// ratio of h to the spacing those volumes give (an axisymmetric model's masses per unit length of its
+/// half-plane, m / r, so that a lattice there reads as one).
 fn particle_set<const D: usize>(sim: &Simulation<D>) -> (ParticleSet, f64) {
     let p = sim.particles();
     let parts = &sim.model().parts;
@@ -103,9 +104,14 @@ fn particle_set<const D: usize>(sim: &Simulation<D>) -> (ParticleSet, f64) {
         for (a, c) in x.iter_mut().enumerate().take(D) {
             *c = p.x[i][a];
         }
-        let volume = p.mass[i] / p.rho[i];
+        let mass = if sim.model().control.axisymmetric {
+            p.mass[i] / p.x[i][0]
+        } else {
+            p.mass[i]
+        };
+        let volume = mass / p.rho[i];
         let spacing = volume.powf(1.0 / D as f64);
-        set.push(p.id[i], parts[p.part[i]].id, x, p.mass[i], volume, spacing);
+        set.push(p.id[i], parts[p.part[i]].id, x, mass, volume, spacing);
         ratios.push(p.h[i] / spacing);
     }
     (set, super::particles::median_cslh(ratios.into_iter()))
@@ -186,11 +192,16 @@ fn report<const D: usize>(
     for (part, f) in parts.iter().zip(&figures) {
         say!(
             o,
-            "part {} \"{}\": {} particles, mass {}, wave speed {}{}",
+            "part {} \"{}\": {} particles, mass {}{}, wave speed {}{}",
             part.id,
             part.name,
             human::count(f.count as u128),
             human::quantity(f.mass, unit(MASS)),
+            if c.control.axisymmetric() {
+                " per radian"
+            } else {
+                ""
+            },
             human::quantity(f.wave_speed, unit(SPEED)),
             if f.speed > 0.0 {
                 format!(", initial speed {}", human::quantity(f.speed, unit(SPEED)))
@@ -201,9 +212,14 @@ fn report<const D: usize>(
     }
     say!(
         o,
-        "energy at the start: kinetic {}, internal {}",
+        "energy at the start: kinetic {}, internal {}{}",
         human::quantity(d.kinetic, unit(ENERGY)),
-        human::quantity(d.internal, unit(ENERGY))
+        human::quantity(d.internal, unit(ENERGY)),
+        if c.control.axisymmetric() {
+            " (per radian)"
+        } else {
+            ""
+        }
     );
     say!(
         o,
