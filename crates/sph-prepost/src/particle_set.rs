@@ -79,6 +79,18 @@ impl ParticleSet {
         self.mass.iter().sum()
     }
 
+    /// Multiplies every mass and volume by its particle's radius x: a planar lattice's made per radian, for
+    /// an axisymmetric model (with `inverse`, divided: per radian made per unit area of the half-plane).
+    pub fn scale_by_radius(&mut self, inverse: bool) {
+        for ((x, m), v) in self.x.iter().zip(&mut self.mass).zip(&mut self.volume) {
+            if inverse {
+                (*m, *v) = (*m / x[0], *v / x[0]);
+            } else {
+                (*m, *v) = (*m * x[0], *v * x[0]);
+            }
+        }
+    }
+
     /// Σ volume.
     pub fn total_volume(&self) -> f64 {
         self.volume.iter().sum()

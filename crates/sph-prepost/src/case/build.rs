@@ -113,12 +113,7 @@ fn per_radian(g: &PartGeometry, set: &mut ParticleSet) -> Result<()> {
         });
     }
     match g.part.geometry {
-        GeometrySpec::Box(_) | GeometrySpec::Sphere(_) => {
-            for ((x, m), v) in set.x.iter().zip(&mut set.mass).zip(&mut set.volume) {
-                *m *= x[0];
-                *v *= x[0];
-            }
-        }
+        GeometrySpec::Box(_) | GeometrySpec::Sphere(_) => set.scale_by_radius(false),
         GeometrySpec::Particles(_) => {
             // a file's spacing from its area in the half-plane, m / (ρ r), not from its volume per radian
             for ((x, v), d) in set.x.iter().zip(&set.volume).zip(&mut set.spacing) {
@@ -503,15 +498,7 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         if case.control.axisymmetric() {
             // a lattice in the half-plane: masses and volumes per unit length of it
             let mut planar = set.clone();
-            for ((x, m), v) in planar
-                .x
-                .iter()
-                .zip(&mut planar.mass)
-                .zip(&mut planar.volume)
-            {
-                *m /= x[0];
-                *v /= x[0];
-            }
+            planar.scale_by_radius(true);
             report_regularity::<D>(spec, &planar, rho0, &mut warnings);
         } else {
             report_regularity::<D>(spec, &set, rho0, &mut warnings);
