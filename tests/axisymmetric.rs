@@ -25,7 +25,24 @@ use sph_reference::taylor as measure;
 
 #[test]
 fn axisymmetric_taylor_bar_matches_its_finite_element_reference() {
+    // the artificial viscosity's heat is the rest of the internal energy (6 % at 0.3175 mm, 4.5 % at
+    // 0.254 mm)
+    taylor_bar(0, if full() { 0.95 } else { 0.93 });
+}
+
+/// The same bar under IFORM 1 meets every criterion at the example's spacing (Lf +0.7 %, Df −1.8 %,
+/// plastic work 97.0 %): the renormalised gradient of r is exact at the bar's free surface, where IFORM
+/// 0's is halved, and so is its hoop strain there (`validation/axisymmetric.md`).
+#[test]
+fn axisymmetric_taylor_bar_under_iform_1_meets_the_criteria() {
+    taylor_bar(1, 0.95);
+}
+
+/// The example's bar under IFORM `iform` against the finite-element reference: length within 2 %, foot
+/// within 5 %, plastic work from `least` to 105 % of the impact energy.
+fn taylor_bar(iform: i32, least: f64) {
     let mut loaded = example("taylor_bar_axisymmetric.json");
+    loaded.case.control.iform = iform;
     let spacing = if full() { 0.000254 } else { 0.0003175 };
     if let GeometrySpec::Revolve(r) = &mut loaded.case.parts[0].geometry {
         r.spacing = spacing;
@@ -50,7 +67,7 @@ fn axisymmetric_taylor_bar_matches_its_finite_element_reference() {
     let (l, df) = (shape.length * 1e3, shape.diameter * 1e3);
     let (lr, dr) = (reference.length * 1e3, reference.diameter * 1e3);
     println!(
-        "axisymmetric Taylor bar, {} particles, {} steps: Lf = {l:.2} mm ({:+.1} % of the mesh's {lr:.2}), Df = {df:.2} mm ({:+.1} % of {dr:.2}), plastic work {:.1} % of the impact energy (internal energy {:.1} %, kinetic left {:.1} %), energy drift {:.1e}",
+        "axisymmetric Taylor bar, IFORM {iform}, {} particles, {} steps: Lf = {l:.2} mm ({:+.1} % of the mesh's {lr:.2}), Df = {df:.2} mm ({:+.1} % of {dr:.2}), plastic work {:.1} % of the impact energy (internal energy {:.1} %, kinetic left {:.1} %), energy drift {:.1e}",
         sim.n_particles(),
         sim.step_count(),
         100.0 * (l / lr - 1.0),
@@ -65,9 +82,6 @@ fn axisymmetric_taylor_bar_matches_its_finite_element_reference() {
         (df / dr - 1.0).abs() < 0.05,
         "Df {df} mm, reference {dr} mm"
     );
-    // the artificial viscosity's heat is the rest of the internal energy (6 % at 0.3175 mm, 4.5 % at
-    // 0.254 mm)
-    let least = if full() { 0.95 } else { 0.93 };
     assert!((least..1.05).contains(&heat), "plastic work {heat}");
     assert!(
         (d.total / e0 - 1.0).abs() < 1e-3,

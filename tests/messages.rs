@@ -232,6 +232,16 @@ fn axisymmetric_cases_are_checked_at_their_keys() {
             "control.density_update",
             "not supported yet",
         ),
+        (
+            "spin_about_x",
+            base.replace(
+                r#""end_time": 1e-5"#,
+                r#""end_time": 1e-5, "rotation": { "axis": "x", "omega": 10 }"#,
+            ),
+            2,
+            "control.rotation",
+            "spins about its own axis only",
+        ),
     ] {
         let (code, err) = run_case(&dir, name, &json);
         assert_eq!(code, code_wanted, "{name}: {err}");
@@ -339,6 +349,54 @@ fn periodic_boundaries_are_checked_at_their_keys() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("boundaries[0].periodic") && !deck.exists(),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A body rotation is checked at its keys, and a case with one is not written as a deck.
+#[test]
+fn a_body_rotation_is_checked_at_its_keys() {
+    let dir = temp_dir("rotation");
+    let with = |rotation: &str| {
+        STEEL.replace(
+            r#""end_time": 1e-5"#,
+            &format!(r#""end_time": 1e-5, "rotation": {rotation}"#),
+        )
+    };
+    for (name, rotation, key, says) in [
+        (
+            "axis",
+            r#"{ "axis": "w", "omega": 10 }"#,
+            "control.rotation.axis",
+            "expected \"x\"",
+        ),
+        (
+            "centre",
+            r#"{ "axis": "z", "centre": [0, 0], "omega": 10 }"#,
+            "control.rotation.centre",
+            "expected 3 components",
+        ),
+        (
+            "curve",
+            r#"{ "axis": "z", "omega": 10, "curve": [[1, 1], [0, 1]] }"#,
+            "control.rotation.curve[1][0]",
+            "must not decrease",
+        ),
+    ] {
+        let json = with(rotation);
+        let (code, err) = run_case(&dir, name, &json);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(key) && err.contains(says), "{name}: {err}");
+    }
+    let case = dir.join("spin.json");
+    std::fs::write(&case, with(r#"{ "axis": "z", "omega": 10 }"#)).expect("write");
+    let deck = dir.join("spin.k");
+    let o = sph(&["convert", s(&case), "-o", s(&deck)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("control.rotation") && !deck.exists(),
         "{}",
         stderr(&o)
     );

@@ -153,6 +153,7 @@ impl RunPlan<'_> {
             let scale = sph_core::model::curve_value(&g_curve, t);
             std::array::from_fn(|a| if a < D { g_vector[a] * scale } else { 0.0 })
         };
+        let rotation = sim.model().control.rotation.clone();
         let start_step = sim.step_count();
         let end_time = case.control.end_time;
         let end_cycle = case.control.end_cycle;
@@ -172,7 +173,7 @@ impl RunPlan<'_> {
             sim.limit_dt(end_time - sim.time());
             match sim.step() {
                 Ok(d) => {
-                    ledger.step(&d, gravity);
+                    ledger.step(&d, gravity, rotation.as_ref());
                     last = d;
                     if ledger.blown_up(&d) {
                         ending = Ending::Failed(blow_up_message(sim, &d, ledger.supplied()));

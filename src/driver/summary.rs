@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use sph_core::model::BodyRotation;
 use sph_core::{Diagnostics, Simulation};
 use sph_post::summary::{EnergySummary, MomentumSummary};
 use sph_post::Summary;
@@ -46,14 +47,29 @@ impl Ledger {
         }
     }
 
-    /// Books the step from the last state seen to `d`, under the body force `g(t)` (zero-padded to 3).
-    pub(super) fn step(&mut self, d: &Diagnostics, g: impl Fn(f64) -> [f64; 3]) {
+    /// Books the step from the last state seen to `d`, under the body force `g(t)` (zero-padded to 3)
+    /// and the body rotation, if any.
+    pub(super) fn step(
+        &mut self,
+        d: &Diagnostics,
+        g: impl Fn(f64) -> [f64; 3],
+        rotation: Option<&BodyRotation>,
+    ) {
         let (g0, g1) = (g(self.last.time), g(d.time));
         let dt = d.time - self.last.time;
         for a in 0..3 {
             let moment = 0.5 * (self.last.mass_moment[a] + d.mass_moment[a]);
             self.work_in -= (g1[a] - g0[a]) * moment;
             self.body_impulse[a] += self.mass * 0.5 * (g0[a] + g1[a]) * dt;
+        }
+        if let Some(r) = rotation {
+            // the potential −½ ω² Σ m |r⊥|² changes with ω; the force ω² Σ m r⊥ = ω² (Σ m x − M c)⊥
+            let (w0, w1) = (r.omega2_at(self.last.time), r.omega2_at(d.time));
+            self.work_in -= 0.5 * (w1 - w0) * 0.5 * (self.last.spin_moment + d.spin_moment);
+            for a in (0..3).filter(|&a| a != r.axis) {
+                let arm = |s: &Diagnostics| s.mass_moment[a] - self.mass * r.centre[a];
+                self.body_impulse[a] += 0.5 * (w0 * arm(&self.last) + w1 * arm(d)) * dt;
+            }
         }
         self.see(d);
         self.last = *d;
@@ -265,6 +281,7 @@ mod tests {
             total: kinetic,
             momentum: [0.0; 3],
             mass_moment: [0.0, 2.0 * y, 0.0],
+            spin_moment: 0.0,
             active: 1,
             rho_min: 1.0,
             rho_max: 1.0,
@@ -282,7 +299,7 @@ mod tests {
         let g = |t: f64| [0.0, -10.0 * t.min(1.0), 0.0];
         let mut l = Ledger::open(&at(0.0, 0.5), 2.0);
         for k in 1..=20 {
-            l.step(&at(0.1 * k as f64, 0.5), g);
+            l.step(&at(0.1 * k as f64, 0.5), g, None);
         }
         // the potential m g y went from 0 to 10 with nothing moving: the ramp put in 10
         assert!((l.work_in - 10.0).abs() < 1e-12, "{}", l.work_in);
@@ -302,13 +319,13 @@ mod tests {
         let at = |t: f64, kinetic: f64| state(t, kinetic, 0.0);
         let mut l = Ledger::open(&at(0.0, 2.0), 1.0);
         // an energy that grew to 1000 times the start's is judged against the start's, not itself
-        l.step(&at(1.0, 2000.0), |_| [0.0; 3]);
+        l.step(&at(1.0, 2000.0), |_| [0.0; 3], None);
         assert_eq!(l.energy_scale(), 2.0);
         assert!(l.blown_up(&at(1.0, 2000.0)));
         assert!(!l.blown_up(&at(1.0, ENERGY_GROWTH_LIMIT * 2.0)));
         // with nothing supplied the largest energy seen is the scale, and nothing trips
         let mut l = Ledger::open(&at(0.0, 0.0), 1.0);
-        l.step(&at(1.0, 3.0), |_| [0.0; 3]);
+        l.step(&at(1.0, 3.0), |_| [0.0; 3], None);
         assert_eq!(l.energy_scale(), 3.0);
         assert!(!l.blown_up(&at(1.0, 3.0)));
     }

@@ -104,6 +104,8 @@ fn validate() -> Result<(), String> {
         "channel_flows",
         "--test",
         "periodic",
+        "--test",
+        "spinning_cylinder",
         "--",
         "--nocapture",
     ])?;

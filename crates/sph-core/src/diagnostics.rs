@@ -18,7 +18,7 @@ pub struct Diagnostics {
     pub kinetic: f64,
     /// Σ m e.
     pub internal: f64,
-    /// Potential energy in the body force, −Σ m g·x (0 without gravity).
+    /// Potential energy in the body forces, −Σ m g·x − ½ ω² Σ m |r⊥|² (0 without them).
     pub potential: f64,
     /// kinetic + internal + potential.
     pub total: f64,
@@ -27,6 +27,9 @@ pub struct Diagnostics {
     /// Σ m x, the mass times the centre of mass (zero-padded; not in `history.csv`). A body force that
     /// changes in time puts in −ġ·Σ m x per unit time.
     pub mass_moment: [f64; 3],
+    /// Σ m |r⊥|² about the axis of the body rotation (0 without one; not in `history.csv`). A rotation
+    /// that speeds up puts in ½ d(ω²)/dt · Σ m |r⊥|² per unit time.
+    pub spin_moment: f64,
     /// Active particles.
     pub active: usize,
     /// Smallest and largest density.
@@ -47,6 +50,7 @@ impl Diagnostics {
         p: &Particles<D>,
         n_real: usize,
         gravity: &Vector<D>,
+        rotation: Option<(&crate::model::BodyRotation, f64)>,
         time: f64,
         step: u64,
         dt: f64,
@@ -61,6 +65,7 @@ impl Diagnostics {
             total: 0.0,
             momentum: [0.0; 3],
             mass_moment: [0.0; 3],
+            spin_moment: 0.0,
             active: 0,
             rho_min: f64::INFINITY,
             rho_max: f64::NEG_INFINITY,
@@ -94,6 +99,10 @@ impl Diagnostics {
             }
         }
         d.v_max = v2_max.sqrt();
+        if let Some((r, omega2)) = rotation {
+            d.spin_moment = (0..n).map(|i| mass[i] * r.arm(&x[i]).norm_squared()).sum();
+            d.potential -= 0.5 * omega2 * d.spin_moment;
+        }
         d.total = d.kinetic + d.internal + d.potential;
         d
     }

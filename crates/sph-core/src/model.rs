@@ -132,6 +132,71 @@ pub struct Control {
     /// LS-DYNA's IDIM = −2: a 2-D model of a body of revolution, x the radius and y the axis, masses per
     /// radian (see `crate::simulation`'s axisymmetric room).
     pub axisymmetric: bool,
+    /// A body load of rotation (LS-DYNA's `*LOAD_BODY_RX/RY/RZ`), or none.
+    pub rotation: Option<BodyRotation>,
+}
+
+/// The body load of a frame spinning at ω(t) = `omega` × `curve`(t) about the line through `centre` along
+/// coordinate axis `axis` (LS-DYNA's `*LOAD_BODY_RX/RY/RZ`): every particle feels the centrifugal
+/// acceleration ω² r⊥, r⊥ its arm from that line. Its potential is −½ ω² Σ m |r⊥|².
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyRotation {
+    /// 0, 1 or 2: x, y or z.
+    pub axis: usize,
+    pub centre: [f64; 3],
+    /// Angular velocity (rad per unit time) at curve scale 1.
+    pub omega: f64,
+    /// (time, scale) points, as `Model::gravity_curve` (empty: scale 1).
+    pub curve: Vec<(f64, f64)>,
+}
+
+impl BodyRotation {
+    /// ω(t)².
+    pub fn omega2_at(&self, t: f64) -> f64 {
+        let w = self.omega * curve_value(&self.curve, t);
+        w * w
+    }
+
+    /// The arm r⊥ of a point `x` of a D-dimensional model from the axis (a 2-D model's z is 0).
+    pub fn arm<const D: usize>(&self, x: &Vector<D>) -> Vector<D> {
+        Vector::<D>::from_fn(|a, _| {
+            if a == self.axis {
+                0.0
+            } else {
+                x[a] - self.centre[a]
+            }
+        })
+    }
+
+    fn validate(&self, axisymmetric: bool) -> Result<()> {
+        let bad = |message: String| {
+            Err(CoreError::InvalidParameter {
+                what: "body rotation".into(),
+                message,
+            })
+        };
+        if self.axis > 2 {
+            return bad(format!("axis {} is not 0, 1 or 2", self.axis));
+        }
+        if !self.omega.is_finite() || self.centre.iter().any(|c| !c.is_finite()) {
+            return bad("omega and the centre must be finite".into());
+        }
+        if !curve_is_valid(&self.curve) {
+            return bad("curve times must be finite and non-decreasing, values finite".into());
+        }
+        if axisymmetric && (self.axis != 1 || self.centre[0] != 0.0) {
+            return bad(
+                "an axisymmetric model spins about its axis only (y, through x = 0)".into(),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Whether a (time, value) curve has finite values and times that do not decrease.
+fn curve_is_valid(curve: &[(f64, f64)]) -> bool {
+    curve.windows(2).all(|w| w[1].0 >= w[0].0)
+        && curve.iter().all(|(t, v)| t.is_finite() && v.is_finite())
 }
 
 /// The physical viscosity's term in the momentum equation.
@@ -163,6 +228,7 @@ impl Default for Control {
             dt_min_factor: 0.0,
             density: DensityUpdate::Continuity,
             viscosity: MonaghanViscosity::lsdyna_default(),
+            rotation: None,
             viscous_term: ViscousTerm::Stress,
             axisymmetric: false,
         }
@@ -271,12 +337,10 @@ impl<const D: usize> Model<D> {
                 message: "alpha and beta must be >= 0".into(),
             });
         }
-        if self.gravity_curve.windows(2).any(|w| w[1].0 < w[0].0)
-            || self
-                .gravity_curve
-                .iter()
-                .any(|(t, v)| !t.is_finite() || !v.is_finite())
-        {
+        if let Some(r) = &c.rotation {
+            r.validate(c.axisymmetric)?;
+        }
+        if !curve_is_valid(&self.gravity_curve) {
             return Err(CoreError::InvalidParameter {
                 what: "gravity curve".into(),
                 message: "times must be finite and non-decreasing, values finite".into(),

@@ -435,6 +435,7 @@ mod tests {
                 total: 1.0,
                 momentum: [t, -t, 0.0],
                 mass_moment: [0.0; 3],
+                spin_moment: 0.0,
                 active: 10,
                 rho_min: 1.0,
                 rho_max: 1.0,

@@ -62,6 +62,7 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             self.ballistic_rates();
             self.walls.force.fill(Vector::<D>::zeros());
         }
+        self.add_body_rotation();
         self.count_neighbours(interacting);
         self.zero_inactive_rates();
         self.times.interactions += t2.elapsed();
@@ -196,6 +197,18 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             for i in 0..n {
                 p.neighbours[i] = exact.count(i) as u32;
             }
+        }
+    }
+
+    /// The body rotation's centrifugal acceleration ω² r⊥, added to every real particle's.
+    fn add_body_rotation(&mut self) {
+        let Some(r) = &self.model.control.rotation else {
+            return;
+        };
+        let omega2 = r.omega2_at(self.time);
+        let x = &self.model.particles.x;
+        for (rate, x) in self.rates[..self.n_real].iter_mut().zip(x) {
+            rate.a += r.arm(x) * omega2;
         }
     }
 

@@ -576,6 +576,11 @@ impl<const D: usize, K: Kernel> Simulation<D, K> {
             &self.model.particles,
             self.n_real,
             &self.model.gravity_at(self.time),
+            self.model
+                .control
+                .rotation
+                .as_ref()
+                .map(|r| (r, r.omega2_at(self.time))),
             self.time,
             self.step,
             self.dt,

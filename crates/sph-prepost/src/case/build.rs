@@ -638,6 +638,12 @@ fn control_of(c: &ControlSpec, path: &std::path::Path) -> Result<Control> {
             alpha: visc.alpha.unwrap_or(visc.q2),
             beta: visc.beta.unwrap_or(visc.q1),
         },
+        rotation: c.rotation.as_ref().map(|r| sph_core::model::BodyRotation {
+            axis: r.axis_index().unwrap_or(2),
+            centre: std::array::from_fn(|a| r.centre.get(a).copied().unwrap_or(0.0)),
+            omega: r.omega,
+            curve: r.curve.iter().map(|p| (p[0], p[1])).collect(),
+        }),
         viscous_term: match c.viscous_term {
             ViscousTermSpec::Stress => ViscousTerm::Stress,
             ViscousTermSpec::Morris => ViscousTerm::Morris,

@@ -319,6 +319,9 @@ fn validate_control(ck: &Checker, case: &Case) -> Result<usize> {
     if let Some(b) = v.beta {
         ck.non_negative("control.viscosity.beta", b)?;
     }
+    if let Some(r) = &c.rotation {
+        check_rotation(ck, r, idim, c.axisymmetric())?;
+    }
     if c.axisymmetric() && c.density_update == DensityUpdateSpec::Summation {
         return Err(ck.not_yet(
             "control.density_update",
@@ -329,6 +332,35 @@ fn validate_control(ck: &Checker, case: &Case) -> Result<usize> {
 }
 
 /// Checks part `k`, `p`, of a case of dimension `idim`.
+/// `control.rotation`: a coordinate axis, a finite centre and ω, a curve as `gravity_curve`; about the
+/// axis itself (`"y"` through x = 0) in an axisymmetric case.
+fn check_rotation(ck: &Checker, r: &RotationSpec, idim: usize, axisymmetric: bool) -> Result<()> {
+    if r.axis_index().is_none() {
+        return Err(ck.invalid(
+            "control.rotation.axis",
+            format!("\"{}\": expected \"x\", \"y\" or \"z\"", r.axis),
+        ));
+    }
+    ck.vector("control.rotation.centre", &r.centre, idim, true)?;
+    ck.finite("control.rotation.omega", &[r.omega])?;
+    for (k, pt) in r.curve.iter().enumerate() {
+        ck.finite(&format!("control.rotation.curve[{k}]"), pt)?;
+        if k > 0 && pt[0] < r.curve[k - 1][0] {
+            return Err(ck.invalid(
+                format!("control.rotation.curve[{k}][0]"),
+                "times must not decrease",
+            ));
+        }
+    }
+    if axisymmetric && (r.axis != "y" || r.centre.first().is_some_and(|&x| x != 0.0)) {
+        return Err(ck.invalid(
+            "control.rotation",
+            "an axisymmetric case (idim = -2) spins about its own axis only: expected \"y\" through x = 0",
+        ));
+    }
+    Ok(())
+}
+
 fn validate_part(ck: &Checker, dir: &Path, k: usize, p: &PartSpec, idim: usize) -> Result<()> {
     let at = |s: &str| format!("parts[{k}].{s}");
     let axisymmetric = ck.axisymmetric;

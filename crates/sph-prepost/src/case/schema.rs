@@ -137,6 +137,10 @@ pub struct ControlSpec {
     /// (LS-DYNA `*LOAD_BODY` with a `*DEFINE_CURVE`). Empty: full gravity from the start.
     #[serde(default)]
     pub gravity_curve: Vec<[f64; 2]>,
+    /// A body load of rotation (LS-DYNA's `*LOAD_BODY_RX/RY/RZ`): the centrifugal force of a frame
+    /// spinning about a coordinate axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<RotationSpec>,
     /// `continuity` (default) or `summation`.
     #[serde(default)]
     pub density_update: DensityUpdateSpec,
@@ -161,6 +165,29 @@ impl ControlSpec {
     /// Whether the case is axisymmetric (IDIM = −2).
     pub fn axisymmetric(&self) -> bool {
         self.idim == -2
+    }
+}
+
+/// The frame's spin: ω(t) = `omega` × `curve`(t) about the line through `centre` along `axis`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RotationSpec {
+    /// `"x"`, `"y"` or `"z"` (a 2-D model's plane spins about `"z"`; an axisymmetric one about `"y"`).
+    pub axis: String,
+    /// A point of the axis (`idim` or 3 components; default the origin).
+    #[serde(default)]
+    pub centre: Vec<f64>,
+    /// Angular velocity in radians per unit time, at curve scale 1.
+    pub omega: f64,
+    /// Time scaling `[[t, scale], …]` as `gravity_curve` (empty: ω from the start).
+    #[serde(default)]
+    pub curve: Vec<[f64; 2]>,
+}
+
+impl RotationSpec {
+    /// The axis as 0, 1 or 2 (None for any other name).
+    pub fn axis_index(&self) -> Option<usize> {
+        ["x", "y", "z"].iter().position(|a| *a == self.axis)
     }
 }
 

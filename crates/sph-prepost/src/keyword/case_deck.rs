@@ -204,6 +204,14 @@ pub fn write_case_deck<const D: usize>(
         &mut s,
         &[r(v.beta.unwrap_or(v.q1)), r(v.alpha.unwrap_or(v.q2))],
     );
+    if c.rotation.is_some() {
+        // (LS-DYNA's *LOAD_BODY_RX/RY/RZ; sph neither reads nor writes them yet)
+        return Err(not_expressible(
+            case_path,
+            "control.rotation",
+            "a body rotation (*LOAD_BODY_RX/RY/RZ is not written yet)",
+        ));
+    }
     if c.density_update == DensityUpdateSpec::Summation {
         return Err(not_expressible(
             case_path,

@@ -187,6 +187,7 @@ impl<'a> Builder<'a> {
                 output_interval: None,
                 gravity: Vec::new(),
                 gravity_curve: Vec::new(),
+                rotation: None,
                 density_update: DensityUpdateSpec::Continuity,
                 viscosity: ViscositySpec::default(),
                 viscous_term: Default::default(),
