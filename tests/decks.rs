@@ -197,6 +197,59 @@ fn an_axisymmetric_case_and_its_deck_run_alike() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A plane block spun up about z through an off-centre point: its deck has `*LOAD_BODY_RZ` with the
+/// centre and the spin-up curve, and runs as the case does (the same steps and energies, the potential of
+/// the rotation included, to the deck's rounding).
+#[test]
+fn a_spinning_case_and_its_deck_run_alike() {
+    let dir = temp_dir("rotation_deck");
+    let case = dir.join("spin.json");
+    std::fs::write(
+        &case,
+        r#"{ "schema_version": 1, "title": "spinning plate",
+  "control": { "idim": 2, "end_time": 2e-5,
+    "rotation": { "axis": "z", "centre": [0.02, 0.01], "omega": 500.0, "curve": [[0, 0], [2e-5, 1]] } },
+  "parts": [ { "id": 1, "geometry": { "box": { "min": [0, 0], "max": [0.01, 0.01], "spacing": 0.001 } },
+    "material": { "model": "elastic", "ro": 7850.0, "e": 2.1e11, "pr": 0.3 } } ],
+  "output": { "history_interval": 1e-6 } }"#,
+    )
+    .expect("case");
+    let deck = dir.join("spin.k");
+    let o = sph(&["convert", s(&case), "-o", s(&deck)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&deck).expect("deck");
+    let load = text.split("*LOAD_BODY_RZ").nth(1).expect("*LOAD_BODY_RZ");
+    let card: Vec<&str> = load
+        .lines()
+        .find(|l| !l.starts_with('$') && !l.trim().is_empty())
+        .expect("card")
+        .split_whitespace()
+        .collect();
+    assert_eq!(card[..2], ["2", "500"], "{card:?}");
+    assert_eq!(card[3..5], ["0.02", "0.01"], "{card:?}");
+    let last_row = |input: &Path, out: &str| -> Vec<f64> {
+        let out = dir.join(out);
+        let o = sph(&["run", s(input), "-o", s(&out), "-q"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(out.join("history.csv")).expect("history");
+        let row = text.lines().last().expect("a row");
+        row.split(',').map(|v| v.parse().expect("number")).collect()
+    };
+    let (a, b) = (last_row(&case, "case"), last_row(&deck, "deck"));
+    // time, step, dt, kinetic, internal, potential, total
+    assert_eq!(a[1], b[1], "steps");
+    assert!(a[5] < 0.0, "the rotation's potential {}", a[5]);
+    for k in [3, 4, 5, 6] {
+        assert!(
+            (a[k] / b[k] - 1.0).abs() < 1e-6,
+            "column {k}: {} vs {}",
+            a[k],
+            b[k]
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A deck of water with LS-DYNA's box generator (XMIN YMIN ZMIN XLEN YLEN ZLEN / IPID NX NY NZ IDSEG SFSP).
 fn mesh_box_deck(boxes: &str) -> String {
     format!(

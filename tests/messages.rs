@@ -355,7 +355,7 @@ fn periodic_boundaries_are_checked_at_their_keys() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// A body rotation is checked at its keys, and a case with one is not written as a deck.
+/// A body rotation is checked at its keys.
 #[test]
 fn a_body_rotation_is_checked_at_its_keys() {
     let dir = temp_dir("rotation");
@@ -390,16 +390,6 @@ fn a_body_rotation_is_checked_at_its_keys() {
         assert_eq!(code, 2, "{name}: {err}");
         assert!(err.contains(key) && err.contains(says), "{name}: {err}");
     }
-    let case = dir.join("spin.json");
-    std::fs::write(&case, with(r#"{ "axis": "z", "omega": 10 }"#)).expect("write");
-    let deck = dir.join("spin.k");
-    let o = sph(&["convert", s(&case), "-o", s(&deck)]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("control.rotation") && !deck.exists(),
-        "{}",
-        stderr(&o)
-    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -204,14 +204,6 @@ pub fn write_case_deck<const D: usize>(
         &mut s,
         &[r(v.beta.unwrap_or(v.q1)), r(v.alpha.unwrap_or(v.q2))],
     );
-    if c.rotation.is_some() {
-        // (LS-DYNA's *LOAD_BODY_RX/RY/RZ; sph neither reads nor writes them yet)
-        return Err(not_expressible(
-            case_path,
-            "control.rotation",
-            "a body rotation (*LOAD_BODY_RX/RY/RZ is not written yet)",
-        ));
-    }
     if c.density_update == DensityUpdateSpec::Summation {
         return Err(not_expressible(
             case_path,
@@ -502,8 +494,38 @@ fn boundary_cards(s: &mut String, case: &Case) {
     }
 }
 
-/// Gravity as `*LOAD_BODY_X/Y/Z` with its curve.
+/// Gravity as `*LOAD_BODY_X/Y/Z` with its curve 1, the body rotation as `*LOAD_BODY_RX/RY/RZ` with its
+/// curve 2.
 fn body_load_cards(s: &mut String, c: &ControlSpec) {
+    gravity_cards(s, c);
+    if let Some(rot) = &c.rotation {
+        let _ = writeln!(
+            s,
+            "*LOAD_BODY_R{}\n$#    lcid        sf    lciddr        xc        yc        zc",
+            rot.axis.to_uppercase()
+        );
+        let o = pad3(&rot.centre);
+        card10(s, &[i(2), r(rot.omega), i(0), r(o[0]), r(o[1]), r(o[2])]);
+        curve_cards(s, 2, &rot.curve, c.end_time);
+    }
+}
+
+/// `*DEFINE_CURVE` `lcid` with the points of `curve` (scale 1 throughout when it is empty).
+fn curve_cards(s: &mut String, lcid: i64, curve: &[[f64; 2]], end_time: f64) {
+    s.push_str("*DEFINE_CURVE\n$#    lcid      sidr       sfa       sfo      offa      offo\n");
+    card10(s, &[i(lcid), i(0), r(1.0), r(1.0), r(0.0), r(0.0)]);
+    let pts: Vec<[f64; 2]> = if curve.is_empty() {
+        vec![[0.0, 1.0], [end_time, 1.0]]
+    } else {
+        curve.to_vec()
+    };
+    for p in pts {
+        card(s, &[r(p[0]), r(p[1])], &[20, 20]);
+    }
+}
+
+/// Gravity as `*LOAD_BODY_X/Y/Z` with its curve 1.
+fn gravity_cards(s: &mut String, c: &ControlSpec) {
     let g = pad3(&c.gravity);
     if g.iter().any(|x| *x != 0.0) {
         for (a, name) in ["X", "Y", "Z"].iter().enumerate() {
@@ -513,16 +535,7 @@ fn body_load_cards(s: &mut String, c: &ControlSpec) {
                 card10(s, &[i(1), r(-g[a])]);
             }
         }
-        s.push_str("*DEFINE_CURVE\n$#    lcid      sidr       sfa       sfo      offa      offo\n");
-        card10(s, &[i(1), i(0), r(1.0), r(1.0), r(0.0), r(0.0)]);
-        let pts: Vec<[f64; 2]> = if c.gravity_curve.is_empty() {
-            vec![[0.0, 1.0], [c.end_time, 1.0]]
-        } else {
-            c.gravity_curve.clone()
-        };
-        for p in pts {
-            card(s, &[r(p[0]), r(p[1])], &[20, 20]);
-        }
+        curve_cards(s, 1, &c.gravity_curve, c.end_time);
     }
 }
 

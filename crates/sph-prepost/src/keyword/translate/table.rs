@@ -9,7 +9,7 @@ use super::control::{
 };
 use super::generators::mesh_box;
 use super::histories::{history_node, history_node_set};
-use super::loads::load_body;
+use super::loads::{load_body, load_body_rotation};
 use super::materials::{eos, material};
 use super::notes::NoteKind;
 use super::parts::{part, part_with_options, section};
@@ -93,6 +93,9 @@ pub(super) const TABLE: &[Entry] = &[
     row("LOAD_BODY_X", Name, Translate(load_body)),
     row("LOAD_BODY_Y", Name, Translate(load_body)),
     row("LOAD_BODY_Z", Name, Translate(load_body)),
+    row("LOAD_BODY_RX", Name, Translate(load_body_rotation)),
+    row("LOAD_BODY_RY", Name, Translate(load_body_rotation)),
+    row("LOAD_BODY_RZ", Name, Translate(load_body_rotation)),
     row("SECTION_", Prefix, Translate(section)),
     row("MAT_", Prefix, Translate(material)),
     row("EOS_", Prefix, Translate(eos)),
