@@ -8,11 +8,11 @@ use std::time::Instant;
 use crate::{build_release, root};
 
 /// One line of the throughput example's output: the value of `key`.
-fn json_field(line: &str, key: &str) -> f64 {
+pub(crate) fn json_field(line: &str, key: &str) -> f64 {
     line.split(&format!("\"{key}\":"))
         .nth(1)
         .and_then(|r| r.split([',', '}']).next())
-        .and_then(|v| v.trim_matches('"').parse().ok())
+        .and_then(|v| v.trim().trim_matches('"').parse().ok())
         .unwrap_or(f64::NAN)
 }
 
@@ -49,7 +49,7 @@ fn memory_row(case: &str, line: &str) -> String {
     )
 }
 
-fn machine() -> String {
+pub(crate) fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|s| {
@@ -229,6 +229,9 @@ fn targets(runs: &[Run], lines: &[Option<String>], large: bool) -> String {
 }
 
 pub fn bench() -> Result<(), String> {
+    if std::env::args().any(|a| a == "--peers") {
+        return crate::peers::peers();
+    }
     let large = std::env::args().any(|a| a == "--large");
     build_release()?;
     let exe = root().join("target/release/examples/throughput");
@@ -332,6 +335,8 @@ pub fn bench() -> Result<(), String> {
         md.push_str(&r);
         md.push('\n');
     }
+    // the side-by-side runs of `--peers`, as last measured, then the log
+    md.push_str(&std::fs::read_to_string(root().join("benches/peers.md")).unwrap_or_default());
     md.push_str(&std::fs::read_to_string(root().join("benches/log.md")).unwrap_or_default());
     // the targets first, with what limits those not met
     let plain: Vec<Run> = runs_of
@@ -501,6 +506,14 @@ fn whole_runs() -> Result<Vec<String>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A field is read from compact JSON and from JSON with spaces after the colons (Python's `json`).
+    #[test]
+    fn json_fields_are_read_with_or_without_spaces() {
+        assert_eq!(json_field(r#"{"steps":57,"wall":1.5}"#, "wall"), 1.5);
+        assert_eq!(json_field(r#"{"steps": 57, "wall": 1.5}"#, "steps"), 57.0);
+        assert!(json_field(r#"{"steps": 57}"#, "wall").is_nan());
+    }
 
     /// A memory row takes the particle count from the line and the groups from its `used` object.
     #[test]

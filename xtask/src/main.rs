@@ -3,7 +3,8 @@
 //!
 //! - `ci`: what `.ci/run` does (tests, fmt, clippy, the hdf5 feature if the system library is there, the
 //!   README's main command).
-//! - `bench`: release runs of the shipped examples on 1 and 2 threads; writes BENCH.md.
+//! - `bench`: release runs of the shipped examples on 1 and 2 threads; writes BENCH.md. `bench --peers`:
+//!   PySPH 1.0b2's dam break beside sph's (installed into `target/peers/` when missing; `peers.rs`).
 //! - `validate`: the validation cases at full resolution (the `validation` tests in release mode), with
 //!   the output kept in validation/REPORT.md.
 //! - `fuzz`: rounds of the seeded mutation test of the readers (keyword decks, VTK files, case files) with
@@ -15,6 +16,7 @@
 
 mod bench;
 mod fingerprint;
+mod peers;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -356,7 +358,7 @@ fn main() -> ExitCode {
         "fuzz" => fuzz(),
         "soak" => soak(),
         "fingerprint" => fingerprint::fingerprint(),
-        _ => Err("usage: cargo xtask ci | bench | validate | fuzz [--minutes N] | soak [--steps N] | fingerprint [-o FILE]".into()),
+        _ => Err("usage: cargo xtask ci | bench [--large | --peers] | validate | fuzz [--minutes N] | soak [--steps N] | fingerprint [-o FILE]".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
