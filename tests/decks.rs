@@ -239,6 +239,17 @@ fn a_spinning_case_and_its_deck_run_alike() {
     // time, step, dt, kinetic, internal, potential, total
     assert_eq!(a[1], b[1], "steps");
     assert!(a[5] < 0.0, "the rotation's potential {}", a[5]);
+    // the summary books the spin-up's work, so the drift is the scheme's, not the load's
+    let summary = std::fs::read_to_string(dir.join("case/summary.json")).expect("summary");
+    let summary: serde_json::Value = serde_json::from_str(&summary).expect("json");
+    let drift = summary["energy"]["relative_drift"].as_f64().expect("drift");
+    let work = summary["energy"]["work_in"].as_f64().expect("work");
+    assert!(drift.abs() < 1e-6, "relative drift {drift}");
+    assert!(
+        (work / a[6] - 1.0).abs() < 1e-6,
+        "work {work} against the total {}",
+        a[6]
+    );
     for k in [3, 4, 5, 6] {
         assert!(
             (a[k] / b[k] - 1.0).abs() < 1e-6,
