@@ -174,7 +174,9 @@ fn toro_4_the_right_half_of_the_blast_wave() {
 #[test]
 fn toro_5_the_two_strong_shocks_collide() {
     // the continuity density of the shocked plateau right of the contact is 3.3 % low (30.03 against
-    // 31.04, its pressure low alike, its velocity exact) at every spacing, so the error hardly falls;
+    // 31.04, its pressure low alike, its velocity exact) at every spacing, so the error hardly falls. It is
+    // the continuity's volume form ρᵢ Σⱼ Vⱼ vᵢⱼ·∇W (IFORM 5: 34.2, +10 %); IFORM 0's mass form gives 31.00
+    // but empties the tube's free ends to a negative density at 200 per unit length;
     // with summation density that plateau is within 0.3 % and L1 3.7e-2 at 400. (Half the resolution of
     // the others: the gas is six times denser.)
     // 0.174 → 0.157 (1.11×)
