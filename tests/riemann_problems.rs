@@ -56,9 +56,23 @@ fn reach(s: &State, t: f64) -> f64 {
     1.2 * (s.u.abs() + c) * t + 0.05
 }
 
+/// The numerics a problem runs with: the IFORM, and whether the tube's ends are walls (symmetry planes)
+/// rather than free.
+#[derive(Clone, Copy)]
+struct Numerics {
+    iform: i32,
+    walls: bool,
+}
+
+/// The shipped Sod example's.
+const SOD_NUMERICS: Numerics = Numerics {
+    iform: 6,
+    walls: false,
+};
+
 /// The case of problem `pb` with `n` particles per unit length at density 1 (n ρ per unit length
 /// elsewhere: equal masses).
-fn case(pb: &Problem, n: usize) -> String {
+fn case(pb: &Problem, n: usize, num: Numerics) -> String {
     let (a, b) = (-reach(&pb.left, pb.t), 1.0 + reach(&pb.right, pb.t));
     let side = |id: u32, lo: f64, hi: f64, s: &State| {
         let count = ((hi - lo) * n as f64 * s.rho).round() as usize;
@@ -70,12 +84,25 @@ fn case(pb: &Problem, n: usize) -> String {
             s.rho, s.u
         )
     };
+    let walls = if num.walls {
+        let plane = |tail: f64, head: f64| {
+            format!(r#"{{ "symmetry_plane": {{ "tail": [{tail}], "head": [{head}] }} }}"#)
+        };
+        format!(
+            r#", "boundaries": [ {}, {} ]"#,
+            plane(a, a + 1.0),
+            plane(b, b - 1.0)
+        )
+    } else {
+        String::new()
+    };
     format!(
         r#"{{ "schema_version": 1, "title": "Toro test {}",
-  "control": {{ "idim": 1, "iform": 6, "end_time": {}, "tssfac": 0.2,
+  "control": {{ "idim": 1, "iform": {}, "end_time": {}, "tssfac": 0.2,
     "viscosity": {{ "alpha": 1.0, "beta": 2.0 }} }},
-  "parts": [ {}, {} ] }}"#,
+  "parts": [ {}, {} ]{walls} }}"#,
         pb.number,
+        num.iform,
         pb.t,
         side(1, a, pb.x0, &pb.left),
         side(2, pb.x0, b, &pb.right)
@@ -85,12 +112,28 @@ fn case(pb: &Problem, n: usize) -> String {
 /// Runs problem `pb` at `n` particles per unit length; returns L1(ρ) over [0, 1] (each particle standing
 /// for m/ρ) and the run's energy drift, checking density and pressure positive after every step.
 fn run(pb: &Problem, n: usize) -> (f64, f64) {
+    let (sim, drift) = simulate(pb, n, SOD_NUMERICS);
+    let exact = Riemann::new(pb.left, pb.right, GAMMA);
+    let p = sim.particles();
+    let l1: f64 = (0..sim.n_particles())
+        .filter(|&i| (0.0..=1.0).contains(&p.x[i][0]))
+        .map(|i| {
+            let xi = (p.x[i][0] - pb.x0) / pb.t;
+            (p.rho[i] - exact.sample(xi).rho).abs() * p.mass[i] / p.rho[i]
+        })
+        .sum();
+    (l1, drift)
+}
+
+/// Problem `pb` at `n` particles per unit length with `num`, to its time: the end state and its energy
+/// drift, density and pressure checked positive after every step.
+fn simulate(pb: &Problem, n: usize, num: Numerics) -> (Simulation<1>, f64) {
     let path = std::env::temp_dir().join(format!(
         "sph-toro-{}-{}-{n}.json",
         std::process::id(),
         pb.number
     ));
-    std::fs::write(&path, case(pb, n)).expect("case");
+    std::fs::write(&path, case(pb, n, num)).expect("case");
     let loaded = load_case(&path).expect("case");
     std::fs::remove_file(&path).ok();
     let built = build_model::<1>(&loaded).expect("model");
@@ -110,16 +153,7 @@ fn run(pb: &Problem, n: usize) -> (f64, f64) {
         );
     }
     let drift = (sim.diagnostics().total - e0) / e0;
-    let exact = Riemann::new(pb.left, pb.right, GAMMA);
-    let p = sim.particles();
-    let l1: f64 = (0..sim.n_particles())
-        .filter(|&i| (0.0..=1.0).contains(&p.x[i][0]))
-        .map(|i| {
-            let xi = (p.x[i][0] - pb.x0) / pb.t;
-            (p.rho[i] - exact.sample(xi).rho).abs() * p.mass[i] / p.rho[i]
-        })
-        .sum();
-    (l1, drift)
+    (sim, drift)
 }
 
 /// Problem `number` at `n` and 2`n` particles per unit length of unit density: it finishes with density
@@ -176,9 +210,45 @@ fn toro_5_the_two_strong_shocks_collide() {
     // the continuity density of the shocked plateau right of the contact is 3.3 % low (30.03 against
     // 31.04, its pressure low alike, its velocity exact) at every spacing, so the error hardly falls. It is
     // the continuity's volume form ρᵢ Σⱼ Vⱼ vᵢⱼ·∇W (IFORM 5: 34.2, +10 %); IFORM 0's mass form gives 31.00
-    // but empties the tube's free ends to a negative density at 200 per unit length;
+    // but empties the tube's free ends to a negative density at 200 per unit length (the test below runs it
+    // between walls);
     // with summation density that plateau is within 0.3 % and L1 3.7e-2 at 400. (Half the resolution of
     // the others: the gas is six times denser.)
     // 0.174 → 0.157 (1.11×)
     check(5, 100, 0.2);
+}
+
+/// The collision's plateau right of the contact (exact 31.04) depends on the continuity's form: the
+/// volume form ρᵢ Σⱼ Vⱼ vᵢⱼ·∇W of IFORM 6 leaves it 3.4 % low (IFORM 5: 10 % high), the mass form
+/// Σⱼ mⱼ vᵢⱼ·∇W of IFORM 0, the summation density's own rate, within 0.1 % (31.003 at 100, 31.028 at 200
+/// per unit length). The mass form empties a free end to a negative density, so the tube's ends are walls.
+#[test]
+fn toro_5_plateau_under_the_mass_form_of_continuity() {
+    let pb = problems()
+        .into_iter()
+        .find(|p| p.number == 5)
+        .expect("problem");
+    let plateau = |num| {
+        let (sim, _) = simulate(&pb, 200, num);
+        let exact = Riemann::new(pb.left, pb.right, GAMMA);
+        let p = sim.particles();
+        let inside: Vec<f64> = (0..sim.n_particles())
+            .filter(|&i| {
+                let xi = (p.x[i][0] - pb.x0) / pb.t;
+                (0.0..=1.0).contains(&p.x[i][0]) && (exact.sample(xi).rho - 31.04).abs() < 0.1
+            })
+            .map(|i| p.rho[i])
+            .collect();
+        inside.iter().sum::<f64>() / inside.len().max(1) as f64
+    };
+    let mass_form = plateau(Numerics {
+        iform: 0,
+        walls: true,
+    });
+    let volume_form = plateau(SOD_NUMERICS);
+    println!("Toro 5's plateau: mass form {mass_form:.3}, volume form (IFORM 6) {volume_form:.3}, exact 31.04");
+    assert!(
+        (mass_form / 31.04 - 1.0).abs() < 0.005,
+        "mass form {mass_form}"
+    );
 }
