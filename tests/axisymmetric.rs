@@ -159,3 +159,20 @@ fn cylindrical_noh_implosion_puts_the_shock_at_a_third_of_the_time() {
     let drift = sim.diagnostics().total / e0 - 1.0;
     assert!(drift.abs() < 1e-3, "energy drift {drift}");
 }
+
+/// An axisymmetric solid under a plain form is warned of its free surfaces' hoop strain (see
+/// `tests/spinning_cylinder.rs` and `validation/axisymmetric.md`); under IFORM 1 it is not.
+#[test]
+fn an_axisymmetric_solid_under_iform_0_is_warned_of_its_hoop_strain() {
+    let hoop = |iform: i32| {
+        let mut loaded = example("taylor_bar_axisymmetric.json");
+        loaded.case.control.iform = iform;
+        let built = build_model::<2>(&loaded).expect("model");
+        built
+            .warnings
+            .iter()
+            .any(|w| w.starts_with("parts[0]") && w.contains("half its hoop strain"))
+    };
+    assert!(hoop(0), "no warning under IFORM 0");
+    assert!(!hoop(1), "a warning under IFORM 1");
+}

@@ -463,6 +463,14 @@ fn build<const D: usize>(loaded: &LoadedCase, with_particles: bool) -> Result<Bu
         let rho0 = material_density(&spec.material);
         let material = material_of(spec, rho0, &at, path)?;
         let part_index = parts.len();
+        if case.control.axisymmetric() && material.is_solid() && !control.iform.is_renormalised() {
+            warnings.push(format!(
+                "{at}: an axisymmetric solid under IFORM {} carries half its hoop strain at free surfaces \
+                 parallel to the axis (the plain SPH gradient of r is halved there); IFORM 1, 3 or 6 \
+                 renormalise it (Lamé's spinning cylinder: 46 % off under IFORM 0, 0.4 % under IFORM 1)",
+                case.control.iform
+            ));
+        }
         parts.push(Part {
             id: spec.id,
             name: if spec.name.is_empty() {
