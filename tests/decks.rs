@@ -169,24 +169,29 @@ fn an_axisymmetric_case_and_its_deck_run_alike() {
         .find(|l| !l.starts_with('$') && !l.trim().is_empty());
     let idim = card.expect("card").split_whitespace().nth(3);
     assert_eq!(idim, Some("-2"));
-    let history = |input: &Path, out: &str| {
-        let out = dir.join(out);
-        let o = sph(&["run", s(input), "--end-time", "4e-6", "-o", s(&out), "-q"]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let text = std::fs::read_to_string(out.join("history.csv")).expect("history");
-        let last: Vec<f64> = text
-            .lines()
-            .last()
-            .expect("a row")
-            .split(',')
-            .map(|v| v.parse().expect("number"))
-            .collect();
-        last
-    };
-    let (a, b) = (history(&case, "case"), history(&deck, "deck"));
+    let end = ["--end-time", "4e-6"];
+    let a = last_history_row(&case, &dir.join("case"), &end);
+    let b = last_history_row(&deck, &dir.join("deck"), &end);
     // time, step, dt, kinetic, internal, potential, total
+    assert_same_run(&a, &b, &[3, 4, 6]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Runs `input` into `out` with the extra arguments `args`; the last row of its `history.csv`.
+fn last_history_row(input: &Path, out: &Path, args: &[&str]) -> Vec<f64> {
+    let mut all = vec!["run", s(input), "-o", s(out), "-q"];
+    all.extend_from_slice(args);
+    let o = sph(&all);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("history.csv")).expect("history");
+    let row = text.lines().last().expect("a row");
+    row.split(',').map(|v| v.parse().expect("number")).collect()
+}
+
+/// Two history rows of the same run: the same step, and the `columns` equal to 1e-6.
+fn assert_same_run(a: &[f64], b: &[f64], columns: &[usize]) {
     assert_eq!(a[1], b[1], "steps");
-    for k in [3, 4, 6] {
+    for &k in columns {
         assert!(
             (a[k] / b[k] - 1.0).abs() < 1e-6,
             "column {k}: {} vs {}",
@@ -194,7 +199,6 @@ fn an_axisymmetric_case_and_its_deck_run_alike() {
             b[k]
         );
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A plane block spun up about z through an off-centre point: its deck has `*LOAD_BODY_RZ` with the
@@ -227,17 +231,10 @@ fn a_spinning_case_and_its_deck_run_alike() {
         .collect();
     assert_eq!(card[..2], ["2", "500"], "{card:?}");
     assert_eq!(card[3..5], ["0.02", "0.01"], "{card:?}");
-    let last_row = |input: &Path, out: &str| -> Vec<f64> {
-        let out = dir.join(out);
-        let o = sph(&["run", s(input), "-o", s(&out), "-q"]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let text = std::fs::read_to_string(out.join("history.csv")).expect("history");
-        let row = text.lines().last().expect("a row");
-        row.split(',').map(|v| v.parse().expect("number")).collect()
-    };
-    let (a, b) = (last_row(&case, "case"), last_row(&deck, "deck"));
+    let a = last_history_row(&case, &dir.join("case"), &[]);
+    let b = last_history_row(&deck, &dir.join("deck"), &[]);
     // time, step, dt, kinetic, internal, potential, total
-    assert_eq!(a[1], b[1], "steps");
+    assert_same_run(&a, &b, &[3, 4, 5, 6]);
     assert!(a[5] < 0.0, "the rotation's potential {}", a[5]);
     // the summary books the spin-up's work, so the drift is the scheme's, not the load's
     let summary = std::fs::read_to_string(dir.join("case/summary.json")).expect("summary");
@@ -250,14 +247,6 @@ fn a_spinning_case_and_its_deck_run_alike() {
         "work {work} against the total {}",
         a[6]
     );
-    for k in [3, 4, 5, 6] {
-        assert!(
-            (a[k] / b[k] - 1.0).abs() < 1e-6,
-            "column {k}: {} vs {}",
-            a[k],
-            b[k]
-        );
-    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

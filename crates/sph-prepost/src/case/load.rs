@@ -153,6 +153,17 @@ impl Checker<'_> {
         }
     }
 
+    /// A load curve `[[t, value], …]`: finite points, times that do not decrease.
+    fn curve(&self, json_path: &str, curve: &[[f64; 2]]) -> Result<()> {
+        for (k, pt) in curve.iter().enumerate() {
+            self.finite(&format!("{json_path}[{k}]"), pt)?;
+            if k > 0 && pt[0] < curve[k - 1][0] {
+                return Err(self.invalid(format!("{json_path}[{k}][0]"), "times must not decrease"));
+            }
+        }
+        Ok(())
+    }
+
     fn finite(&self, json_path: &str, v: &[f64]) -> Result<()> {
         match v.iter().position(|x| !x.is_finite()) {
             None => Ok(()),
@@ -290,15 +301,7 @@ fn validate_control(ck: &Checker, case: &Case) -> Result<usize> {
         return Err(ck.invalid("control.cont", format!("expected 0 or 1, got {}", c.cont)));
     }
     ck.vector("control.gravity", &c.gravity, idim, true)?;
-    for (k, pt) in c.gravity_curve.iter().enumerate() {
-        ck.finite(&format!("control.gravity_curve[{k}]"), pt)?;
-        if k > 0 && pt[0] < c.gravity_curve[k - 1][0] {
-            return Err(ck.invalid(
-                format!("control.gravity_curve[{k}][0]"),
-                "times must not decrease",
-            ));
-        }
-    }
+    ck.curve("control.gravity_curve", &c.gravity_curve)?;
     if let Some(v) = c.output_interval {
         ck.positive("control.output_interval", v)?;
         if let Some(w) = case.output.interval {
@@ -343,15 +346,7 @@ fn check_rotation(ck: &Checker, r: &RotationSpec, idim: usize, axisymmetric: boo
     }
     ck.vector("control.rotation.centre", &r.centre, idim, true)?;
     ck.finite("control.rotation.omega", &[r.omega])?;
-    for (k, pt) in r.curve.iter().enumerate() {
-        ck.finite(&format!("control.rotation.curve[{k}]"), pt)?;
-        if k > 0 && pt[0] < r.curve[k - 1][0] {
-            return Err(ck.invalid(
-                format!("control.rotation.curve[{k}][0]"),
-                "times must not decrease",
-            ));
-        }
-    }
+    ck.curve("control.rotation.curve", &r.curve)?;
     if axisymmetric && (r.axis != "y" || r.centre.first().is_some_and(|&x| x != 0.0)) {
         return Err(ck.invalid(
             "control.rotation",

@@ -23,18 +23,7 @@ pub(super) fn load_body(b: &mut Builder, at: &Kw) -> Result<()> {
         let lcid = f.id(0, "LCID")?;
         b.index.curve(lcid, &f)?;
         let sf = f.real_nz(1, "SF", defaults::LOAD_BODY_SF)?;
-        if f.int(2, "LCIDDR", 0)? != 0 {
-            b.notes
-                .card(NoteKind::Ignored, kw, c1, "LCIDDR: dynamic relaxation");
-        }
-        if f.int(6, "CID", 0)? != 0 {
-            b.notes.card(
-                NoteKind::Unsupported,
-                kw,
-                c1,
-                "CID: a body load in a local coordinate system",
-            );
-        }
+        note_unread_fields(b, at, c1, &f)?;
         b.body_loads.push(BodyLoad {
             axis,
             sf,
@@ -82,18 +71,7 @@ pub(super) fn load_body_rotation(b: &mut Builder, at: &Kw) -> Result<()> {
     let lcid = f.id(0, "LCID")?;
     let curve = b.index.curve(lcid, &f)?.clone();
     let omega = f.real_nz(1, "SF", defaults::LOAD_BODY_SF)?;
-    if f.int(2, "LCIDDR", 0)? != 0 {
-        b.notes
-            .card(NoteKind::Ignored, kw, c1, "LCIDDR: dynamic relaxation");
-    }
-    if f.int(6, "CID", 0)? != 0 {
-        b.notes.card(
-            NoteKind::Unsupported,
-            kw,
-            c1,
-            "CID: a body load in a local coordinate system",
-        );
-    }
+    note_unread_fields(b, at, c1, &f)?;
     if b.control.rotation.is_some() {
         b.notes.card(
             NoteKind::Unsupported,
@@ -114,5 +92,27 @@ pub(super) fn load_body_rotation(b: &mut Builder, at: &Kw) -> Result<()> {
         omega,
         curve,
     });
+    Ok(())
+}
+
+/// The fields of a `*LOAD_BODY_…` card sph does not use, noted: LCIDDR (dynamic relaxation) and a CID.
+fn note_unread_fields(
+    b: &mut Builder,
+    at: &Kw,
+    c1: &super::super::Card,
+    f: &super::super::fields::CardFields,
+) -> Result<()> {
+    if f.int(2, "LCIDDR", 0)? != 0 {
+        b.notes
+            .card(NoteKind::Ignored, at.kw, c1, "LCIDDR: dynamic relaxation");
+    }
+    if f.int(6, "CID", 0)? != 0 {
+        b.notes.card(
+            NoteKind::Unsupported,
+            at.kw,
+            c1,
+            "CID: a body load in a local coordinate system",
+        );
+    }
     Ok(())
 }
